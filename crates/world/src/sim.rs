@@ -1,0 +1,365 @@
+//! The simulator: dynamics, obstacle and target motion, outcomes, and the trace.
+//!
+//! One step (the report's `Movement`):
+//! 1. the planner commands `τ`; the world limits `|τ| ≤ τ0` (a non-finite command counts
+//!    as zero force and is recorded);
+//! 2. `a = M⁻¹(τ − N)`, limited to `|a| ≤ a_max`;
+//! 3. `p += v·dt + ½·a·dt²`, `v += a·dt`, and the speed is clamped to `v_max`;
+//! 4. obstacles and target move;
+//! 5. collision is checked over the whole step, then completion.
+
+use crate::collision::RelativeMotion;
+use crate::field::Field;
+use crate::math::{clamp_norm, is_finite, scaled_norm, Mat2, Real, Vec2};
+use crate::obstacle::{ObstacleState, TargetState};
+use crate::planner::{Command, CommandFlags, CompletionRule, Observation, Planner};
+use crate::robot::{RobotParams, RobotState};
+use crate::scenario::Scenario;
+
+/// How an episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Outcome {
+    Reached,
+    Collided,
+    TimedOut,
+}
+
+impl Outcome {
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Collided => "collided",
+            Outcome::TimedOut => "timed_out",
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Simulator options that are not part of the physical scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// End the episode at the first contact (the default, and the BARN rule). Off, the robot
+    /// drives on through obstacles, as the report's code does, and the contact is recorded.
+    pub stop_on_collision: bool,
+    /// Overrides the planner's [`CompletionRule`].
+    pub completion: Option<CompletionRule>,
+    /// Overrides the scenario's step limit.
+    pub max_steps: Option<u64>,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig { stop_on_collision: true, completion: None, max_steps: None }
+    }
+}
+
+/// The state after one step (or the initial state, `step == 0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    pub step: u64,
+    pub t: Real,
+    pub position: Vec2,
+    pub velocity: Vec2,
+    /// The acceleration that took the previous state to this one, `Δv/dt` (zero at step 0).
+    /// It includes the effect of the speed clamp.
+    pub acceleration: Vec2,
+    /// The control force applied, after the `τ0` limit.
+    pub tau: Vec2,
+    pub distance_to_target: Real,
+    /// Smallest surface-to-surface distance to a real obstacle at this instant, `None` when
+    /// there is no obstacle.
+    pub clearance: Option<Real>,
+    pub flags: CommandFlags,
+}
+
+/// Every step of an episode.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    pub dt: Real,
+    pub records: Vec<StepRecord>,
+}
+
+impl Trace {
+    #[must_use]
+    pub fn new() -> Self {
+        Trace::default()
+    }
+
+    /// Empties the trace but keeps its memory, for reuse across episodes.
+    pub fn clear(&mut self) {
+        self.records.clear();
+    }
+
+    pub fn speeds(&self) -> impl Iterator<Item = Real> + '_ {
+        self.records.iter().map(|r| r.velocity.norm())
+    }
+}
+
+/// What the simulator concluded about an episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EpisodeResult {
+    pub outcome: Outcome,
+    pub steps: u64,
+    pub reached: bool,
+    pub collided: bool,
+    pub first_collision_step: Option<u64>,
+    /// Smallest surface clearance over the whole episode, swept between samples.
+    pub min_clearance: Option<Real>,
+    /// Time the robot spent outside the field, s (post-step samples).
+    pub time_outside_field: Real,
+    /// Commands that were not finite and were replaced by zero force.
+    pub invalid_commands: u64,
+    pub final_distance: Real,
+}
+
+/// A running episode.
+///
+/// Most users call [`Simulator::run`]; stepping by hand gives access to the world state
+/// between steps (for plots of moving obstacles, for instance).
+#[derive(Debug, Clone)]
+pub struct Simulator<'s> {
+    scenario: &'s Scenario,
+    params: RobotParams,
+    inverse_inertia: Mat2,
+    rule: CompletionRule,
+    config: SimConfig,
+    limit: u64,
+    robot: RobotState,
+    target: TargetState,
+    obstacles: Vec<ObstacleState>,
+    step: u64,
+    finished: Option<Outcome>,
+    reached: bool,
+    first_collision_step: Option<u64>,
+    min_clearance: Option<Real>,
+    outside_steps: u64,
+    invalid_commands: u64,
+}
+
+impl<'s> Simulator<'s> {
+    /// Starts an episode of `scenario` and resets `planner` on its initial observation.
+    ///
+    /// The scenario is assumed valid ([`Scenario::validate`]).
+    pub fn new<P: Planner + ?Sized>(scenario: &'s Scenario, planner: &mut P, config: SimConfig) -> Self {
+        let params = scenario.robot.params();
+        let inverse_inertia = params.inertia.try_inverse().unwrap_or_else(Mat2::identity);
+        let mut sim = Simulator {
+            scenario,
+            params,
+            inverse_inertia,
+            rule: CompletionRule::AfterStep,
+            config,
+            limit: config.max_steps.unwrap_or_else(|| scenario.step_limit()),
+            robot: scenario.robot.start_state(),
+            target: scenario.target.initial_state(),
+            obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
+            step: 0,
+            finished: None,
+            reached: false,
+            first_collision_step: None,
+            min_clearance: None,
+            outside_steps: 0,
+            invalid_commands: 0,
+        };
+        planner.reset(&sim.observation());
+        sim.rule = config.completion.unwrap_or_else(|| planner.completion_rule());
+        sim.min_clearance = sim.clearance();
+        if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
+            sim.reached = true;
+            sim.finished = Some(Outcome::Reached);
+        }
+        if sim.min_clearance.is_some_and(|c| c < 0.0) {
+            sim.first_collision_step = Some(0);
+            if config.stop_on_collision {
+                sim.finished = Some(Outcome::Collided);
+            }
+        }
+        sim
+    }
+
+    /// What the planner sees now.
+    #[must_use]
+    pub fn observation(&self) -> Observation<'_> {
+        Observation {
+            step: self.step,
+            time: self.step as Real * self.scenario.dt,
+            dt: self.scenario.dt,
+            robot: self.robot,
+            limits: &self.params,
+            target: self.target,
+            obstacles: &self.obstacles,
+            field: &self.scenario.field,
+        }
+    }
+
+    #[must_use]
+    pub fn robot(&self) -> RobotState {
+        self.robot
+    }
+    #[must_use]
+    pub fn target(&self) -> TargetState {
+        self.target
+    }
+    #[must_use]
+    pub fn obstacles(&self) -> &[ObstacleState] {
+        &self.obstacles
+    }
+    #[must_use]
+    pub fn params(&self) -> &RobotParams {
+        &self.params
+    }
+    #[must_use]
+    pub fn field(&self) -> &Field {
+        &self.scenario.field
+    }
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+    /// `Some` once the episode is over.
+    #[must_use]
+    pub fn finished(&self) -> Option<Outcome> {
+        self.finished
+    }
+
+    /// The record of the current state, as it stands before any step is taken.
+    #[must_use]
+    pub fn initial_record(&self) -> StepRecord {
+        StepRecord {
+            step: self.step,
+            t: self.step as Real * self.scenario.dt,
+            position: self.robot.position,
+            velocity: self.robot.velocity,
+            acceleration: Vec2::zeros(),
+            tau: Vec2::zeros(),
+            distance_to_target: self.distance_to_target(),
+            clearance: self.clearance(),
+            flags: CommandFlags::NONE,
+        }
+    }
+
+    fn distance_to_target(&self) -> Real {
+        scaled_norm(self.target.position - self.robot.position)
+    }
+
+    fn clearance(&self) -> Option<Real> {
+        let p = self.robot.position;
+        let r = self.params.radius;
+        self.obstacles.iter().map(|o| (o.position - p).norm() - o.radius - r).min_by(Real::total_cmp)
+    }
+
+    /// Takes one step. Call only while [`Simulator::finished`] is `None`.
+    pub fn step<P: Planner + ?Sized>(&mut self, planner: &mut P) -> StepRecord {
+        let dt = self.scenario.dt;
+        let command: Command = planner.command(&self.observation());
+        let pre_distance = self.distance_to_target();
+
+        let mut tau = command.tau;
+        if !is_finite(tau) {
+            self.invalid_commands += 1;
+            tau = Vec2::zeros();
+        }
+        let tau = clamp_norm(tau, self.params.tau0);
+        let acc = clamp_norm(self.inverse_inertia * (tau - self.params.body_force), self.params.a_max);
+
+        let p0 = self.robot.position;
+        let v0 = self.robot.velocity;
+        let displacement = v0 * dt + (0.5 * acc) * (dt * dt);
+        let mut v1 = v0 + acc * dt;
+        let speed = scaled_norm(v1);
+        if speed >= self.params.v_max {
+            v1 = (v1 / speed) * self.params.v_max;
+        }
+        self.robot.position = p0 + displacement;
+        self.robot.velocity = v1;
+
+        // Swept clearance over the step, against each obstacle's motion during it.
+        let reach = self.params.radius;
+        let mut step_min = self.min_clearance.unwrap_or(Real::INFINITY);
+        for (state, spec) in self.obstacles.iter_mut().zip(&self.scenario.obstacles) {
+            let c0 = state.position;
+            spec.advance(state, dt);
+            let motion = RelativeMotion::new(p0, v0, acc, c0, (state.position - c0) / dt, dt);
+            let combined = state.radius + reach;
+            if motion.distance_lower_bound() - combined < step_min {
+                step_min = step_min.min(motion.min_distance() - combined);
+            }
+        }
+        if !self.obstacles.is_empty() {
+            self.min_clearance = Some(step_min);
+        }
+        self.target.position += self.target.velocity * dt;
+        self.step += 1;
+
+        let record = StepRecord {
+            step: self.step,
+            t: self.step as Real * dt,
+            position: self.robot.position,
+            velocity: self.robot.velocity,
+            acceleration: (v1 - v0) / dt,
+            tau,
+            distance_to_target: self.distance_to_target(),
+            clearance: self.clearance(),
+            flags: command.flags,
+        };
+        if !self.scenario.field.contains(self.robot.position) {
+            self.outside_steps += 1;
+        }
+        if step_min < 0.0 && self.first_collision_step.is_none() {
+            self.first_collision_step = Some(self.step);
+        }
+        let done_reaching = match self.rule {
+            CompletionRule::AfterStep => record.distance_to_target <= self.scenario.completion_tolerance,
+            CompletionRule::BeforeStep => pre_distance <= self.scenario.completion_tolerance,
+        };
+        if self.first_collision_step.is_some() && self.config.stop_on_collision {
+            self.finished = Some(Outcome::Collided);
+        } else if done_reaching {
+            self.reached = true;
+            self.finished = Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::Reached });
+        } else if self.step >= self.limit {
+            self.finished = Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::TimedOut });
+        }
+        record
+    }
+
+    /// The result so far (final once [`Simulator::finished`] is `Some`).
+    #[must_use]
+    pub fn result(&self) -> EpisodeResult {
+        EpisodeResult {
+            outcome: self.finished.unwrap_or(Outcome::TimedOut),
+            steps: self.step,
+            reached: self.reached,
+            collided: self.first_collision_step.is_some(),
+            first_collision_step: self.first_collision_step,
+            min_clearance: self.min_clearance,
+            time_outside_field: self.outside_steps as Real * self.scenario.dt,
+            invalid_commands: self.invalid_commands,
+            final_distance: self.distance_to_target(),
+        }
+    }
+
+    /// Runs to the end, appending every state (the initial one first) to `trace`.
+    pub fn run_to_end<P: Planner + ?Sized>(&mut self, planner: &mut P, trace: &mut Trace) -> EpisodeResult {
+        trace.dt = self.scenario.dt;
+        trace.records.push(self.initial_record());
+        while self.finished.is_none() {
+            let record = self.step(planner);
+            trace.records.push(record);
+        }
+        self.result()
+    }
+
+    /// Runs a whole episode of `scenario` with `planner`, filling `trace` (cleared first).
+    pub fn run<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P, config: SimConfig, trace: &mut Trace) -> EpisodeResult {
+        trace.clear();
+        let mut sim = Simulator::new(scenario, planner, config);
+        sim.run_to_end(planner, trace)
+    }
+}
