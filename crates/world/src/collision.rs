@@ -21,7 +21,12 @@ impl RelativeMotion {
     /// at constant velocity `vo`.
     #[must_use]
     pub fn new(p0: Vec2, v0: Vec2, acc: Vec2, c0: Vec2, vo: Vec2, dt: Real) -> Self {
-        RelativeMotion { a: c0 - p0, b: vo - v0, c: -0.5 * acc, dt }
+        RelativeMotion {
+            a: c0 - p0,
+            b: vo - v0,
+            c: -0.5 * acc,
+            dt,
+        }
     }
 
     #[inline]
@@ -55,7 +60,10 @@ impl RelativeMotion {
         let mut cuts = [0.0, self.dt, self.dt, self.dt];
         let mut n_cuts = 1;
         // g'(t) = g1 + 2 g2 t + 3 g3 t²
-        for r in quadratic_roots(3.0 * g3, 2.0 * g2, g1).into_iter().flatten() {
+        for r in quadratic_roots(3.0 * g3, 2.0 * g2, g1)
+            .into_iter()
+            .flatten()
+        {
             if r > 0.0 && r < self.dt {
                 cuts[n_cuts] = r;
                 n_cuts += 1;
@@ -93,7 +101,11 @@ impl RelativeMotion {
 /// Real roots of `a t² + b t + c = 0` (a linear equation when `a = 0`).
 fn quadratic_roots(a: Real, b: Real, c: Real) -> [Option<Real>; 2] {
     if a == 0.0 {
-        return if b == 0.0 { [None, None] } else { [Some(-c / b), None] };
+        return if b == 0.0 {
+            [None, None]
+        } else {
+            [Some(-c / b), None]
+        };
     }
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
@@ -112,13 +124,22 @@ mod tests {
     use crate::math::vec2;
 
     fn brute(m: &RelativeMotion) -> Real {
-        (0..=100_000).map(|i| m.at(m.dt * i as Real / 100_000.0).norm()).fold(Real::INFINITY, Real::min)
+        (0..=100_000)
+            .map(|i| m.at(m.dt * i as Real / 100_000.0).norm())
+            .fold(Real::INFINITY, Real::min)
     }
 
     #[test]
     fn a_fast_obstacle_between_two_samples_is_caught() {
         // 4 m/s obstacle crossing a resting robot: 0.0625 m before and 0.0625 m after, 1/32 s.
-        let m = RelativeMotion::new(Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), vec2(-0.0625, 0.01), vec2(4.0, 0.0), 1.0 / 32.0);
+        let m = RelativeMotion::new(
+            Vec2::zeros(),
+            Vec2::zeros(),
+            Vec2::zeros(),
+            vec2(-0.0625, 0.01),
+            vec2(4.0, 0.0),
+            1.0 / 32.0,
+        );
         assert!(m.at(0.0).norm() > 0.06 && m.at(m.dt).norm() > 0.06);
         assert!((m.min_distance() - 0.01).abs() < 1e-12);
     }
@@ -126,10 +147,38 @@ mod tests {
     #[test]
     fn curved_robot_paths_agree_with_brute_force() {
         let cases = [
-            (vec2(0.0, 0.0), vec2(3.0, 0.5), vec2(-5.0, 2.0), vec2(0.3, 0.2), vec2(-2.0, 1.0), 0.1),
-            (vec2(1.0, 1.0), vec2(0.0, 4.0), vec2(5.0, 0.0), vec2(1.2, 1.3), vec2(0.0, 0.0), 0.05),
-            (vec2(0.0, 0.0), vec2(0.0, 0.0), vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(0.0, 0.0), 0.03125),
-            (vec2(-1.0, 0.5), vec2(2.0, -1.0), vec2(-3.0, 4.0), vec2(-0.8, 0.45), vec2(1.0, -2.0), 0.2),
+            (
+                vec2(0.0, 0.0),
+                vec2(3.0, 0.5),
+                vec2(-5.0, 2.0),
+                vec2(0.3, 0.2),
+                vec2(-2.0, 1.0),
+                0.1,
+            ),
+            (
+                vec2(1.0, 1.0),
+                vec2(0.0, 4.0),
+                vec2(5.0, 0.0),
+                vec2(1.2, 1.3),
+                vec2(0.0, 0.0),
+                0.05,
+            ),
+            (
+                vec2(0.0, 0.0),
+                vec2(0.0, 0.0),
+                vec2(0.0, 0.0),
+                vec2(1.0, 0.0),
+                vec2(0.0, 0.0),
+                0.03125,
+            ),
+            (
+                vec2(-1.0, 0.5),
+                vec2(2.0, -1.0),
+                vec2(-3.0, 4.0),
+                vec2(-0.8, 0.45),
+                vec2(1.0, -2.0),
+                0.2,
+            ),
         ];
         for (p, v, acc, c, vo, dt) in cases {
             let m = RelativeMotion::new(p, v, acc, c, vo, dt);

@@ -69,7 +69,10 @@ pub struct Limits {
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits { max_obstacles: 100_000, max_steps: 10_000_000 }
+        Limits {
+            max_obstacles: 100_000,
+            max_steps: 10_000_000,
+        }
     }
 }
 
@@ -79,16 +82,28 @@ pub enum ScenarioError {
     #[error("the file is empty")]
     Empty,
     #[error("not valid JSON: {message} (line {line}, column {column})")]
-    Syntax { message: String, line: usize, column: usize },
+    Syntax {
+        message: String,
+        line: usize,
+        column: usize,
+    },
     #[error("field `{path}`: {message} (line {line}, column {column})")]
-    Schema { path: String, message: String, line: usize, column: usize },
+    Schema {
+        path: String,
+        message: String,
+        line: usize,
+        column: usize,
+    },
     #[error("field `{field}`: {problem}")]
     Invalid { field: String, problem: String },
 }
 
 impl ScenarioError {
     pub fn invalid(field: impl Into<String>, problem: impl Into<String>) -> Self {
-        ScenarioError::Invalid { field: field.into(), problem: problem.into() }
+        ScenarioError::Invalid {
+            field: field.into(),
+            problem: problem.into(),
+        }
     }
 
     /// The field the error is about, when there is one.
@@ -118,14 +133,27 @@ pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T
                 return Err(syntax(&inner));
             }
             let message = strip_location(&inner.to_string());
-            let path = if path == "." { "(top level)".to_string() } else { path };
-            Err(ScenarioError::Schema { path, message, line: inner.line(), column: inner.column() })
+            let path = if path == "." {
+                "(top level)".to_string()
+            } else {
+                path
+            };
+            Err(ScenarioError::Schema {
+                path,
+                message,
+                line: inner.line(),
+                column: inner.column(),
+            })
         }
     }
 }
 
 fn syntax(e: &serde_json::Error) -> ScenarioError {
-    ScenarioError::Syntax { message: strip_location(&e.to_string()), line: e.line(), column: e.column() }
+    ScenarioError::Syntax {
+        message: strip_location(&e.to_string()),
+        line: e.line(),
+        column: e.column(),
+    }
 }
 
 /// serde_json appends " at line L column C"; we report the location in our own words.
@@ -162,7 +190,10 @@ impl Scenario {
                 a_max: 5.0,
                 tau0: None,
             },
-            target: TargetSpec { position: [4.0, 4.0], velocity: [0.0, 0.0] },
+            target: TargetSpec {
+                position: [4.0, 4.0],
+                velocity: [0.0, 0.0],
+            },
             obstacles,
             settings: BTreeMap::new(),
         }
@@ -234,7 +265,10 @@ impl Scenario {
         if self.max_steps > limits.max_steps {
             return Err(E::invalid(
                 "max_steps",
-                format!("{} exceeds the limit of {} steps", self.max_steps, limits.max_steps),
+                format!(
+                    "{} exceeds the limit of {} steps",
+                    self.max_steps, limits.max_steps
+                ),
             ));
         }
         if let Some(t) = self.time_limit {
@@ -249,14 +283,31 @@ impl Scenario {
         positive("completion_tolerance", self.completion_tolerance)?;
 
         let f = &self.field;
-        for (name, x) in [("field.left", f.left), ("field.bottom", f.bottom), ("field.right", f.right), ("field.top", f.top)] {
+        for (name, x) in [
+            ("field.left", f.left),
+            ("field.bottom", f.bottom),
+            ("field.right", f.right),
+            ("field.top", f.top),
+        ] {
             finite(name, x)?;
         }
         if f.right <= f.left {
-            return Err(E::invalid("field.right", format!("must exceed field.left ({} <= {}): the field has no area", f.right, f.left)));
+            return Err(E::invalid(
+                "field.right",
+                format!(
+                    "must exceed field.left ({} <= {}): the field has no area",
+                    f.right, f.left
+                ),
+            ));
         }
         if f.top <= f.bottom {
-            return Err(E::invalid("field.top", format!("must exceed field.bottom ({} <= {}): the field has no area", f.top, f.bottom)));
+            return Err(E::invalid(
+                "field.top",
+                format!(
+                    "must exceed field.bottom ({} <= {}): the field has no area",
+                    f.top, f.bottom
+                ),
+            ));
         }
 
         let r = &self.robot;
@@ -272,7 +323,10 @@ impl Scenario {
             // Sylvester's criterion: leading minors positive.
             let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
             if !sym || m[0][0] <= 0.0 || det <= 0.0 {
-                return Err(E::invalid("robot.inertia", "must be symmetric positive definite"));
+                return Err(E::invalid(
+                    "robot.inertia",
+                    "must be symmetric positive definite",
+                ));
             }
         }
         finite2("robot.body_force", r.body_force)?;
@@ -284,7 +338,10 @@ impl Scenario {
         let start = Vec2::from(r.position);
         let speed = Vec2::from(r.velocity).norm();
         if speed > r.v_max * (1.0 + 1e-12) {
-            return Err(E::invalid("robot.velocity", format!("start speed {speed} exceeds v_max {}", r.v_max)));
+            return Err(E::invalid(
+                "robot.velocity",
+                format!("start speed {speed} exceeds v_max {}", r.v_max),
+            ));
         }
 
         finite2("target.position", self.target.position)?;
@@ -294,22 +351,35 @@ impl Scenario {
         if self.obstacles.len() > limits.max_obstacles {
             return Err(E::invalid(
                 "obstacles",
-                format!("{} obstacles exceed the limit of {}", self.obstacles.len(), limits.max_obstacles),
+                format!(
+                    "{} obstacles exceed the limit of {}",
+                    self.obstacles.len(),
+                    limits.max_obstacles
+                ),
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             finite2(&format!("obstacles[{i}].centre"), o.centre)?;
             positive(&format!("obstacles[{i}].radius"), o.radius)?;
             if !o.motion_is_finite() {
-                return Err(E::invalid(format!("obstacles[{i}].motion"), "must hold finite numbers"));
+                return Err(E::invalid(
+                    format!("obstacles[{i}].motion"),
+                    "must hold finite numbers",
+                ));
             }
         }
 
         if !f.contains(start) {
-            return Err(E::invalid("robot.position", format!("({}, {}) lies outside the field", start.x, start.y)));
+            return Err(E::invalid(
+                "robot.position",
+                format!("({}, {}) lies outside the field", start.x, start.y),
+            ));
         }
         if !f.contains(target) {
-            return Err(E::invalid("target.position", format!("({}, {}) lies outside the field", target.x, target.y)));
+            return Err(E::invalid(
+                "target.position",
+                format!("({}, {}) lies outside the field", target.x, target.y),
+            ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             let c = Vec2::from(o.centre);
@@ -317,13 +387,19 @@ impl Scenario {
             if (start - c).norm() < reach {
                 return Err(E::invalid(
                     "robot.position",
-                    format!("the robot starts inside obstacles[{i}] (centre ({}, {}), radius {})", c.x, c.y, o.radius),
+                    format!(
+                        "the robot starts inside obstacles[{i}] (centre ({}, {}), radius {})",
+                        c.x, c.y, o.radius
+                    ),
                 ));
             }
             if (target - c).norm() < reach {
                 return Err(E::invalid(
                     "target.position",
-                    format!("the target lies inside obstacles[{i}] (centre ({}, {}), radius {})", c.x, c.y, o.radius),
+                    format!(
+                        "the target lies inside obstacles[{i}] (centre ({}, {}), radius {})",
+                        c.x, c.y, o.radius
+                    ),
                 ));
             }
         }
@@ -341,7 +417,10 @@ fn finite(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, format!("must be finite, got {x}")))
+        Err(ScenarioError::invalid(
+            field,
+            format!("must be finite, got {x}"),
+        ))
     }
 }
 
@@ -349,7 +428,10 @@ fn finite2(field: &str, v: [Real; 2]) -> Result<(), ScenarioError> {
     if v.iter().all(|c| c.is_finite()) {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, format!("must be finite, got [{}, {}]", v[0], v[1])))
+        Err(ScenarioError::invalid(
+            field,
+            format!("must be finite, got [{}, {}]", v[0], v[1]),
+        ))
     }
 }
 
@@ -358,7 +440,10 @@ fn positive(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x > 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, format!("must be positive, got {x}")))
+        Err(ScenarioError::invalid(
+            field,
+            format!("must be positive, got {x}"),
+        ))
     }
 }
 
@@ -367,6 +452,9 @@ fn non_negative(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x >= 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, format!("must be zero or positive, got {x}")))
+        Err(ScenarioError::invalid(
+            field,
+            format!("must be zero or positive, got {x}"),
+        ))
     }
 }

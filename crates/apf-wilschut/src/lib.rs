@@ -1,0 +1,145 @@
+//! Wilschut's planner (report chapters 4-6).
+//!
+//! See the crate README section in `ARCHITECTURE.md` and the docs below.
+#![doc = include_str!("../README.md")]
+
+mod config;
+mod corrected;
+mod decay;
+mod printed;
+
+pub use config::{EscapeConfig, Profile, WilschutConfig};
+pub use corrected::{ForceParts, Potential};
+
+use world::planner::{Command, CommandFlags};
+use world::{
+    CompletionRule, Configurable, Ghost, Observation, Planner, SettingError, SettingValue, Vec2,
+    WallGhost,
+};
+
+use decay::DecaySlot;
+
+/// What the planner computed in its last step, for plots and tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Diagnostics {
+    /// `F_att = F_att,p + F_att,v`.
+    pub attractive: Vec2,
+    /// `F_rep`, summed over obstacles and the wall ghost, position and velocity parts.
+    pub repulsive: Vec2,
+    /// The field direction's force `F` (after the Hessian and the escape force).
+    pub field: Vec2,
+    /// The escape force, when one was added.
+    pub escape: Option<Vec2>,
+    /// A collision was judged unavoidable (corrected profile) and the robot brakes.
+    pub emergency_brake: bool,
+}
+
+/// Wilschut's planner, in either [`Profile`].
+#[derive(Debug, Clone)]
+pub struct Wilschut {
+    config: WilschutConfig,
+    wall_ghost: WallGhost,
+    decay: Vec<DecaySlot>,
+    escape: corrected::EscapeMemory,
+    diagnostics: Diagnostics,
+}
+
+impl Wilschut {
+    #[must_use]
+    pub fn new(config: WilschutConfig) -> Self {
+        Wilschut {
+            config,
+            wall_ghost: WallGhost::default(),
+            decay: Vec::new(),
+            escape: corrected::EscapeMemory::default(),
+            diagnostics: Diagnostics::default(),
+        }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &WilschutConfig {
+        &self.config
+    }
+
+    /// Sets one option by name (the keys of [`WilschutConfig`]'s [`Configurable`] impl).
+    pub fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
+        self.config.set(key, value)
+    }
+
+    #[must_use]
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.diagnostics
+    }
+
+    /// The wall ghost as it stands.
+    #[must_use]
+    pub fn wall_ghost(&self) -> &Ghost {
+        &self.wall_ghost.ghost
+    }
+}
+
+impl Default for Wilschut {
+    fn default() -> Self {
+        Wilschut::new(WilschutConfig::default())
+    }
+}
+
+impl Planner for Wilschut {
+    fn reset(&mut self, initial: &Observation<'_>) {
+        self.wall_ghost = WallGhost::default();
+        self.decay.clear();
+        // One slot per obstacle and one for the wall ghost; sized once per episode.
+        self.decay
+            .resize(initial.obstacles.len() + 1, DecaySlot::default());
+        self.escape = corrected::EscapeMemory::default();
+        self.diagnostics = Diagnostics::default();
+    }
+
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        // `FieldGhosts` skips the first step.
+        if self.config.wall_ghost && obs.step > 0 {
+            self.wall_ghost.update(&obs.robot, obs.field);
+        }
+        let ghost = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
+        let tau = match self.config.profile {
+            Profile::AsPrinted => printed::step(
+                &self.config,
+                obs,
+                ghost,
+                &mut self.decay,
+                &mut self.diagnostics,
+            ),
+            Profile::Corrected => corrected::step(
+                &self.config,
+                obs,
+                ghost,
+                &mut self.decay,
+                &mut self.escape,
+                &mut self.diagnostics,
+            ),
+        };
+        let mut flags = CommandFlags::NONE;
+        if self.diagnostics.escape.is_some() {
+            flags.insert(CommandFlags::ESCAPE);
+        }
+        if self.diagnostics.emergency_brake {
+            flags.insert(CommandFlags::EMERGENCY_BRAKE);
+        }
+        Command { tau, flags }
+    }
+
+    fn completion_rule(&self) -> CompletionRule {
+        match self.config.profile {
+            Profile::AsPrinted => CompletionRule::BeforeStep,
+            Profile::Corrected => CompletionRule::AfterStep,
+        }
+    }
+
+    fn ghosts(&self) -> &[Ghost] {
+        if self.config.wall_ghost && self.wall_ghost.ghost.is_placed() {
+            std::slice::from_ref(&self.wall_ghost.ghost)
+        } else {
+            &[]
+        }
+    }
+}

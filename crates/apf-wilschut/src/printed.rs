@@ -1,0 +1,353 @@
+//! The as-printed profile: the appendix A.6 M-files, operation for operation.
+//!
+//! The order of every floating-point operation follows the printed code as Octave evaluates
+//! it, so that the traces match the golden runs: MATLAB's scalar `x^y` is glibc's `pow`
+//! (which is not always `x*x` for `y = 2`), a vector `norm` is the scaled two-norm
+//! ([`world::math::scaled_norm`]), and `a'*b` is reference BLAS `ddot`, `a₁b₁ + a₂b₂` without
+//! a fused multiply-add. The golden traces were produced with the reference BLAS and LAPACK;
+//! with OpenBLAS, Octave itself drifts from them by up to 1e-8 in 150 steps.
+//!
+//! Functions are named after the M-files they follow.
+
+use world::math::{scaled_norm as norm, vec2};
+use world::{Ghost, Observation, Real, Vec2};
+
+use crate::config::WilschutConfig;
+use crate::decay::DecaySlot;
+use crate::Diagnostics;
+
+/// MATLAB's scalar power: glibc `pow`, never folded into `x*x` by the compiler.
+#[inline]
+fn mpow(x: Real, y: Real) -> Real {
+    x.powf(std::hint::black_box(y))
+}
+
+/// Reference BLAS `ddot` on two 2-vectors.
+#[inline]
+fn ddot(a: Vec2, b: Vec2) -> Real {
+    a.x * b.x + a.y * b.y
+}
+
+/// `Normalfunction`: `x / max(norm(x), 0.001)`. MATLAB's `max` ignores a NaN norm.
+#[inline]
+fn normal(x: Vec2) -> Vec2 {
+    x / norm(x).max(0.001)
+}
+
+/// `UnitDirection`: `v / norm(v)`, zeros for a zero vector.
+#[inline]
+fn unit_direction(v: Vec2) -> Vec2 {
+    let n = norm(v);
+    if n == 0.0 {
+        Vec2::zeros()
+    } else {
+        v / n
+    }
+}
+
+/// `acos` as the printed comparisons see it: MATLAB compares the real part, which is 0 above
+/// 1 and π below −1. NaN stays NaN, so every comparison with it is false.
+#[inline]
+fn acos_real(x: Real) -> Real {
+    if x > 1.0 {
+        0.0
+    } else if x < -1.0 {
+        std::f64::consts::PI
+    } else {
+        x.acos()
+    }
+}
+
+/// One column of `ConfigurationFunction`/`Normalfunction` for an obstacle or ghost.
+#[derive(Debug, Clone, Copy)]
+struct Column {
+    difference: Vec2,
+    relative_velocity: Vec2,
+    normal: Vec2,
+    perpendicular: Vec2,
+}
+
+impl Column {
+    fn new(position: Vec2, velocity: Vec2, robot_p: Vec2, robot_v: Vec2) -> Self {
+        let difference = position - robot_p;
+        let relative_velocity = velocity - robot_v;
+        let normal = normal(difference);
+        Column {
+            difference,
+            relative_velocity,
+            normal,
+            perpendicular: vec2(normal.y, -normal.x),
+        }
+    }
+}
+
+/// The printed `Force`, `Gradients`, `EscapeForce` and the direction part of `Movement`, for
+/// one step. Returns the control force.
+pub(crate) fn step(
+    cfg: &WilschutConfig,
+    obs: &Observation<'_>,
+    wall_ghost: Option<&Ghost>,
+    decay: &mut [DecaySlot],
+    diag: &mut Diagnostics,
+) -> Vec2 {
+    let p = obs.robot.position;
+    let v = obs.robot.velocity;
+    let robot_a_max = obs.limits.a_max;
+    let amax = cfg.a_max.unwrap_or(robot_a_max);
+    let (m, n, k) = (cfg.m, cfg.n, cfg.k);
+    let (alpha_p, alpha_v, etha, rhor, rho0) =
+        (cfg.alpha_p, cfg.alpha_v, cfg.eta, cfg.rho_r, cfg.rho_0);
+
+    // ConfigurationFunction and Normalfunction, target column.
+    let d_target = obs.target.position - p;
+    let rv_target = obs.target.velocity - v;
+    let n_target = normal(d_target);
+    let nvrt = if norm(rv_target) != 0.0 {
+        rv_target / norm(rv_target).max(0.001)
+    } else {
+        n_target
+    };
+
+    // Force: attraction.
+    let fatt1 = (m * alpha_p * mpow(norm(d_target), m - 1.0)) * n_target;
+    let rhot = norm(d_target);
+    let fatt2 = (n * alpha_v * mpow(norm(rv_target), n - 1.0)) * nvrt;
+
+    // Force: repulsion, summed column by column (obstacles, then the wall ghost).
+    let rhot_k = mpow(rhot, k);
+    let rhot_k1 = mpow(rhot, k - 1.0);
+    let (mut s1, mut s2, mut s3, mut s4) =
+        (Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), Vec2::zeros());
+    let mut s_decay = Vec2::zeros();
+    let ghost_column = wall_ghost.map(|g| {
+        // The ghost's "velocity" is read from its radius and weight columns (defect 8).
+        Column::new(g.position, vec2(g.radius, g.weight), p, v)
+    });
+    let columns = obs
+        .obstacles
+        .iter()
+        .map(|o| Column::new(o.position, o.velocity, p, v))
+        .chain(ghost_column);
+    for (i, col) in columns.enumerate() {
+        let rhos = norm(col.difference);
+        if rhos.is_nan() {
+            continue;
+        }
+        let vro = ddot(col.relative_velocity, col.normal);
+        let vrop = ddot(col.relative_velocity, col.perpendicular);
+        let rhom = mpow(vro, 2.0) / (2.0 * amax);
+        let d = rhos - rhor - rhom;
+        let active = d < rho0 && vro < 0.0;
+        let mut column_force = Vec2::zeros();
+        if active {
+            let d2 = mpow(d, 2.0);
+            let f1 = ((-etha * rhot_k) / d) * col.normal;
+            let f2 =
+                ((etha * vro * vrop * rhot_k) / (rhos * amax * d2).max(1e-9)) * col.perpendicular;
+            let f3 = (k * etha * ((1.0 / d.max(1e-9)) - 1.0 / rho0) * rhot_k1) * n_target;
+            let f4 = ((etha * vro * rhot_k) / (amax * d2)) * col.normal;
+            s1 += f1;
+            s2 += f2;
+            s3 += f3;
+            s4 += f4;
+            column_force = f1 + f2 + f3 + f4;
+        }
+        if cfg.decay {
+            if let Some(slot) = decay.get_mut(i) {
+                s_decay += slot.update(active, column_force, rhos - rhor <= rho0, cfg.decay_factor);
+            }
+        }
+    }
+    let mut frepp = s1 + s2 + s3;
+    if cfg.decay {
+        frepp += s_decay;
+    }
+    let frepv = s4;
+    let att_force = fatt1 + fatt2;
+    let rep_force = frepp + frepv;
+
+    // Gradients, with the inverse Hessian when asked for (the printed loop uses the identity).
+    let modified_frep = if cfg.hessian {
+        let ih = hessian_local(cfg, obs, wall_ghost, amax);
+        let row1 = ih[(0, 0)] * frepp + ih[(0, 1)] * frepv;
+        let row2 = ih[(1, 0)] * frepp + ih[(1, 1)] * frepv;
+        row1 + row2
+    } else {
+        frepp + frepv
+    };
+    let mut gradient = (fatt1 + fatt2) + modified_frep;
+
+    // EscapeForce.
+    diag.escape = None;
+    if cfg.escape.enabled && !obs.obstacles.is_empty() {
+        let a = norm(gradient) / norm(rep_force) < cfg.escape.force_ratio;
+        let att_angle = acos_real(ddot(att_force, gradient) / (norm(att_force) * norm(gradient)));
+        let rep_angle = acos_real(ddot(rep_force, gradient) / (norm(rep_force) * norm(gradient)));
+        let b = (att_angle - rep_angle).cos() < -cfg.escape.opposition_angle.cos();
+        let c = norm(d_target) > cfg.escape.min_target_distance;
+        let local_minimum = a && b && c;
+
+        let mut rhos = Real::INFINITY;
+        let mut q = 0;
+        for (i, o) in obs.obstacles.iter().enumerate() {
+            let dist = norm(o.position - p);
+            if rhos > dist {
+                rhos = dist;
+                q = i;
+            }
+        }
+        // `Re_velocities(:,q)` is one column early (defect 4): the target's for q = 1.
+        let rv_q = if q == 0 {
+            rv_target
+        } else {
+            obs.obstacles[q - 1].velocity - v
+        };
+        let n_q = normal(obs.obstacles[q].position - p);
+        let vro = ddot(rv_q, n_q);
+        // `vro^2/2*Robot(10)` is (vro²/2)·a_max (defect 3).
+        let rhom = mpow(vro, 2.0) / 2.0 * robot_a_max;
+        let d_ot = (obs.obstacles[q].position - p) - d_target;
+        if local_minimum && norm(d_target) > norm(d_ot) {
+            let n_frep = unit_direction(rep_force);
+            let mut np_frep = vec2(n_frep.y, -n_frep.x);
+            let angle = acos_real(ddot(v, np_frep) / (norm(v) * norm(np_frep)));
+            if cfg.escape_flip_as_printed || angle > 0.5 * std::f64::consts::PI {
+                np_frep = -np_frep;
+            }
+            // Hard-coded for the 5 m field (defect 6).
+            let margin = cfg.escape.boundary_margin;
+            if p.x < margin {
+                np_frep.x = np_frep.x.abs();
+            } else if p.x > 5.0 - margin {
+                np_frep.x = -np_frep.x.abs();
+            } else if p.y < margin {
+                np_frep.y = np_frep.y.abs();
+            } else if p.y > 5.0 - margin {
+                np_frep.y = -np_frep.y.abs();
+            }
+            let z = norm(rep_force).ln() / 10f64.ln();
+            let es =
+                (mpow(cfg.escape.weight_base, z) * (1.0 / mpow(rhos - rhor - rhom, 2.0))) * np_frep;
+            gradient += es;
+            diag.escape = Some(es);
+        }
+    }
+    diag.attractive = att_force;
+    diag.repulsive = rep_force;
+    diag.field = gradient;
+
+    // Newton direction (a misnomer: it is the field direction) and Movement.
+    let nd = gradient / norm(gradient);
+    let vmax = obs.limits.v_max;
+    let speed = if cfg.landing_limit {
+        vmax.min((2.0 * robot_a_max * rhot).sqrt())
+    } else {
+        vmax
+    };
+    let vdes = speed * nd;
+    let dv = -v + vdes;
+    let tau0 = obs.limits.mass * robot_a_max;
+    tau0 * (dv / norm(dv).max(0.000001))
+}
+
+/// The printed `Hessian_Local` (appendix pp. 69-71) with its lost correction reconstructed as
+/// the golden oracle does: the Papalambros & Wilde shift by the largest root of
+/// `det(H + βI) = 0` plus 0.1 when `det H <= 0`, then the inverse.
+///
+/// The entries are not the second derivatives of the potential (section 2.3 of
+/// `equations.md`); the scalar products `(n_RT)'*n_RT` are kept where outer products were
+/// probably meant. Ghost rows whose position is NaN are skipped, receding obstacles are not.
+fn hessian_local(
+    cfg: &WilschutConfig,
+    obs: &Observation<'_>,
+    wall_ghost: Option<&Ghost>,
+    amax: Real,
+) -> nalgebra::Matrix2<Real> {
+    let p = obs.robot.position;
+    let v = obs.robot.velocity;
+    let (k, etha, rhor, rho0) = (cfg.k, cfg.eta, cfg.rho_r, cfg.rho_0);
+    let d_target = obs.target.position - p;
+    let rhot = norm(d_target);
+    let nrt = normal(d_target);
+    let ghost_column = wall_ghost.map(|g| Column::new(g.position, vec2(g.radius, g.weight), p, v));
+    let columns = obs
+        .obstacles
+        .iter()
+        .map(|o| Column::new(o.position, o.velocity, p, v))
+        .chain(ghost_column);
+    let (mut ha, mut hb, mut hd) = (0.0, 0.0, 0.0);
+    // `X*(u)'*w` is evaluated left to right: the scalar scales the row, then `ddot`.
+    let sdot = |x: Real, u: Vec2, w: Vec2| ddot(x * u, w);
+    for col in columns {
+        if col.normal.x.is_nan() && col.normal.y.is_nan() {
+            continue;
+        }
+        let rhos = norm(col.difference);
+        let nro = col.normal;
+        let vro = ddot(col.relative_velocity, nro);
+        let rhom = mpow(vro, 2.0) / (2.0 * amax);
+        let nrop = col.perpendicular;
+        let vrop = ddot(col.relative_velocity, nrop);
+        let dd = rhos - rhor - rhom;
+        let (a, b, d) = if dd < rho0 {
+            let a = sdot(
+                (k - 1.0) * k * etha * (1.0 / dd - 1.0 / rho0) * mpow(rhot, k - 2.0),
+                nrt,
+                nrt,
+            ) + ((-k * etha * mpow(rhot, k - 1.0)) / mpow(dd, 2.0))
+                * (ddot(nrt, nro) + ddot(nro, nrt))
+                + sdot(
+                    (k * etha * vro * vrop * mpow(rhot, k - 1.0))
+                        / (mpow(rhos, 2.0) * amax * mpow(dd, 2.0)),
+                    nrt,
+                    nrop,
+                )
+                + sdot(
+                    (-k * etha * vro * vro * mpow(rhot, k - 1.0)) / (rhos * amax * mpow(dd, 2.0)),
+                    nrop,
+                    nrt,
+                )
+                + sdot((2.0 * etha * mpow(rhot, k)) / mpow(dd, 3.0), nro, nro)
+                + sdot(
+                    (2.0 * etha * mpow(vro, 2.0) * mpow(vrop, 2.0) * mpow(rhot, k))
+                        / (rhos * mpow(amax, 2.0) * mpow(dd, 3.0)),
+                    nrop,
+                    nrop,
+                );
+            let b = sdot(
+                (-k * etha * vro * mpow(rhot, k - 1.0)) / (amax * mpow(dd, 3.0)),
+                nro,
+                nrt,
+            ) + sdot(
+                (2.0 * etha * mpow(rhot, k) * vro) / (amax * mpow(dd, 3.0)),
+                nro,
+                nro,
+            ) + sdot(
+                (etha * vro * mpow(rhot, k)) / (rhos * amax * mpow(dd, 2.0)),
+                nrop,
+                nrop,
+            );
+            let d = sdot(
+                ((etha * mpow(rhot, k)) / (amax * mpow(dd, 2.0)))
+                    * (-1.0 + mpow(vro, 2.0) / (amax * dd)),
+                nro,
+                nro,
+            );
+            (a, b, d)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        ha += a;
+        hb += b;
+        hd += d;
+    }
+    let (a, b, c, d) = (ha, hb, hb, hd);
+    let mut h = nalgebra::Matrix2::new(a, b, c, d);
+    if a * d - b * c <= 0.0 {
+        // Largest root of β² + (a + d)β + (ad − bc) = 0.
+        let disc = (a + d) * (a + d) - 4.0 * (a * d - b * c);
+        let beta = (-(a + d) + disc.max(0.0).sqrt()) / 2.0;
+        h += nalgebra::Matrix2::identity() * (beta + 0.1);
+    }
+    h.try_inverse().unwrap_or_else(nalgebra::Matrix2::identity)
+}
