@@ -39,10 +39,23 @@ impl std::fmt::Display for Profile {
     }
 }
 
-/// How the corrected profile sizes its escape force.
+/// How the escape force is sized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EscapeWeight {
+    /// The corrected design: `gain · |F_rep|`.
+    #[default]
+    Relative,
+    /// The printed `base^(log10 |F_rep|) / D_q²` (with the corrected `D_q` in the corrected
+    /// profile). The as-printed profile always uses it.
+    Printed,
+}
+
+/// The escape force's conditions and size.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EscapeConfig {
     pub enabled: bool,
+    /// Corrected profile: which weight law.
+    pub weight: EscapeWeight,
     /// Condition (81): `|F| / |F_rep| <` this. Report 0.3.
     pub force_ratio: Real,
     /// Condition (82): the attractive and repulsive forces are within `π −` this of opposite.
@@ -68,6 +81,7 @@ impl Default for EscapeConfig {
     fn default() -> Self {
         EscapeConfig {
             enabled: true,
+            weight: EscapeWeight::Relative,
             force_ratio: 0.3,
             opposition_angle: 5.0 / 6.0 * std::f64::consts::PI,
             min_target_distance: 0.5,
@@ -212,6 +226,7 @@ const KEYS: &[&str] = &[
     "escape_force_ratio",
     "escape_opposition_angle",
     "escape_min_target_distance",
+    "escape_weight",
     "escape_weight_base",
     "escape_boundary_margin",
     "escape_gain",
@@ -259,6 +274,18 @@ impl Configurable for WilschutConfig {
             "escape_opposition_angle" => self.escape.opposition_angle = value.positive(key)?,
             "escape_min_target_distance" => {
                 self.escape.min_target_distance = value.non_negative(key)?
+            }
+            "escape_weight" => {
+                self.escape.weight = match value.text(key)? {
+                    "relative" => EscapeWeight::Relative,
+                    "printed" => EscapeWeight::Printed,
+                    other => {
+                        return Err(SettingError::invalid(
+                            key,
+                            format!("expected relative or printed, got {other:?}"),
+                        ))
+                    }
+                }
             }
             "escape_weight_base" => self.escape.weight_base = value.positive(key)?,
             "escape_boundary_margin" => self.escape.boundary_margin = value.non_negative(key)?,

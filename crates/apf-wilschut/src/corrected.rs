@@ -15,7 +15,7 @@ use nalgebra::{Matrix2, Matrix4, SymmetricEigen, Vector4};
 use world::math::perp_cw;
 use world::{Ghost, Observation, Real, Vec2};
 
-use crate::config::WilschutConfig;
+use crate::config::{EscapeWeight, WilschutConfig};
 use crate::decay::DecaySlot;
 use crate::Diagnostics;
 
@@ -479,7 +479,7 @@ fn escape_force(
     let opposed = att_norm > 0.0
         && attractive.dot(&repulsive) / (att_norm * rep_norm) < e.opposition_angle.cos();
     let far_from_target = rho_t > e.min_target_distance;
-    let (closest, _) = obs
+    let (closest, closest_clearance) = obs
         .obstacles
         .iter()
         .enumerate()
@@ -519,5 +519,14 @@ fn escape_force(
         memory.hold -= 1;
     }
     memory.direction = side;
-    Some(e.gain * rep_norm * side)
+    let weight = match e.weight {
+        EscapeWeight::Relative => e.gain * rep_norm,
+        EscapeWeight::Printed => {
+            let o = &obs.obstacles[closest];
+            let v_ro = (obs.robot.velocity - o.velocity).dot(&(o.position - p).normalize());
+            let d = closest_clearance - v_ro * v_ro / (2.0 * potential.a_max);
+            rep_norm.powf(e.weight_base.log10()) / (d * d)
+        }
+    };
+    Some(weight * side)
 }

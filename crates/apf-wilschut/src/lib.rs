@@ -8,8 +8,8 @@ mod corrected;
 mod decay;
 mod printed;
 
-pub use config::{EscapeConfig, Profile, WilschutConfig};
-pub use corrected::{ForceParts, Potential};
+pub use config::{EscapeConfig, EscapeWeight, Profile, WilschutConfig};
+pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
 
 use world::planner::{Command, CommandFlags};
 use world::{
