@@ -1,6 +1,3 @@
-//! Wilschut's planner (report chapters 4-6).
-//!
-//! See the crate README section in `ARCHITECTURE.md` and the docs below.
 #![doc = include_str!("../README.md")]
 
 mod config;
@@ -119,6 +116,14 @@ impl Planner for Wilschut {
             ),
         };
         let mut flags = CommandFlags::NONE;
+        // The printed `F/norm(F)` divides by zero at an exact equilibrium (defect 10); rather
+        // than hand the world a NaN, hold still and say so.
+        let tau = if tau.x.is_finite() && tau.y.is_finite() {
+            tau
+        } else {
+            flags.insert(CommandFlags::EQUILIBRIUM);
+            Vec2::zeros()
+        };
         if self.diagnostics.escape.is_some() {
             flags.insert(CommandFlags::ESCAPE);
         }

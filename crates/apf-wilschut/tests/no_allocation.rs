@@ -1,0 +1,95 @@
+//! A planner step allocates nothing once the episode has started.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use apf_wilschut::{Profile, Wilschut, WilschutConfig};
+use world::{ObstacleSpec, Planner, Scenario, SimConfig, Simulator};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Counts the allocations made inside the wrapped planner's `command`.
+struct Watched<P>(P, usize);
+
+impl<P: Planner> Planner for Watched<P> {
+    fn reset(&mut self, initial: &world::Observation<'_>) {
+        self.0.reset(initial);
+    }
+    fn command(&mut self, obs: &world::Observation<'_>) -> world::Command {
+        COUNTING.with(|c| c.set(true));
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let c = self.0.command(obs);
+        self.1 += ALLOCATIONS.load(Ordering::Relaxed) - before;
+        COUNTING.with(|c| c.set(false));
+        c
+    }
+}
+
+#[test]
+fn planner_steps_do_not_allocate() {
+    let scenario = Scenario::report(
+        "clutter",
+        (0..10)
+            .map(|i| {
+                ObstacleSpec::moving(
+                    0.5 + 0.4 * i as f64,
+                    2.5 + 0.3 * (i % 3) as f64,
+                    0.1,
+                    -0.2,
+                    0.2,
+                )
+            })
+            .collect(),
+    );
+    for profile in [Profile::AsPrinted, Profile::Corrected] {
+        for hessian in [false, true] {
+            let cfg = WilschutConfig {
+                profile,
+                hessian,
+                decay: true,
+                landing_limit: true,
+                ..WilschutConfig::default()
+            };
+            let mut planner = Watched(Wilschut::new(cfg), 0);
+            let mut trace = world::Trace::new();
+            trace.records.reserve(2000);
+            let r = Simulator::run(
+                &scenario,
+                &mut planner,
+                SimConfig {
+                    stop_on_collision: false,
+                    ..SimConfig::default()
+                },
+                &mut trace,
+            );
+            assert!(r.steps > 50, "{profile}: only {} steps", r.steps);
+            assert_eq!(
+                planner.1, 0,
+                "{profile} hessian={hessian}: {} allocations in {} steps",
+                planner.1, r.steps
+            );
+        }
+    }
+}
