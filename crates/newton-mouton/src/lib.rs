@@ -1,0 +1,389 @@
+#![doc = include_str!("../README.md")]
+
+mod config;
+mod field;
+mod ghosts;
+mod velocity;
+
+pub use config::{MoutonConfig, VelocityCap};
+pub use field::{
+    is_positive_definite, newton_direction, positive_definite_correction, Barrier, TargetFunction,
+};
+pub use ghosts::virtual_obstacle;
+pub use velocity::{velocity_change, VelocityCase};
+
+use world::planner::{Command, CommandFlags};
+use world::{
+    Configurable, Ghost, Mat2, Observation, Planner, Real, SettingError, SettingValue, Vec2,
+    WallGhost,
+};
+
+use ghosts::{GhostRule, PositionLog, StuckGhosts};
+
+/// What the planner decided in its last step, for plots and tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagnostics {
+    /// The (unit) Newton direction, zero when undefined.
+    pub direction: Vec2,
+    /// The speed cap in force.
+    pub v_cap: Real,
+    pub case: VelocityCase,
+    /// Sum of the real obstacles' penalty factors.
+    pub total_penalty: Real,
+}
+
+impl Default for Diagnostics {
+    fn default() -> Self {
+        Diagnostics {
+            direction: Vec2::zeros(),
+            v_cap: 0.0,
+            case: VelocityCase::Intersection,
+            total_penalty: 0.0,
+        }
+    }
+}
+
+/// Mouton's Newton-direction planner.
+#[derive(Debug, Clone)]
+pub struct Mouton {
+    config: MoutonConfig,
+    /// Penalty factor of each real obstacle.
+    penalties: Vec<Real>,
+    /// Virtual obstacle standing in for each moving obstacle (radius = its combined radius).
+    virtuals: Vec<Option<Vec2>>,
+    wall_ghost: WallGhost,
+    stuck_ghosts: StuckGhosts,
+    log: PositionLog,
+    /// Every ghost and virtual obstacle, refreshed each step, for [`Planner::ghosts`].
+    ghost_view: Vec<Ghost>,
+    diagnostics: Diagnostics,
+}
+
+impl Mouton {
+    #[must_use]
+    pub fn new(config: MoutonConfig) -> Self {
+        Mouton {
+            config,
+            penalties: Vec::new(),
+            virtuals: Vec::new(),
+            wall_ghost: WallGhost::default(),
+            stuck_ghosts: StuckGhosts::default(),
+            log: PositionLog::default(),
+            ghost_view: Vec::new(),
+            diagnostics: Diagnostics::default(),
+        }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &MoutonConfig {
+        &self.config
+    }
+
+    /// Sets one option by name (the keys of [`MoutonConfig`]'s [`Configurable`] impl).
+    pub fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
+        self.config.set(key, value)
+    }
+
+    #[must_use]
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.diagnostics
+    }
+
+    /// The penalty factor of each real obstacle.
+    #[must_use]
+    pub fn penalties(&self) -> &[Real] {
+        &self.penalties
+    }
+
+    /// The local-minimum ghosts placed so far (weight 0 once decayed).
+    #[must_use]
+    pub fn stuck_ghosts(&self) -> &[Ghost] {
+        &self.stuck_ghosts.ghosts
+    }
+
+    /// The relevance criteria (14), (15) and proximity, and the penalty factor (16) or its
+    /// decay, for every real obstacle. An obstacle with a virtual obstacle standing in for it
+    /// this step is rated insignificant.
+    fn update_penalties(&mut self, obs: &Observation<'_>) {
+        let c = &self.config;
+        let p = obs.robot.position;
+        let v = obs.robot.velocity;
+        let to_target = obs.target.position - p;
+        let rho_t = to_target.norm();
+        let n_rt = if rho_t > 0.0 {
+            to_target / rho_t
+        } else {
+            Vec2::zeros()
+        };
+        for ((penalty, virt), o) in self
+            .penalties
+            .iter_mut()
+            .zip(&self.virtuals)
+            .zip(obs.obstacles)
+        {
+            let reach = o.radius + obs.limits.radius;
+            if virt.is_some() {
+                *penalty = 0.0;
+                continue;
+            }
+            let d = o.position - p;
+            let rho_s = d.norm();
+            let n_ro = if rho_s > 0.0 {
+                d / rho_s
+            } else {
+                Vec2::zeros()
+            };
+            let cos_c = if c.collision_cone {
+                (reach / rho_s.max(reach)).asin().cos()
+            } else {
+                c.critical_angle.cos()
+            };
+            let obstruction = n_ro.dot(&n_rt) > cos_c && rho_s < rho_t;
+            let rel = v - o.velocity;
+            let rel_speed = rel.norm();
+            let collision_risk = rel_speed > 0.0 && rel.dot(&n_ro) / rel_speed > cos_c;
+            let clearance = rho_s - reach;
+            let proximity = clearance < c.proximity_range;
+            if obstruction || collision_risk || proximity {
+                *penalty = (-c.penalty_sharpness * clearance.max(0.0)).exp();
+            } else {
+                *penalty = (*penalty - c.penalty_decay).max(0.0);
+            }
+        }
+    }
+
+    /// Each barrier of the total field (17): significant real obstacles, virtual obstacles,
+    /// the local-minimum ghost and the wall ghost.
+    fn for_each_barrier(&self, obs: &Observation<'_>, mut f: impl FnMut(Barrier)) {
+        let r = obs.limits.radius;
+        for (penalty, o) in self.penalties.iter().zip(obs.obstacles) {
+            if *penalty > 0.0 {
+                f(Barrier {
+                    centre: o.position,
+                    reach: o.radius + r,
+                    weight: *penalty,
+                });
+            }
+        }
+        for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
+            if let Some(c) = virt {
+                f(Barrier {
+                    centre: *c,
+                    reach: o.radius + r,
+                    weight: 1.0,
+                });
+            }
+        }
+        for g in self
+            .stuck_ghosts
+            .ghosts
+            .iter()
+            .chain(std::iter::once(&self.wall_ghost.ghost))
+        {
+            if g.is_placed() && g.weight > 0.0 {
+                f(Barrier {
+                    centre: g.position,
+                    reach: g.radius + r,
+                    weight: g.weight,
+                });
+            }
+        }
+    }
+
+    /// The field's gradient and Hessian at the robot, or the direction straight out of the
+    /// barrier the robot is inside of.
+    fn direction(&self, obs: &Observation<'_>) -> Option<Vec2> {
+        let p = obs.robot.position;
+        let target =
+            TargetFunction::frozen_at(p, obs.target.position, self.config.target_weight_exponent);
+        let (mut g, mut h) = target.gradient_hessian(p);
+        let mut inside: Option<(Real, Vec2)> = None;
+        self.for_each_barrier(obs, |b| match b.gradient_hessian(p) {
+            Some((bg, bh)) => {
+                g += bg;
+                h += bh;
+            }
+            None => {
+                let depth = b.margin(p);
+                if inside.is_none_or(|(d, _)| depth < d) {
+                    inside = Some((depth, p - b.centre));
+                }
+            }
+        });
+        if let Some((_, out)) = inside {
+            return (out.norm() > 0.0).then(|| out.normalize());
+        }
+        newton_direction(g, symmetrise(h), self.config.hessian_margin).map(|n| n.normalize())
+    }
+
+    /// The lowered speed limit near significant obstacles (20). Ghosts do not count: they
+    /// are not there to be hit, and capping at them stalls the robot among its own ghosts.
+    fn velocity_cap(&self, obs: &Observation<'_>) -> Real {
+        let p = obs.robot.position;
+        let v_max = obs.limits.v_max;
+        let r = obs.limits.radius;
+        let mut nearest = Real::INFINITY;
+        for ((penalty, virt), o) in self.penalties.iter().zip(&self.virtuals).zip(obs.obstacles) {
+            if *penalty > 0.0 {
+                nearest = nearest.min((p - o.position).norm() - o.radius - r);
+            }
+            if let Some(c) = virt {
+                nearest = nearest.min((p - c).norm() - o.radius - r);
+            }
+        }
+        if !nearest.is_finite() {
+            return v_max;
+        }
+        match self.config.velocity_cap {
+            VelocityCap::StoppingDistance => {
+                // The speed from which braking at a_max, one Δv per step with the trapezoidal
+                // position update, stops before the surface seen one step ahead:
+                // v²/(2a) + v·dt/2 ≤ d − |v|·dt.
+                let a = obs.limits.a_max;
+                let half_step = 0.5 * a * obs.dt;
+                let ahead = (nearest - obs.robot.velocity.norm() * obs.dt).max(0.0);
+                v_max.min(-half_step + (half_step * half_step + 2.0 * a * ahead).sqrt())
+            }
+            VelocityCap::Linear {
+                full_speed_distance,
+            } => v_max * (nearest.max(0.0) / full_speed_distance).min(1.0),
+            VelocityCap::Off => v_max,
+        }
+    }
+
+    fn refresh_ghost_view(&mut self, obs: &Observation<'_>) {
+        self.ghost_view.clear();
+        for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
+            if let Some(c) = virt {
+                self.ghost_view.push(Ghost {
+                    position: *c,
+                    radius: o.radius,
+                    weight: 1.0,
+                });
+            }
+        }
+        for g in self
+            .stuck_ghosts
+            .ghosts
+            .iter()
+            .chain(std::iter::once(&self.wall_ghost.ghost))
+        {
+            if g.is_placed() && g.weight > 0.0 {
+                self.ghost_view.push(*g);
+            }
+        }
+    }
+}
+
+fn symmetrise(h: Mat2) -> Mat2 {
+    (h + h.transpose()) * 0.5
+}
+
+impl Default for Mouton {
+    fn default() -> Self {
+        Mouton::new(MoutonConfig::default())
+    }
+}
+
+impl Planner for Mouton {
+    fn reset(&mut self, initial: &Observation<'_>) {
+        let n = initial.obstacles.len();
+        self.penalties.clear();
+        self.penalties.resize(n, 0.0);
+        self.virtuals.clear();
+        self.virtuals.resize(n, None);
+        self.wall_ghost = WallGhost::default();
+        self.stuck_ghosts.reset(self.config.max_ghosts);
+        self.log
+            .reset((self.config.stuck_window / initial.dt).round().max(1.0) as usize);
+        self.ghost_view.clear();
+        self.ghost_view.reserve(n + self.config.max_ghosts + 1);
+        self.diagnostics = Diagnostics::default();
+    }
+
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        let c = self.config.clone();
+        let p = obs.robot.position;
+        let v = obs.robot.velocity;
+        let mut flags = CommandFlags::NONE;
+
+        if c.wall_ghost && obs.step > 0 {
+            self.wall_ghost.update(&obs.robot, obs.field);
+        }
+        for (virt, o) in self.virtuals.iter_mut().zip(obs.obstacles) {
+            let reach = o.radius + obs.limits.radius;
+            *virt = if c.virtual_obstacles && o.velocity != Vec2::zeros() {
+                virtual_obstacle(
+                    p,
+                    v,
+                    o.position,
+                    o.velocity,
+                    reach,
+                    c.virtual_fraction,
+                    c.virtual_shift * reach,
+                )
+                // A virtual obstacle on top of the robot (a robot at rest is its own
+                // predicted contact point) would push nowhere: the real one counts then.
+                .filter(|virt| (virt - p).norm() > reach)
+            } else {
+                None
+            };
+            if virt.is_some() {
+                flags.insert(CommandFlags::VIRTUAL_OBSTACLE);
+            }
+        }
+        self.update_penalties(obs);
+        let total_penalty: Real = self.penalties.iter().sum();
+
+        self.log.push(p);
+        if c.ghosts {
+            let rule = GhostRule {
+                stuck_distance: c.stuck_distance,
+                radius: c.ghost_radius,
+                weight: c.ghost_weight,
+                decay: c.ghost_decay,
+                spacing: c.ghost_spacing,
+            };
+            self.stuck_ghosts
+                .update(p, self.log.oldest(), total_penalty > 0.0, &rule);
+            if self.stuck_ghosts.active() {
+                flags.insert(CommandFlags::GHOST);
+            }
+        }
+
+        let dv_max = obs.limits.a_max * obs.dt;
+        let v_cap = self.velocity_cap(obs);
+        let (dv, case, direction) = match self.direction(obs) {
+            Some(n) => {
+                let (dv, case) = velocity_change(v, n, dv_max, v_cap);
+                (dv, case, n)
+            }
+            None => {
+                // No direction (an exact equilibrium): brake.
+                flags.insert(CommandFlags::EQUILIBRIUM);
+                let speed = v.norm();
+                let dv = if speed > 0.0 {
+                    -(dv_max.min(speed)) * v / speed
+                } else {
+                    Vec2::zeros()
+                };
+                (dv, VelocityCase::Decelerate, Vec2::zeros())
+            }
+        };
+        self.diagnostics = Diagnostics {
+            direction,
+            v_cap,
+            case,
+            total_penalty,
+        };
+        self.refresh_ghost_view(obs);
+
+        // The force that gives exactly this velocity change in one step: M·Δv/dt + N.
+        let tau = obs.limits.inertia * (dv / obs.dt) + obs.limits.body_force;
+        Command { tau, flags }
+    }
+
+    fn ghosts(&self) -> &[Ghost] {
+        &self.ghost_view
+    }
+}
