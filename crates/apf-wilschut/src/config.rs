@@ -4,7 +4,7 @@ use world::settings::{Configurable, SettingError, SettingValue};
 use world::Real;
 
 /// Which arithmetic the planner follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub enum Profile {
     /// The appendix A.6 M-files, operation for operation, defects included. Matches the
     /// report's own code (run in Octave) step by step.

@@ -1,0 +1,137 @@
+//! The `compare` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use compare::error::{exit_code, input};
+use compare::planners::{PlannerKind, PlannerSpec};
+use compare::table::{Cell, Exporter, Markdown, Table};
+use compare::{episode, io, plot};
+use world::{Limits, SettingValue, Settings, SimConfig};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "compare",
+    version,
+    about = "Run, sweep and compare the potential-field planners of Wilschut (2011)."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one episode and print its metrics.
+    Run(RunArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct RunArgs {
+    /// A scenario file, in the project's format or the appendix style of reference/golden.
+    scenario: PathBuf,
+    /// Which planner.
+    #[arg(long, value_parser = ["mouton", "wilschut"])]
+    planner: String,
+    /// Wilschut's profile.
+    #[arg(long, value_parser = ["as-printed", "corrected"], default_value = "corrected")]
+    profile: String,
+    /// A planner setting, `key=value` (repeatable); see the planner crates' docs for keys.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
+    /// Override the scenario's step limit.
+    #[arg(long)]
+    max_steps: Option<u64>,
+    /// Drive on through obstacles instead of ending the episode at the first contact.
+    #[arg(long)]
+    no_stop_on_collision: bool,
+    /// Write the per-step trace here, as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    trace: Option<PathBuf>,
+    /// Write the episode's figure into this folder, as SVG.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+}
+
+fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
+    let mut out = Settings::new();
+    for p in pairs {
+        let (k, v) = p
+            .split_once('=')
+            .ok_or_else(|| input(format!("--set {p:?}: expected KEY=VALUE")))?;
+        out.insert(k.trim().to_string(), SettingValue::parse(v));
+    }
+    Ok(out)
+}
+
+fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let scenario = io::read_scenario(&args.scenario, &Limits::default())?;
+    let kind = PlannerKind::parse(&args.planner).expect("clap checked the name");
+    let profile = (kind == PlannerKind::Wilschut)
+        .then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
+    let spec = PlannerSpec { kind, profile };
+    let extra = parse_settings(&args.settings)?;
+    let mut planner = spec
+        .build(&scenario, &extra)
+        .map_err(|e| input(format!("{}: {e}", args.scenario.display())))?;
+    if let Some(dir) = &args.plot {
+        io::prepare_output_dir(dir)?;
+    }
+    let config = SimConfig {
+        stop_on_collision: !args.no_stop_on_collision,
+        max_steps: args.max_steps,
+        ..SimConfig::default()
+    };
+    let ranges = planner.drawing_ranges();
+    let rec = episode::record_episode(&scenario, &mut planner, config);
+
+    let mut table = Table::new(
+        format!("{} with {spec}", scenario.name),
+        &["metric", "value"],
+    );
+    for (name, cell) in episode::METRIC_COLUMNS
+        .iter()
+        .zip(episode::metric_cells(&rec.metrics))
+    {
+        table.push(vec![Cell::text(*name), cell]);
+    }
+    print!("{}", Markdown { heading: 0 }.render(&table));
+
+    if let Some(path) = &args.trace {
+        io::write_atomic(path, episode::trace_csv(&rec.trace).as_bytes())?;
+    }
+    if let Some(dir) = &args.plot {
+        let ranges = plot::Ranges {
+            fixed_reach: ranges.0,
+            influence: ranges.1,
+        };
+        let svg = plot::episode_figure(
+            &scenario,
+            &[(&spec.label(), &rec, ranges)],
+            &format!("{} — {spec}", scenario.name),
+        )?;
+        let file = dir.join(format!(
+            "{}__{}.svg",
+            scenario.name,
+            spec.label().replace('/', "_")
+        ));
+        io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(exit_code(&e) as u8)
+        }
+    }
+}
