@@ -20,6 +20,7 @@
 //! }
 //! ```
 
+pub mod bench;
 pub mod episode;
 pub mod error;
 pub mod io;

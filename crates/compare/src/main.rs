@@ -26,6 +26,18 @@ struct Cli {
 enum Command {
     /// Run one episode and print its metrics.
     Run(RunArgs),
+    /// Regenerate the bundled scenarios (bench-scenarios/) from the report's arrays.
+    Scenarios(ScenariosArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ScenariosArgs {
+    /// The golden scenarios (appendix-style JSON).
+    #[arg(long, default_value = "reference/golden/scenarios")]
+    golden: PathBuf,
+    /// Where to write them.
+    #[arg(long, default_value = "bench-scenarios")]
+    out: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]
@@ -126,6 +138,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => run(a),
+        Command::Scenarios(a) => compare::bench::write_all(&a.golden, &a.out)
+            .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -230,10 +230,12 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// The scenario as pretty JSON in the project's own format.
+    /// The scenario as pretty JSON in the project's own format, with arrays of numbers kept
+    /// on one line (`"position": [0.0, 0.0]`).
     #[must_use]
     pub fn to_json_pretty(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).expect("a scenario always serialises");
+        let pretty = serde_json::to_string_pretty(self).expect("a scenario always serialises");
+        let mut s = compact_number_arrays(&pretty);
         s.push('\n');
         s
     }
@@ -411,6 +413,49 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Puts every array that holds only numbers (or arrays of numbers) on one line.
+fn compact_number_arrays(pretty: &str) -> String {
+    let bytes = pretty.as_bytes();
+    let mut out = String::with_capacity(pretty.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'[' {
+            if let Some(end) = number_array_end(bytes, i) {
+                let inner: String = pretty[i..=end]
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                out.push_str(&inner.replace("[ ", "[").replace(" ]", "]"));
+                i = end + 1;
+                continue;
+            }
+        }
+        out.push(bytes[i] as char);
+        i += 1;
+    }
+    out
+}
+
+/// The index of the `]` closing the array that opens at `start`, if it holds only numbers
+/// and nested arrays of numbers.
+fn number_array_end(bytes: &[u8], start: usize) -> Option<usize> {
+    let mut depth = 0usize;
+    for (k, &b) in bytes.iter().enumerate().skip(start) {
+        match b {
+            b'[' => depth += 1,
+            b']' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(k);
+                }
+            }
+            b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E' | b',' | b' ' | b'\n' => {}
+            _ => return None,
+        }
+    }
+    None
 }
 
 fn finite(field: &str, x: Real) -> Result<(), ScenarioError> {
