@@ -34,15 +34,7 @@ fn main() {
     }
     let mut planner = Wilschut::new(cfg);
     let mut trace = Trace::new();
-    let r = Simulator::run(
-        &scenario,
-        &mut planner,
-        SimConfig {
-            max_steps: max,
-            ..SimConfig::default()
-        },
-        &mut trace,
-    );
+    let r = Simulator::run(&scenario, &mut planner, SimConfig { max_steps: max, ..SimConfig::default() }, &mut trace);
     let m = MetricsWorkspace::new().metrics(&trace, &r, &scenario.robot.params());
     if verbose {
         for rec in trace.records.iter().step_by(4) {
@@ -85,8 +77,17 @@ fn debug_steps(scenario: &Scenario, cfg: WilschutConfig, steps: &[u64]) {
             let d = planner.diagnostics();
             println!(
                 "step {} p=({:.4},{:.4}) v=({:.4},{:.4}) att={:?} rep={:?} field={:?} esc={:?} ghost={:?} tau={:?}",
-                rec.step, rec.position.x, rec.position.y, rec.velocity.x, rec.velocity.y, d.attractive, d.repulsive, d.field,
-                d.escape, planner.ghosts(), rec.tau
+                rec.step,
+                rec.position.x,
+                rec.position.y,
+                rec.velocity.x,
+                rec.velocity.y,
+                d.attractive,
+                d.repulsive,
+                d.field,
+                d.escape,
+                planner.ghosts(),
+                rec.tau
             );
         }
     }

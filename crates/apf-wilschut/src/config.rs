@@ -176,10 +176,7 @@ impl WilschutConfig {
     /// The report's code with its printed constants.
     #[must_use]
     pub fn as_printed() -> Self {
-        WilschutConfig {
-            profile: Profile::AsPrinted,
-            ..Self::default()
-        }
+        WilschutConfig { profile: Profile::AsPrinted, ..Self::default() }
     }
 
     /// The corrected planner with the report's constants.
@@ -251,10 +248,7 @@ impl Configurable for WilschutConfig {
             "profile" => {
                 let t = value.text(key)?;
                 self.profile = Profile::parse(t).ok_or_else(|| {
-                    SettingError::invalid(
-                        key,
-                        format!("expected as-printed or corrected, got {t:?}"),
-                    )
+                    SettingError::invalid(key, format!("expected as-printed or corrected, got {t:?}"))
                 })?;
             }
             "m" => self.m = value.positive(key)?,
@@ -272,18 +266,13 @@ impl Configurable for WilschutConfig {
             "escape" => self.escape.enabled = value.boolean(key)?,
             "escape_force_ratio" => self.escape.force_ratio = value.positive(key)?,
             "escape_opposition_angle" => self.escape.opposition_angle = value.positive(key)?,
-            "escape_min_target_distance" => {
-                self.escape.min_target_distance = value.non_negative(key)?
-            }
+            "escape_min_target_distance" => self.escape.min_target_distance = value.non_negative(key)?,
             "escape_weight" => {
                 self.escape.weight = match value.text(key)? {
                     "relative" => EscapeWeight::Relative,
                     "printed" => EscapeWeight::Printed,
                     other => {
-                        return Err(SettingError::invalid(
-                            key,
-                            format!("expected relative or printed, got {other:?}"),
-                        ))
+                        return Err(SettingError::invalid(key, format!("expected relative or printed, got {other:?}")))
                     }
                 }
             }
@@ -299,10 +288,7 @@ impl Configurable for WilschutConfig {
             "decay_factor" => {
                 let x = value.number(key)?;
                 if !(0.0..1.0).contains(&x) {
-                    return Err(SettingError::invalid(
-                        key,
-                        format!("must lie in [0, 1), got {x}"),
-                    ));
+                    return Err(SettingError::invalid(key, format!("must lie in [0, 1), got {x}")));
                 }
                 self.decay_factor = x;
             }

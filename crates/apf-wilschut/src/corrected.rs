@@ -84,17 +84,8 @@ impl<'a> Potential<'a> {
     /// limits) and the wall ghost, if any. The robot's state in `obs` is not used: pass the
     /// state to each method.
     #[must_use]
-    pub fn new(
-        cfg: &'a WilschutConfig,
-        obs: &'a Observation<'a>,
-        ghost: Option<&'a Ghost>,
-    ) -> Self {
-        Potential {
-            cfg,
-            obs,
-            ghost,
-            a_max: cfg.a_max.unwrap_or(obs.limits.a_max),
-        }
+    pub fn new(cfg: &'a WilschutConfig, obs: &'a Observation<'a>, ghost: Option<&'a Ghost>) -> Self {
+        Potential { cfg, obs, ghost, a_max: cfg.a_max.unwrap_or(obs.limits.a_max) }
     }
 
     fn reach(&self, radius: Real) -> Real {
@@ -109,30 +100,14 @@ impl<'a> Potential<'a> {
     /// non-zero weight. A ghost is an ordinary static obstacle with its own radius and weight.
     fn bodies(&self) -> impl Iterator<Item = (Option<usize>, Body)> + '_ {
         let real = self.obs.obstacles.iter().enumerate().map(|(i, o)| {
+            (Some(i), Body { position: o.position, velocity: o.velocity, reach: self.reach(o.radius), weight: 1.0 })
+        });
+        let ghost = self.ghost.filter(|g| g.is_placed() && g.weight > 0.0).map(|g| {
             (
-                Some(i),
-                Body {
-                    position: o.position,
-                    velocity: o.velocity,
-                    reach: self.reach(o.radius),
-                    weight: 1.0,
-                },
+                None,
+                Body { position: g.position, velocity: Vec2::zeros(), reach: self.reach(g.radius), weight: g.weight },
             )
         });
-        let ghost = self
-            .ghost
-            .filter(|g| g.is_placed() && g.weight > 0.0)
-            .map(|g| {
-                (
-                    None,
-                    Body {
-                        position: g.position,
-                        velocity: Vec2::zeros(),
-                        reach: self.reach(g.radius),
-                        weight: g.weight,
-                    },
-                )
-            });
         real.chain(ghost)
     }
 
@@ -140,22 +115,12 @@ impl<'a> Potential<'a> {
     fn terms(&self, body: &Body, p: Vec2, v: Vec2) -> Terms {
         let diff = body.position - p;
         let rho_s = diff.norm();
-        let n = if rho_s > 0.0 {
-            diff / rho_s
-        } else {
-            Vec2::zeros()
-        };
+        let n = if rho_s > 0.0 { diff / rho_s } else { Vec2::zeros() };
         let rel = v - body.velocity;
         let v_ro = rel.dot(&n);
         let w = rel - v_ro * n;
         let d = rho_s - body.reach - v_ro * v_ro / (2.0 * self.a_max);
-        Terms {
-            n,
-            rho_s,
-            v_ro,
-            w,
-            d,
-        }
+        Terms { n, rho_s, v_ro, w, d }
     }
 
     fn in_range(&self, t: &Terms) -> bool {
@@ -185,27 +150,14 @@ impl<'a> Potential<'a> {
 
     /// The force parts at state `(p, v)`, calling `each(index, active, force, in_zone)` for
     /// every body (index = position in the body list: obstacles, then the ghost).
-    pub fn forces_with(
-        &self,
-        p: Vec2,
-        v: Vec2,
-        mut each: impl FnMut(usize, bool, Vec2, bool),
-    ) -> ForceParts {
+    pub fn forces_with(&self, p: Vec2, v: Vec2, mut each: impl FnMut(usize, bool, Vec2, bool)) -> ForceParts {
         let c = self.cfg;
         let tp = self.obs.target.position - p;
         let tv = self.obs.target.velocity - v;
         let rho_t = tp.norm();
-        let n_rt = if rho_t > 0.0 {
-            tp / rho_t
-        } else {
-            Vec2::zeros()
-        };
+        let n_rt = if rho_t > 0.0 { tp / rho_t } else { Vec2::zeros() };
         let speed_t = tv.norm();
-        let n_vrt = if speed_t > 0.0 {
-            tv / speed_t
-        } else {
-            Vec2::zeros()
-        };
+        let n_vrt = if speed_t > 0.0 { tv / speed_t } else { Vec2::zeros() };
         let mut parts = ForceParts {
             att_p: c.m * c.alpha_p * pow_or_zero(rho_t, c.m - 1.0) * n_rt,
             att_v: c.n * c.alpha_v * pow_or_zero(speed_t, c.n - 1.0) * n_vrt,
@@ -218,9 +170,7 @@ impl<'a> Potential<'a> {
             let active = self.in_range(&t);
             let mut force = Vec2::zeros();
             if active && t.d <= 0.0 {
-                let keep = parts
-                    .unavoidable
-                    .is_none_or(|u| t.d < u.clearance_after_braking);
+                let keep = parts.unavoidable.is_none_or(|u| t.d < u.clearance_after_braking);
                 if keep {
                     parts.unavoidable = Some(Unavoidable {
                         obstacle: index,
@@ -243,12 +193,7 @@ impl<'a> Potential<'a> {
                 parts.rep_v += f_v;
                 force = f_a + f_b + f_c + f_v;
             }
-            each(
-                slot,
-                active && t.d > 0.0,
-                force,
-                t.rho_s - body.reach <= c.rho_0,
-            );
+            each(slot, active && t.d > 0.0, force, t.rho_s - body.reach <= c.rho_0);
         }
         parts
     }
@@ -267,17 +212,12 @@ impl<'a> Potential<'a> {
         let a = self.a_max;
         let tp = self.obs.target.position - p;
         let rho_t = tp.norm();
-        let n_rt = if rho_t > 0.0 {
-            tp / rho_t
-        } else {
-            Vec2::zeros()
-        };
+        let n_rt = if rho_t > 0.0 { tp / rho_t } else { Vec2::zeros() };
         let g = rho_t.powf(c.k);
         let g_p = -c.k * pow_or_zero(rho_t, c.k - 1.0) * n_rt;
         let i2 = Matrix2::identity();
         let g_pp = if rho_t > 0.0 {
-            c.k * rho_t.powf(c.k - 2.0)
-                * ((i2 - n_rt * n_rt.transpose()) + (c.k - 1.0) * n_rt * n_rt.transpose())
+            c.k * rho_t.powf(c.k - 2.0) * ((i2 - n_rt * n_rt.transpose()) + (c.k - 1.0) * n_rt * n_rt.transpose())
         } else {
             Matrix2::zeros()
         };
@@ -297,8 +237,7 @@ impl<'a> Potential<'a> {
             let d_p = -n + (t.v_ro / (a * t.rho_s)) * w;
             let d_v = -(t.v_ro / a) * n;
             let d_pp = proj / t.rho_s
-                - (w * w.transpose()
-                    - t.v_ro * (n * w.transpose() + w * n.transpose() + t.v_ro * proj))
+                - (w * w.transpose() - t.v_ro * (n * w.transpose() + w * n.transpose() + t.v_ro * proj))
                     / (a * t.rho_s * t.rho_s);
             let d_pv = (w * n.transpose() + t.v_ro * proj) / (a * t.rho_s);
             let d_vv = -(n * n.transpose()) / a;
@@ -306,8 +245,7 @@ impl<'a> Potential<'a> {
                 * (f * g_pp
                     + f1 * (g_p * d_p.transpose() + d_p * g_p.transpose())
                     + g * (f2 * d_p * d_p.transpose() + f1 * d_pp));
-            let u_pv =
-                eta * (f1 * g_p * d_v.transpose() + g * (f2 * d_p * d_v.transpose() + f1 * d_pv));
+            let u_pv = eta * (f1 * g_p * d_v.transpose() + g * (f2 * d_p * d_v.transpose() + f1 * d_pv));
             let u_vv = eta * g * (f2 * d_v * d_v.transpose() + f1 * d_vv);
             for r in 0..2 {
                 for s in 0..2 {
@@ -339,16 +277,9 @@ fn pow_or_zero(x: Real, y: Real) -> Real {
 /// positive definite, shift it by `(−λ_min + ε) I`, which leaves the smallest eigenvalue at
 /// exactly `ε`. Returns the corrected matrix's eigen-decomposition.
 #[must_use]
-pub fn positive_definite_shift(
-    h: Matrix4<Real>,
-    margin: Real,
-) -> SymmetricEigen<Real, nalgebra::U4> {
+pub fn positive_definite_shift(h: Matrix4<Real>, margin: Real) -> SymmetricEigen<Real, nalgebra::U4> {
     let mut eig = SymmetricEigen::new(h);
-    let lambda_min = eig
-        .eigenvalues
-        .iter()
-        .copied()
-        .fold(Real::INFINITY, Real::min);
+    let lambda_min = eig.eigenvalues.iter().copied().fold(Real::INFINITY, Real::min);
     if lambda_min <= 0.0 {
         let shift = -lambda_min + margin;
         eig.eigenvalues.iter_mut().for_each(|l| *l += shift);
@@ -398,33 +329,20 @@ pub(crate) fn step(
         *escape = EscapeMemory::default();
         let rel = u.relative_velocity;
         let speed = rel.norm();
-        return if speed > 0.0 {
-            -tau0 * rel / speed
-        } else {
-            Vec2::zeros()
-        };
+        return if speed > 0.0 { -tau0 * rel / speed } else { Vec2::zeros() };
     }
 
     let repulsive = if cfg.hessian {
         let eig = positive_definite_shift(potential.repulsive_hessian(p, v), cfg.hessian_margin);
         let rhs = Vector4::new(parts.rep_p.x, parts.rep_p.y, parts.rep_v.x, parts.rep_v.y);
-        let step =
-            eig.eigenvectors * (eig.eigenvectors.transpose() * rhs).component_div(&eig.eigenvalues);
+        let step = eig.eigenvectors * (eig.eigenvectors.transpose() * rhs).component_div(&eig.eigenvalues);
         Vec2::new(step[0] + step[2], step[1] + step[3]) + decaying
     } else {
         diag.repulsive
     };
     let mut field = diag.attractive + repulsive;
     if cfg.escape.enabled {
-        if let Some(es) = escape_force(
-            cfg,
-            obs,
-            &potential,
-            diag.attractive,
-            diag.repulsive,
-            field,
-            escape,
-        ) {
+        if let Some(es) = escape_force(cfg, obs, &potential, diag.attractive, diag.repulsive, field, escape) {
             field += es;
             diag.escape = Some(es);
         }
@@ -433,9 +351,7 @@ pub(crate) fn step(
 
     let rho_t = (obs.target.position - p).norm();
     let v_star = if cfg.landing_limit {
-        obs.limits
-            .v_max
-            .min((2.0 * obs.limits.a_max * rho_t).sqrt())
+        obs.limits.v_max.min((2.0 * obs.limits.a_max * rho_t).sqrt())
     } else {
         obs.limits.v_max
     };
@@ -476,8 +392,7 @@ fn escape_force(
     let rho_t = (obs.target.position - p).norm();
     let att_norm = attractive.norm();
     let ratio = field.norm() / rep_norm < e.force_ratio;
-    let opposed = att_norm > 0.0
-        && attractive.dot(&repulsive) / (att_norm * rep_norm) < e.opposition_angle.cos();
+    let opposed = att_norm > 0.0 && attractive.dot(&repulsive) / (att_norm * rep_norm) < e.opposition_angle.cos();
     let far_from_target = rho_t > e.min_target_distance;
     let (closest, closest_clearance) = obs
         .obstacles
@@ -493,11 +408,7 @@ fn escape_force(
     }
 
     let mut side = perp_cw(repulsive / rep_norm);
-    let reference = if memory.direction != Vec2::zeros() {
-        memory.direction
-    } else {
-        obs.robot.velocity
-    };
+    let reference = if memory.direction != Vec2::zeros() { memory.direction } else { obs.robot.velocity };
     if side.dot(&reference) < 0.0 {
         side = -side;
     }

@@ -23,13 +23,7 @@ impl DecaySlot {
     ///
     /// `active`: the repulsion is on this step, with force `force`; `in_zone`: the robot is
     /// still within the influence range (ignoring the braking distance).
-    pub(crate) fn update(
-        &mut self,
-        active: bool,
-        force: Vec2,
-        in_zone: bool,
-        factor: Real,
-    ) -> Vec2 {
+    pub(crate) fn update(&mut self, active: bool, force: Vec2, in_zone: bool, factor: Real) -> Vec2 {
         if active {
             self.last_force = force;
             self.was_active = true;

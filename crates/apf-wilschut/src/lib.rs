@@ -9,10 +9,7 @@ pub use config::{EscapeConfig, EscapeWeight, Profile, WilschutConfig};
 pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
 
 use world::planner::{Command, CommandFlags};
-use world::{
-    CompletionRule, Configurable, Ghost, Observation, Planner, SettingError, SettingValue, Vec2,
-    WallGhost,
-};
+use world::{CompletionRule, Configurable, Ghost, Observation, Planner, SettingError, SettingValue, Vec2, WallGhost};
 
 use decay::DecaySlot;
 
@@ -86,8 +83,7 @@ impl Planner for Wilschut {
         self.wall_ghost = WallGhost::default();
         self.decay.clear();
         // One slot per obstacle and one for the wall ghost; sized once per episode.
-        self.decay
-            .resize(initial.obstacles.len() + 1, DecaySlot::default());
+        self.decay.resize(initial.obstacles.len() + 1, DecaySlot::default());
         self.escape = corrected::EscapeMemory::default();
         self.diagnostics = Diagnostics::default();
     }
@@ -99,21 +95,10 @@ impl Planner for Wilschut {
         }
         let ghost = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
         let tau = match self.config.profile {
-            Profile::AsPrinted => printed::step(
-                &self.config,
-                obs,
-                ghost,
-                &mut self.decay,
-                &mut self.diagnostics,
-            ),
-            Profile::Corrected => corrected::step(
-                &self.config,
-                obs,
-                ghost,
-                &mut self.decay,
-                &mut self.escape,
-                &mut self.diagnostics,
-            ),
+            Profile::AsPrinted => printed::step(&self.config, obs, ghost, &mut self.decay, &mut self.diagnostics),
+            Profile::Corrected => {
+                corrected::step(&self.config, obs, ghost, &mut self.decay, &mut self.escape, &mut self.diagnostics)
+            }
         };
         let mut flags = CommandFlags::NONE;
         // The printed `F/norm(F)` divides by zero at an exact equilibrium (defect 10); rather

@@ -72,12 +72,7 @@ impl Column {
         let difference = position - robot_p;
         let relative_velocity = velocity - robot_v;
         let normal = normal(difference);
-        Column {
-            difference,
-            relative_velocity,
-            normal,
-            perpendicular: vec2(normal.y, -normal.x),
-        }
+        Column { difference, relative_velocity, normal, perpendicular: vec2(normal.y, -normal.x) }
     }
 }
 
@@ -95,18 +90,13 @@ pub(crate) fn step(
     let robot_a_max = obs.limits.a_max;
     let amax = cfg.a_max.unwrap_or(robot_a_max);
     let (m, n, k) = (cfg.m, cfg.n, cfg.k);
-    let (alpha_p, alpha_v, etha, rhor, rho0) =
-        (cfg.alpha_p, cfg.alpha_v, cfg.eta, cfg.rho_r, cfg.rho_0);
+    let (alpha_p, alpha_v, etha, rhor, rho0) = (cfg.alpha_p, cfg.alpha_v, cfg.eta, cfg.rho_r, cfg.rho_0);
 
     // ConfigurationFunction and Normalfunction, target column.
     let d_target = obs.target.position - p;
     let rv_target = obs.target.velocity - v;
     let n_target = normal(d_target);
-    let nvrt = if norm(rv_target) != 0.0 {
-        rv_target / norm(rv_target).max(0.001)
-    } else {
-        n_target
-    };
+    let nvrt = if norm(rv_target) != 0.0 { rv_target / norm(rv_target).max(0.001) } else { n_target };
 
     // Force: attraction.
     let fatt1 = (m * alpha_p * mpow(norm(d_target), m - 1.0)) * n_target;
@@ -116,18 +106,13 @@ pub(crate) fn step(
     // Force: repulsion, summed column by column (obstacles, then the wall ghost).
     let rhot_k = mpow(rhot, k);
     let rhot_k1 = mpow(rhot, k - 1.0);
-    let (mut s1, mut s2, mut s3, mut s4) =
-        (Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), Vec2::zeros());
+    let (mut s1, mut s2, mut s3, mut s4) = (Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), Vec2::zeros());
     let mut s_decay = Vec2::zeros();
     let ghost_column = wall_ghost.map(|g| {
         // The ghost's "velocity" is read from its radius and weight columns (defect 8).
         Column::new(g.position, vec2(g.radius, g.weight), p, v)
     });
-    let columns = obs
-        .obstacles
-        .iter()
-        .map(|o| Column::new(o.position, o.velocity, p, v))
-        .chain(ghost_column);
+    let columns = obs.obstacles.iter().map(|o| Column::new(o.position, o.velocity, p, v)).chain(ghost_column);
     for (i, col) in columns.enumerate() {
         let rhos = norm(col.difference);
         if rhos.is_nan() {
@@ -142,8 +127,7 @@ pub(crate) fn step(
         if active {
             let d2 = mpow(d, 2.0);
             let f1 = ((-etha * rhot_k) / d) * col.normal;
-            let f2 =
-                ((etha * vro * vrop * rhot_k) / (rhos * amax * d2).max(1e-9)) * col.perpendicular;
+            let f2 = ((etha * vro * vrop * rhot_k) / (rhos * amax * d2).max(1e-9)) * col.perpendicular;
             let f3 = (k * etha * ((1.0 / d.max(1e-9)) - 1.0 / rho0) * rhot_k1) * n_target;
             let f4 = ((etha * vro * rhot_k) / (amax * d2)) * col.normal;
             s1 += f1;
@@ -197,11 +181,7 @@ pub(crate) fn step(
             }
         }
         // `Re_velocities(:,q)` is one column early (defect 4): the target's for q = 1.
-        let rv_q = if q == 0 {
-            rv_target
-        } else {
-            obs.obstacles[q - 1].velocity - v
-        };
+        let rv_q = if q == 0 { rv_target } else { obs.obstacles[q - 1].velocity - v };
         let n_q = normal(obs.obstacles[q].position - p);
         let vro = ddot(rv_q, n_q);
         // `vro^2/2*Robot(10)` is (vro²/2)·a_max (defect 3).
@@ -226,8 +206,7 @@ pub(crate) fn step(
                 np_frep.y = -np_frep.y.abs();
             }
             let z = norm(rep_force).ln() / 10f64.ln();
-            let es =
-                (mpow(cfg.escape.weight_base, z) * (1.0 / mpow(rhos - rhor - rhom, 2.0))) * np_frep;
+            let es = (mpow(cfg.escape.weight_base, z) * (1.0 / mpow(rhos - rhor - rhom, 2.0))) * np_frep;
             gradient += es;
             diag.escape = Some(es);
         }
@@ -239,11 +218,7 @@ pub(crate) fn step(
     // Newton direction (a misnomer: it is the field direction) and Movement.
     let nd = gradient / norm(gradient);
     let vmax = obs.limits.v_max;
-    let speed = if cfg.landing_limit {
-        vmax.min((2.0 * robot_a_max * rhot).sqrt())
-    } else {
-        vmax
-    };
+    let speed = if cfg.landing_limit { vmax.min((2.0 * robot_a_max * rhot).sqrt()) } else { vmax };
     let vdes = speed * nd;
     let dv = -v + vdes;
     let tau0 = obs.limits.mass * robot_a_max;
@@ -270,11 +245,7 @@ fn hessian_local(
     let rhot = norm(d_target);
     let nrt = normal(d_target);
     let ghost_column = wall_ghost.map(|g| Column::new(g.position, vec2(g.radius, g.weight), p, v));
-    let columns = obs
-        .obstacles
-        .iter()
-        .map(|o| Column::new(o.position, o.velocity, p, v))
-        .chain(ghost_column);
+    let columns = obs.obstacles.iter().map(|o| Column::new(o.position, o.velocity, p, v)).chain(ghost_column);
     let (mut ha, mut hb, mut hd) = (0.0, 0.0, 0.0);
     // `X*(u)'*w` is evaluated left to right: the scalar scales the row, then `ddot`.
     let sdot = |x: Real, u: Vec2, w: Vec2| ddot(x * u, w);
@@ -290,23 +261,14 @@ fn hessian_local(
         let vrop = ddot(col.relative_velocity, nrop);
         let dd = rhos - rhor - rhom;
         let (a, b, d) = if dd < rho0 {
-            let a = sdot(
-                (k - 1.0) * k * etha * (1.0 / dd - 1.0 / rho0) * mpow(rhot, k - 2.0),
-                nrt,
-                nrt,
-            ) + ((-k * etha * mpow(rhot, k - 1.0)) / mpow(dd, 2.0))
-                * (ddot(nrt, nro) + ddot(nro, nrt))
+            let a = sdot((k - 1.0) * k * etha * (1.0 / dd - 1.0 / rho0) * mpow(rhot, k - 2.0), nrt, nrt)
+                + ((-k * etha * mpow(rhot, k - 1.0)) / mpow(dd, 2.0)) * (ddot(nrt, nro) + ddot(nro, nrt))
                 + sdot(
-                    (k * etha * vro * vrop * mpow(rhot, k - 1.0))
-                        / (mpow(rhos, 2.0) * amax * mpow(dd, 2.0)),
+                    (k * etha * vro * vrop * mpow(rhot, k - 1.0)) / (mpow(rhos, 2.0) * amax * mpow(dd, 2.0)),
                     nrt,
                     nrop,
                 )
-                + sdot(
-                    (-k * etha * vro * vro * mpow(rhot, k - 1.0)) / (rhos * amax * mpow(dd, 2.0)),
-                    nrop,
-                    nrt,
-                )
+                + sdot((-k * etha * vro * vro * mpow(rhot, k - 1.0)) / (rhos * amax * mpow(dd, 2.0)), nrop, nrt)
                 + sdot((2.0 * etha * mpow(rhot, k)) / mpow(dd, 3.0), nro, nro)
                 + sdot(
                     (2.0 * etha * mpow(vro, 2.0) * mpow(vrop, 2.0) * mpow(rhot, k))
@@ -314,22 +276,11 @@ fn hessian_local(
                     nrop,
                     nrop,
                 );
-            let b = sdot(
-                (-k * etha * vro * mpow(rhot, k - 1.0)) / (amax * mpow(dd, 3.0)),
-                nro,
-                nrt,
-            ) + sdot(
-                (2.0 * etha * mpow(rhot, k) * vro) / (amax * mpow(dd, 3.0)),
-                nro,
-                nro,
-            ) + sdot(
-                (etha * vro * mpow(rhot, k)) / (rhos * amax * mpow(dd, 2.0)),
-                nrop,
-                nrop,
-            );
+            let b = sdot((-k * etha * vro * mpow(rhot, k - 1.0)) / (amax * mpow(dd, 3.0)), nro, nrt)
+                + sdot((2.0 * etha * mpow(rhot, k) * vro) / (amax * mpow(dd, 3.0)), nro, nro)
+                + sdot((etha * vro * mpow(rhot, k)) / (rhos * amax * mpow(dd, 2.0)), nrop, nrop);
             let d = sdot(
-                ((etha * mpow(rhot, k)) / (amax * mpow(dd, 2.0)))
-                    * (-1.0 + mpow(vro, 2.0) / (amax * dd)),
+                ((etha * mpow(rhot, k)) / (amax * mpow(dd, 2.0))) * (-1.0 + mpow(vro, 2.0) / (amax * dd)),
                 nro,
                 nro,
             );

@@ -4,10 +4,7 @@ use apf_wilschut::{Profile, Wilschut, WilschutConfig};
 use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace, Vec2};
 
 fn cfg(profile: Profile) -> WilschutConfig {
-    WilschutConfig {
-        profile,
-        ..WilschutConfig::default()
-    }
+    WilschutConfig { profile, ..WilschutConfig::default() }
 }
 
 fn run(s: &Scenario, c: WilschutConfig) -> (world::EpisodeResult, Trace) {
@@ -29,19 +26,12 @@ fn approach() -> Scenario {
 fn overshoot(trace: &Trace) -> f64 {
     let target = Vec2::new(4.0, 4.0);
     let u = target.normalize();
-    trace
-        .records
-        .iter()
-        .map(|r| (r.position - target).dot(&u))
-        .fold(0.0, f64::max)
+    trace.records.iter().map(|r| (r.position - target).dot(&u)).fold(0.0, f64::max)
 }
 
 /// First time the robot stays within `tol` of the target for good, s.
 fn settle_time(trace: &Trace, tol: f64) -> Option<f64> {
-    let last_out = trace
-        .records
-        .iter()
-        .rposition(|r| r.distance_to_target > tol)?;
+    let last_out = trace.records.iter().rposition(|r| r.distance_to_target > tol)?;
     (last_out + 1 < trace.records.len()).then(|| trace.records[last_out + 1].t)
 }
 
@@ -55,42 +45,22 @@ fn damping_orders_the_target_approach() {
             c.alpha_v = c.alpha_v_for_damping(zeta, 1.0);
             let (_, trace) = run(&s, c);
             let tail = &trace.records[trace.records.len() - 64..];
-            let tail_spread = tail
-                .iter()
-                .map(|r| r.distance_to_target)
-                .fold(0.0, f64::max);
-            results.push((
-                zeta,
-                overshoot(&trace),
-                settle_time(&trace, 0.1),
-                tail_spread,
-            ));
+            let tail_spread = tail.iter().map(|r| r.distance_to_target).fold(0.0, f64::max);
+            results.push((zeta, overshoot(&trace), settle_time(&trace, 0.1), tail_spread));
         }
         eprintln!("{profile}: (zeta, overshoot m, settle time s, distance spread over the last 2 s m) = {results:?}");
         let [undamped, under, critical, over] = [results[0], results[1], results[2], results[3]];
         // ζ = 0 keeps oscillating: it still swings far from the target after 8 s.
-        assert!(
-            undamped.1 > 1.0 && undamped.3 > 1.0,
-            "{profile}: undamped {undamped:?}"
-        );
+        assert!(undamped.1 > 1.0 && undamped.3 > 1.0, "{profile}: undamped {undamped:?}");
         // ζ = 0.5 overshoots, then settles.
         assert!(under.1 > 0.05, "{profile}: under-damped {under:?}");
         assert!(under.2.is_some());
         // ζ = 1 and ζ = 2 do not overshoot: they pass the target by no more than the few
         // centimetres of the bang-bang tracker's chatter around it, a twentieth of ζ = 0.5.
-        assert!(
-            critical.1 < 0.05 && over.1 < 0.05,
-            "{profile}: {critical:?} {over:?}"
-        );
-        assert!(
-            critical.1 < under.1 / 20.0,
-            "{profile}: {critical:?} {under:?}"
-        );
+        assert!(critical.1 < 0.05 && over.1 < 0.05, "{profile}: {critical:?} {over:?}");
+        assert!(critical.1 < under.1 / 20.0, "{profile}: {critical:?} {under:?}");
         // ζ = 2 is slower than ζ = 1.
-        assert!(
-            over.2.unwrap() > critical.2.unwrap(),
-            "{profile}: {critical:?} {over:?}"
-        );
+        assert!(over.2.unwrap() > critical.2.unwrap(), "{profile}: {critical:?} {over:?}");
     }
 }
 
@@ -104,10 +74,7 @@ fn the_landing_limit_stops_the_robot_at_the_target() {
         let (_, trace) = run(&s, c.clone());
         let last = trace.records.last().unwrap();
         let tail = &trace.records[trace.records.len() - 64..];
-        let worst = tail
-            .iter()
-            .map(|r| r.distance_to_target)
-            .fold(0.0, f64::max);
+        let worst = tail.iter().map(|r| r.distance_to_target).fold(0.0, f64::max);
         let fastest = tail.iter().map(|r| r.velocity.norm()).fold(0.0, f64::max);
         eprintln!("{profile}: landing limit, last 2 s: distance <= {worst:.4} m, speed <= {fastest:.4} m/s");
         assert!(worst < 0.05, "{profile}: {worst}");
@@ -139,36 +106,16 @@ fn the_hessian_makes_the_robot_slower() {
     let s = hessian_scenario();
     let cfg_p = WilschutConfig::as_printed();
     let (without, _) = run(&s, cfg_p.clone());
-    let (with, _) = run(
-        &s,
-        WilschutConfig {
-            hessian: true,
-            ..cfg_p
-        },
-    );
-    eprintln!(
-        "as printed: {} steps without the Hessian, {} with ({:?})",
-        without.steps, with.steps, with.outcome
-    );
+    let (with, _) = run(&s, WilschutConfig { hessian: true, ..cfg_p });
+    eprintln!("as printed: {} steps without the Hessian, {} with ({:?})", without.steps, with.steps, with.outcome);
     assert_eq!(without.outcome, Outcome::Reached);
     assert_eq!(with.outcome, Outcome::Reached);
     assert_eq!(without.steps, 96);
-    assert!(
-        with.steps > without.steps + 30,
-        "{} vs {}",
-        with.steps,
-        without.steps
-    );
+    assert!(with.steps > without.steps + 30, "{} vs {}", with.steps, without.steps);
 
     // The corrected profile with the true Hessian: slower still, and it fails.
     let (c_without, _) = run(&s, WilschutConfig::corrected());
-    let (c_with, _) = run(
-        &s,
-        WilschutConfig {
-            hessian: true,
-            ..WilschutConfig::corrected()
-        },
-    );
+    let (c_with, _) = run(&s, WilschutConfig { hessian: true, ..WilschutConfig::corrected() });
     eprintln!(
         "corrected: {:?} in {} steps without, {:?} in {} steps with",
         c_without.outcome, c_without.steps, c_with.outcome, c_with.steps
@@ -222,10 +169,7 @@ fn pocket() -> Scenario {
 fn the_three_obstacle_pocket_of_8_2_2() {
     let s = pocket();
     let printed = |base: f64| WilschutConfig {
-        escape: apf_wilschut::EscapeConfig {
-            weight_base: base,
-            ..Default::default()
-        },
+        escape: apf_wilschut::EscapeConfig { weight_base: base, ..Default::default() },
         ..WilschutConfig::as_printed().chapter8()
     };
     // As printed: the printed base 100 escapes; 20 stays trapped (golden: 2.93 m from the target).
@@ -240,11 +184,7 @@ fn the_three_obstacle_pocket_of_8_2_2() {
     c.escape.weight = apf_wilschut::EscapeWeight::Printed;
     c.escape.hold_time = 0.0;
     let (r, _) = run(&s, c);
-    assert_eq!(
-        r.outcome,
-        Outcome::TimedOut,
-        "corrected with the printed escape weight"
-    );
+    assert_eq!(r.outcome, Outcome::TimedOut, "corrected with the printed escape weight");
     assert!(r.final_distance > 2.5);
     // Without any escape force: trapped.
     let mut c = WilschutConfig::corrected().chapter8();
@@ -266,15 +206,9 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         step: 3,
         time: 0.1,
         dt: 1.0 / 32.0,
-        robot: RobotState {
-            position: Vec2::new(4.0, 4.0),
-            velocity: Vec2::zeros(),
-        },
+        robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         limits: &limits,
-        target: TargetState {
-            position: Vec2::new(4.0, 4.0),
-            velocity: Vec2::zeros(),
-        },
+        target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: &[],
         field: &field,
     };
@@ -282,10 +216,6 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         let mut w = Wilschut::new(cfg(profile));
         w.reset(&obs);
         let c = w.command(&obs);
-        assert!(
-            c.tau.x.is_finite() && c.tau.y.is_finite(),
-            "{profile}: {:?}",
-            c.tau
-        );
+        assert!(c.tau.x.is_finite() && c.tau.y.is_finite(), "{profile}: {:?}", c.tau);
     }
 }

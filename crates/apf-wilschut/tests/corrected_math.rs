@@ -9,10 +9,7 @@ use world::{Field, Ghost, Observation, ObstacleState, RobotParams, RobotState, T
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
@@ -46,10 +43,7 @@ impl Scene {
             limits,
             field: Field::REPORT,
             obstacles,
-            target: TargetState {
-                position: rng.vec(0.5, 4.5),
-                velocity: rng.vec(-1.0, 1.0),
-            },
+            target: TargetState { position: rng.vec(0.5, 4.5), velocity: rng.vec(-1.0, 1.0) },
         }
     }
 
@@ -81,12 +75,7 @@ fn random_config(rng: &mut Lcg) -> WilschutConfig {
 
 /// Central differences of `u` along each coordinate of the 4-vector `(p, v)`, with one
 /// Richardson step (steps `h` and `h/2`) so that the error is of order `h⁴`.
-fn numeric_gradient(
-    u: impl Fn(Vec2, Vec2) -> Option<f64>,
-    p: Vec2,
-    v: Vec2,
-    h: f64,
-) -> Option<[f64; 4]> {
+fn numeric_gradient(u: impl Fn(Vec2, Vec2) -> Option<f64>, p: Vec2, v: Vec2, h: f64) -> Option<[f64; 4]> {
     let central = |i: usize, h: f64| -> Option<f64> {
         let mut e = [0.0; 4];
         e[i] = h;
@@ -106,9 +95,7 @@ fn numeric_gradient(
 fn same_activity(pot: &Potential<'_>, p: Vec2, v: Vec2, h: f64) -> bool {
     let signature = |p: Vec2, v: Vec2| {
         let mut sig = Vec::new();
-        pot.forces_with(p, v, |_, active, force, _| {
-            sig.push((active, force != Vec2::zeros()))
-        });
+        pot.forces_with(p, v, |_, active, force, _| sig.push((active, force != Vec2::zeros())));
         sig
     };
     let base = signature(p, v);
@@ -131,11 +118,7 @@ fn every_force_is_the_negative_gradient_of_the_potential() {
     for _ in 0..4000 {
         let scene = Scene::random(&mut rng);
         let cfg = random_config(&mut rng);
-        let ghost = Ghost {
-            position: rng.vec(0.0, 5.0),
-            radius: 0.1,
-            weight: rng.range(0.0, 1.0),
-        };
+        let ghost = Ghost { position: rng.vec(0.0, 5.0), radius: 0.1, weight: rng.range(0.0, 1.0) };
         let obs = scene.obs();
         let pot = Potential::new(&cfg, &obs, Some(&ghost));
         let p = rng.vec(0.2, 4.8);
@@ -156,24 +139,15 @@ fn every_force_is_the_negative_gradient_of_the_potential() {
         let scale = 1.0 + fp.norm() + fv.norm();
         let err_p = (fp + vec2(g[0], g[1])).norm() / scale;
         let err_v = (fv + vec2(g[2], g[3])).norm() / scale;
-        assert!(
-            err_p < 1e-6,
-            "position gradient off by {err_p:e} at p={p:?} v={v:?} cfg={cfg:?}"
-        );
-        assert!(
-            err_v < 1e-6,
-            "velocity gradient off by {err_v:e} at p={p:?} v={v:?}"
-        );
+        assert!(err_p < 1e-6, "position gradient off by {err_p:e} at p={p:?} v={v:?} cfg={cfg:?}");
+        assert!(err_v < 1e-6, "velocity gradient off by {err_v:e} at p={p:?} v={v:?}");
         checked += 1;
         if parts.rep_p != Vec2::zeros() {
             with_repulsion += 1;
         }
     }
     assert!(checked > 2000, "only {checked} states checked");
-    assert!(
-        with_repulsion > 500,
-        "only {with_repulsion} states with repulsion"
-    );
+    assert!(with_repulsion > 500, "only {with_repulsion} states with repulsion");
 }
 
 #[test]
@@ -190,11 +164,7 @@ fn the_repulsive_hessian_is_the_jacobian_of_the_repulsive_force() {
         let h = 1e-6;
         let parts = pot.forces(p, v);
         let barrier = (parts.rep_p.norm() + parts.rep_v.norm()) > 1e3;
-        if parts.unavoidable.is_some()
-            || barrier
-            || parts.rep_p == Vec2::zeros()
-            || !same_activity(&pot, p, v, h)
-        {
+        if parts.unavoidable.is_some() || barrier || parts.rep_p == Vec2::zeros() || !same_activity(&pot, p, v, h) {
             continue;
         }
         let hess = pot.repulsive_hessian(p, v);
@@ -214,11 +184,7 @@ fn the_repulsive_hessian_is_the_jacobian_of_the_repulsive_force() {
             }
         }
         let scale = 1.0 + hess.norm();
-        assert!(
-            (hess - numeric).norm() / scale < 1e-5,
-            "Hessian off by {:e}",
-            (hess - numeric).norm() / scale
-        );
+        assert!((hess - numeric).norm() / scale < 1e-5, "Hessian off by {:e}", (hess - numeric).norm() / scale);
         assert!((hess - hess.transpose()).norm() <= 1e-9 * scale);
         checked += 1;
     }
@@ -232,23 +198,12 @@ fn the_positive_definite_shift_leaves_exactly_the_margin() {
         let a = Matrix4::from_fn(|_, _| rng.range(-5.0, 5.0));
         let h = a + a.transpose();
         let eig = apf_wilschut::positive_definite_shift(h, 0.1);
-        let min = eig
-            .eigenvalues
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        let original_min = nalgebra::SymmetricEigen::new(h)
-            .eigenvalues
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+        let min = eig.eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
+        let original_min = nalgebra::SymmetricEigen::new(h).eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
         if original_min <= 0.0 {
             assert!((min - 0.1).abs() < 1e-9, "smallest eigenvalue {min}");
         } else {
-            assert!(
-                (min - original_min).abs() < 1e-12,
-                "a positive definite matrix was changed"
-            );
+            assert!((min - original_min).abs() < 1e-12, "a positive definite matrix was changed");
         }
     }
     // A positive definite matrix is left alone.
@@ -269,10 +224,7 @@ fn one_obstacle_obs<'a>(
         dt: 1.0 / 32.0,
         robot: RobotState::default(),
         limits,
-        target: TargetState {
-            position: target,
-            velocity: Vec2::zeros(),
-        },
+        target: TargetState { position: target, velocity: Vec2::zeros() },
         obstacles,
         field,
     }
@@ -282,11 +234,7 @@ fn one_obstacle_obs<'a>(
 fn limits_of_the_repulsion_and_attraction() {
     let limits = RobotParams::report();
     let field = Field::REPORT;
-    let obstacles = [ObstacleState {
-        position: vec2(2.0, 2.0),
-        velocity: Vec2::zeros(),
-        radius: 0.5,
-    }];
+    let obstacles = [ObstacleState { position: vec2(2.0, 2.0), velocity: Vec2::zeros(), radius: 0.5 }];
     let cfg = WilschutConfig::corrected();
     let obs = one_obstacle_obs(&limits, &field, &obstacles, vec2(4.0, 4.0));
     let pot = Potential::new(&cfg, &obs, None);
@@ -335,11 +283,7 @@ fn limits_of_the_repulsion_and_attraction() {
 fn inside_the_braking_distance_the_collision_is_flagged_unavoidable() {
     let limits = RobotParams::report();
     let field = Field::REPORT;
-    let obstacles = [ObstacleState {
-        position: vec2(2.0, 2.0),
-        velocity: Vec2::zeros(),
-        radius: 0.5,
-    }];
+    let obstacles = [ObstacleState { position: vec2(2.0, 2.0), velocity: Vec2::zeros(), radius: 0.5 }];
     let cfg = WilschutConfig::corrected();
     let obs = one_obstacle_obs(&limits, &field, &obstacles, vec2(4.0, 4.0));
     let pot = Potential::new(&cfg, &obs, None);
@@ -363,25 +307,13 @@ fn rotating_the_scene_rotates_every_force() {
         let r = |x: Vec2| centre + rot * (x - centre);
         let rotated = Scene {
             limits: scene.limits.clone(),
-            field: Field {
-                left: -100.0,
-                bottom: -100.0,
-                right: 100.0,
-                top: 100.0,
-            },
+            field: Field { left: -100.0, bottom: -100.0, right: 100.0, top: 100.0 },
             obstacles: scene
                 .obstacles
                 .iter()
-                .map(|o| ObstacleState {
-                    position: r(o.position),
-                    velocity: rot * o.velocity,
-                    radius: o.radius,
-                })
+                .map(|o| ObstacleState { position: r(o.position), velocity: rot * o.velocity, radius: o.radius })
                 .collect(),
-            target: TargetState {
-                position: r(scene.target.position),
-                velocity: rot * scene.target.velocity,
-            },
+            target: TargetState { position: r(scene.target.position), velocity: rot * scene.target.velocity },
         };
         let p = rng.vec(0.2, 4.8);
         let v = rng.vec(-4.0, 4.0);
@@ -389,16 +321,8 @@ fn rotating_the_scene_rotates_every_force() {
         let a = Potential::new(&cfg, &o1, None).forces(p, v);
         let b = Potential::new(&cfg, &o2, None).forces(r(p), rot * v);
         assert_eq!(a.unavoidable.is_some(), b.unavoidable.is_some());
-        for (x, y) in [
-            (a.att_p, b.att_p),
-            (a.att_v, b.att_v),
-            (a.rep_p, b.rep_p),
-            (a.rep_v, b.rep_v),
-        ] {
-            assert!(
-                (rot * x - y).norm() <= 1e-9 * (1.0 + x.norm()),
-                "{x:?} rotated is not {y:?}"
-            );
+        for (x, y) in [(a.att_p, b.att_p), (a.att_v, b.att_v), (a.rep_p, b.rep_p), (a.rep_v, b.rep_v)] {
+            assert!((rot * x - y).norm() <= 1e-9 * (1.0 + x.norm()), "{x:?} rotated is not {y:?}");
         }
     }
 }

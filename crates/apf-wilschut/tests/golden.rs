@@ -42,11 +42,7 @@ fn planner_for(s: &Scenario) -> Wilschut {
 fn run(s: &Scenario, max_steps: u64) -> (world::EpisodeResult, Trace) {
     let mut planner = planner_for(s);
     let mut trace = Trace::new();
-    let cfg = SimConfig {
-        stop_on_collision: false,
-        completion: None,
-        max_steps: Some(max_steps),
-    };
+    let cfg = SimConfig { stop_on_collision: false, completion: None, max_steps: Some(max_steps) };
     let r = Simulator::run(s, &mut planner, cfg, &mut trace);
     (r, trace)
 }
@@ -54,11 +50,8 @@ fn run(s: &Scenario, max_steps: u64) -> (world::EpisodeResult, Trace) {
 #[test]
 fn as_printed_matches_every_golden_trace() {
     let dir = golden_dir();
-    let mut summary: Vec<SummaryRow> = csv::Reader::from_path(dir.join("results/summary.csv"))
-        .unwrap()
-        .deserialize()
-        .map(Result::unwrap)
-        .collect();
+    let mut summary: Vec<SummaryRow> =
+        csv::Reader::from_path(dir.join("results/summary.csv")).unwrap().deserialize().map(Result::unwrap).collect();
     summary.sort_by(|a, b| (&a.scenario, a.max_steps).cmp(&(&b.scenario, b.max_steps)));
     assert_eq!(summary.len(), 58);
 
@@ -67,26 +60,18 @@ fn as_printed_matches_every_golden_trace() {
     let mut worst_all = (0.0f64, String::new());
     let mut identical = 0;
     for row in &summary {
-        let text =
-            std::fs::read_to_string(dir.join(format!("scenarios/{}.json", row.scenario))).unwrap();
+        let text = std::fs::read_to_string(dir.join(format!("scenarios/{}.json", row.scenario))).unwrap();
         let scenario = Scenario::from_json(&text).unwrap();
         let (result, trace) = run(&scenario, row.max_steps);
-        let golden: Vec<GoldenRow> = csv::Reader::from_path(dir.join(format!(
-            "results/{}__max{}.csv",
-            row.scenario, row.max_steps
-        )))
-        .unwrap()
-        .deserialize()
-        .map(Result::unwrap)
-        .collect();
+        let golden: Vec<GoldenRow> =
+            csv::Reader::from_path(dir.join(format!("results/{}__max{}.csv", row.scenario, row.max_steps)))
+                .unwrap()
+                .deserialize()
+                .map(Result::unwrap)
+                .collect();
         let label = format!("{} (max {})", row.scenario, row.max_steps);
-        let sampled_collision = trace
-            .records
-            .iter()
-            .any(|r| r.clearance.is_some_and(|c| c < 0.0));
-        if result.reached != (row.reached == 1)
-            || result.steps != row.steps
-            || sampled_collision != (row.collided == 1)
+        let sampled_collision = trace.records.iter().any(|r| r.clearance.is_some_and(|c| c < 0.0));
+        if result.reached != (row.reached == 1) || result.steps != row.steps || sampled_collision != (row.collided == 1)
         {
             failures.push(format!(
                 "{label}: ours reached={} steps={} collided={}, golden reached={} steps={} collided={}",
@@ -128,22 +113,8 @@ fn as_printed_matches_every_golden_trace() {
             identical += 1;
         }
     }
-    eprintln!(
-        "{identical} of {} runs are bit-identical to the golden traces",
-        summary.len()
-    );
-    eprintln!(
-        "largest deviation in the first 150 steps: {:e} ({})",
-        worst_150.0, worst_150.1
-    );
-    eprintln!(
-        "largest deviation over the whole runs:    {:e} ({})",
-        worst_all.0, worst_all.1
-    );
-    assert!(
-        failures.is_empty(),
-        "{} mismatches:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    eprintln!("{identical} of {} runs are bit-identical to the golden traces", summary.len());
+    eprintln!("largest deviation in the first 150 steps: {:e} ({})", worst_150.0, worst_150.1);
+    eprintln!("largest deviation over the whole runs:    {:e} ({})", worst_all.0, worst_all.1);
+    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
 }

@@ -52,44 +52,24 @@ fn planner_steps_do_not_allocate() {
     let scenario = Scenario::report(
         "clutter",
         (0..10)
-            .map(|i| {
-                ObstacleSpec::moving(
-                    0.5 + 0.4 * i as f64,
-                    2.5 + 0.3 * (i % 3) as f64,
-                    0.1,
-                    -0.2,
-                    0.2,
-                )
-            })
+            .map(|i| ObstacleSpec::moving(0.5 + 0.4 * i as f64, 2.5 + 0.3 * (i % 3) as f64, 0.1, -0.2, 0.2))
             .collect(),
     );
     for profile in [Profile::AsPrinted, Profile::Corrected] {
         for hessian in [false, true] {
-            let cfg = WilschutConfig {
-                profile,
-                hessian,
-                decay: true,
-                landing_limit: true,
-                ..WilschutConfig::default()
-            };
+            let cfg =
+                WilschutConfig { profile, hessian, decay: true, landing_limit: true, ..WilschutConfig::default() };
             let mut planner = Watched(Wilschut::new(cfg), 0);
             let mut trace = world::Trace::new();
             trace.records.reserve(2000);
             let r = Simulator::run(
                 &scenario,
                 &mut planner,
-                SimConfig {
-                    stop_on_collision: false,
-                    ..SimConfig::default()
-                },
+                SimConfig { stop_on_collision: false, ..SimConfig::default() },
                 &mut trace,
             );
             assert!(r.steps > 50, "{profile}: only {} steps", r.steps);
-            assert_eq!(
-                planner.1, 0,
-                "{profile} hessian={hessian}: {} allocations in {} steps",
-                planner.1, r.steps
-            );
+            assert_eq!(planner.1, 0, "{profile} hessian={hessian}: {} allocations in {} steps", planner.1, r.steps);
         }
     }
 }

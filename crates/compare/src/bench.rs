@@ -97,10 +97,7 @@ pub fn build_all(golden_dir: &Path) -> anyhow::Result<Vec<Scenario>> {
             None => {
                 let path = golden_dir.join(format!("{}.json", entry.name));
                 let mut s = io::read_scenario(&path, &Limits::default())?;
-                s.source = format!(
-                    "reference/golden/scenarios/{}.json (report appendix A.6 arrays)",
-                    entry.name
-                );
+                s.source = format!("reference/golden/scenarios/{}.json (report appendix A.6 arrays)", entry.name);
                 s
             }
         };
@@ -138,10 +135,7 @@ pub fn readme(scenarios: &[Scenario]) -> String {
                 if velocity == [0.0, 0.0] {
                     format!("({}, {})", o.centre[0], o.centre[1])
                 } else {
-                    format!(
-                        "({}, {}) moving ({:.2}, {:.2})",
-                        o.centre[0], o.centre[1], velocity[0], velocity[1]
-                    )
+                    format!("({}, {}) moving ({:.2}, {:.2})", o.centre[0], o.centre[1], velocity[0], velocity[1])
                 }
             })
             .collect::<Vec<_>>()
@@ -150,11 +144,7 @@ pub fn readme(scenarios: &[Scenario]) -> String {
             "| `{}` | {} | {} | {} |\n",
             s.name,
             e.section,
-            if obstacles.is_empty() {
-                "none".into()
-            } else {
-                obstacles
-            },
+            if obstacles.is_empty() { "none".into() } else { obstacles },
             e.report_says
         ));
     }
@@ -167,10 +157,7 @@ pub fn write_all(golden_dir: &Path, out: &Path) -> anyhow::Result<usize> {
     let scenarios = build_all(golden_dir)?;
     io::prepare_output_dir(out)?;
     for s in &scenarios {
-        io::write_atomic(
-            &out.join(format!("{}.json", s.name)),
-            s.to_json_pretty().as_bytes(),
-        )?;
+        io::write_atomic(&out.join(format!("{}.json", s.name)), s.to_json_pretty().as_bytes())?;
     }
     io::write_atomic(&out.join("README.md"), readme(&scenarios).as_bytes())?;
     Ok(scenarios.len())

@@ -34,21 +34,10 @@ pub struct Recording {
 }
 
 /// Runs an episode step by step, recording the world as it goes.
-pub fn record_episode(
-    scenario: &Scenario,
-    planner: &mut AnyPlanner,
-    config: SimConfig,
-) -> Recording {
+pub fn record_episode(scenario: &Scenario, planner: &mut AnyPlanner, config: SimConfig) -> Recording {
     let mut sim = Simulator::new(scenario, planner, config);
-    let mut trace = Trace {
-        dt: scenario.dt,
-        records: vec![sim.initial_record()],
-    };
-    let mut obstacles = vec![sim
-        .obstacles()
-        .iter()
-        .map(|o| o.position)
-        .collect::<Vec<_>>()];
+    let mut trace = Trace { dt: scenario.dt, records: vec![sim.initial_record()] };
+    let mut obstacles = vec![sim.obstacles().iter().map(|o| o.position).collect::<Vec<_>>()];
     let mut target = vec![sim.target().position];
     let mut ghosts: Vec<Ghost> = Vec::new();
     while sim.finished().is_none() {
@@ -56,9 +45,7 @@ pub fn record_episode(
         obstacles.push(sim.obstacles().iter().map(|o| o.position).collect());
         target.push(sim.target().position);
         for g in planner.ghosts() {
-            let seen = ghosts
-                .iter()
-                .any(|h| (h.position - g.position).norm() < 1e-9);
+            let seen = ghosts.iter().any(|h| (h.position - g.position).norm() < 1e-9);
             if !seen && g.is_placed() {
                 ghosts.push(*g);
             }
@@ -66,14 +53,7 @@ pub fn record_episode(
     }
     let result = sim.result();
     let metrics = MetricsWorkspace::new().metrics(&trace, &result, &scenario.robot.params());
-    Recording {
-        trace,
-        result,
-        metrics,
-        obstacles,
-        target,
-        ghosts,
-    }
+    Recording { trace, result, metrics, obstacles, target, ghosts }
 }
 
 /// The metric columns every results table carries, reached and collided beside the times.
@@ -117,9 +97,7 @@ pub fn metric_cells(m: &Metrics) -> Vec<Cell> {
 #[must_use]
 pub fn trace_csv(trace: &Trace) -> String {
     use std::fmt::Write as _;
-    let mut out = String::from(
-        "step,t,x,y,vx,vy,ax,ay,tau_x,tau_y,speed,distance_to_target,clearance,flags\n",
-    );
+    let mut out = String::from("step,t,x,y,vx,vy,ax,ay,tau_x,tau_y,speed,distance_to_target,clearance,flags\n");
     for r in &trace.records {
         let clearance = r.clearance.map(|c| c.to_string()).unwrap_or_default();
         let _ = writeln!(

@@ -23,18 +23,9 @@ pub fn read_scenario(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
 /// Writes `bytes` to `path` so that a reader sees either the old file or the whole new one:
 /// a temporary file in the same folder, flushed to disk, then renamed over the target.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().with_context(|| format!("{}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
     let result = (|| -> std::io::Result<()> {
         let mut f = fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -51,40 +42,26 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// Creates `dir` (and parents) and checks that files can be created in it, before any work
 /// is done, so that an unwritable output folder fails fast with no partial output.
 pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
-    fs::create_dir_all(dir)
-        .map_err(|e| input_in(dir, format!("cannot create the output folder: {e}")))?;
+    fs::create_dir_all(dir).map_err(|e| input_in(dir, format!("cannot create the output folder: {e}")))?;
     let probe = dir.join(format!(".write-test-{}", std::process::id()));
     match fs::File::create(&probe) {
         Ok(_) => {
             let _ = fs::remove_file(&probe);
             Ok(())
         }
-        Err(e) => Err(input_in(
-            dir,
-            format!("the output folder is not writable: {e}"),
-        )),
+        Err(e) => Err(input_in(dir, format!("the output folder is not writable: {e}"))),
     }
 }
 
 /// Expands a glob pattern into sorted paths; a pattern that matches nothing is bad input.
 pub fn expand_glob(base: &Path, pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
-    let full = if Path::new(pattern).is_absolute() {
-        PathBuf::from(pattern)
-    } else {
-        base.join(pattern)
-    };
+    let full = if Path::new(pattern).is_absolute() { PathBuf::from(pattern) } else { base.join(pattern) };
     let text = full.to_string_lossy().to_string();
-    let paths = glob::glob(&text)
-        .map_err(|e| crate::error::input(format!("bad glob pattern {pattern:?}: {e}")))?;
-    let mut out: Vec<PathBuf> = paths
-        .filter_map(Result::ok)
-        .filter(|p| p.is_file())
-        .collect();
+    let paths = glob::glob(&text).map_err(|e| crate::error::input(format!("bad glob pattern {pattern:?}: {e}")))?;
+    let mut out: Vec<PathBuf> = paths.filter_map(Result::ok).filter(|p| p.is_file()).collect();
     out.sort();
     if out.is_empty() {
-        return Err(crate::error::input(format!(
-            "the pattern {pattern:?} matches no file"
-        )));
+        return Err(crate::error::input(format!("the pattern {pattern:?} matches no file")));
     }
     Ok(out)
 }

@@ -21,9 +21,11 @@
 //! ```
 
 pub mod bench;
+pub mod claims;
 pub mod episode;
 pub mod error;
 pub mod io;
 pub mod planners;
 pub mod plot;
+pub mod reproduce;
 pub mod table;

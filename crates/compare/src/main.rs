@@ -12,11 +12,7 @@ use compare::{episode, io, plot};
 use world::{Limits, SettingValue, Settings, SimConfig};
 
 #[derive(Debug, Parser)]
-#[command(
-    name = "compare",
-    version,
-    about = "Run, sweep and compare the potential-field planners of Wilschut (2011)."
-)]
+#[command(name = "compare", version, about = "Run, sweep and compare the potential-field planners of Wilschut (2011).")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -28,6 +24,36 @@ enum Command {
     Run(RunArgs),
     /// Regenerate the bundled scenarios (bench-scenarios/) from the report's arrays.
     Scenarios(ScenariosArgs),
+    /// Reproduce the report's chapter 7 and 8 experiments: table, claims and figures.
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ReproduceArgs {
+    /// The bundled scenarios.
+    #[arg(long, default_value = "bench-scenarios")]
+    scenarios: PathBuf,
+    /// Where to write table.md, table.csv, claims.md and figures/.
+    #[arg(long, default_value = "results/chapter8")]
+    out: PathBuf,
+    /// Do not print the table.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
+    io::prepare_output_dir(&args.out)?;
+    let rows = compare::reproduce::run_all(&args.scenarios)?;
+    let md = compare::reproduce::write(&rows, &args.out, &args.scenarios)?;
+    if !args.quiet {
+        print!("{md}");
+        let claims = compare::claims::evaluate(&rows);
+        let total: usize = claims.iter().map(|c| c.judgements.len()).sum();
+        let passed =
+            claims.iter().flat_map(|c| &c.judgements).filter(|j| j.verdict == compare::claims::Verdict::Pass).count();
+        println!("\n{passed} of {total} claim judgements pass; see {}", args.out.join("claims.md").display());
+    }
+    Ok(())
 }
 
 #[derive(Debug, clap::Args)]
@@ -70,9 +96,7 @@ struct RunArgs {
 fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
     let mut out = Settings::new();
     for p in pairs {
-        let (k, v) = p
-            .split_once('=')
-            .ok_or_else(|| input(format!("--set {p:?}: expected KEY=VALUE")))?;
+        let (k, v) = p.split_once('=').ok_or_else(|| input(format!("--set {p:?}: expected KEY=VALUE")))?;
         out.insert(k.trim().to_string(), SettingValue::parse(v));
     }
     Ok(out)
@@ -81,32 +105,21 @@ fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
 fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scenario = io::read_scenario(&args.scenario, &Limits::default())?;
     let kind = PlannerKind::parse(&args.planner).expect("clap checked the name");
-    let profile = (kind == PlannerKind::Wilschut)
-        .then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
+    let profile =
+        (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
     let spec = PlannerSpec { kind, profile };
     let extra = parse_settings(&args.settings)?;
-    let mut planner = spec
-        .build(&scenario, &extra)
-        .map_err(|e| input(format!("{}: {e}", args.scenario.display())))?;
+    let mut planner = spec.build(&scenario, &extra).map_err(|e| input(format!("{}: {e}", args.scenario.display())))?;
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }
-    let config = SimConfig {
-        stop_on_collision: !args.no_stop_on_collision,
-        max_steps: args.max_steps,
-        ..SimConfig::default()
-    };
+    let config =
+        SimConfig { stop_on_collision: !args.no_stop_on_collision, max_steps: args.max_steps, ..SimConfig::default() };
     let ranges = planner.drawing_ranges();
     let rec = episode::record_episode(&scenario, &mut planner, config);
 
-    let mut table = Table::new(
-        format!("{} with {spec}", scenario.name),
-        &["metric", "value"],
-    );
-    for (name, cell) in episode::METRIC_COLUMNS
-        .iter()
-        .zip(episode::metric_cells(&rec.metrics))
-    {
+    let mut table = Table::new(format!("{} with {spec}", scenario.name), &["metric", "value"]);
+    for (name, cell) in episode::METRIC_COLUMNS.iter().zip(episode::metric_cells(&rec.metrics)) {
         table.push(vec![Cell::text(*name), cell]);
     }
     print!("{}", Markdown { heading: 0 }.render(&table));
@@ -115,20 +128,10 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         io::write_atomic(path, episode::trace_csv(&rec.trace).as_bytes())?;
     }
     if let Some(dir) = &args.plot {
-        let ranges = plot::Ranges {
-            fixed_reach: ranges.0,
-            influence: ranges.1,
-        };
-        let svg = plot::episode_figure(
-            &scenario,
-            &[(&spec.label(), &rec, ranges)],
-            &format!("{} — {spec}", scenario.name),
-        )?;
-        let file = dir.join(format!(
-            "{}__{}.svg",
-            scenario.name,
-            spec.label().replace('/', "_")
-        ));
+        let ranges = plot::Ranges { fixed_reach: ranges.0, influence: ranges.1 };
+        let svg =
+            plot::episode_figure(&scenario, &[(&spec.label(), &rec, ranges)], &format!("{} — {spec}", scenario.name))?;
+        let file = dir.join(format!("{}__{}.svg", scenario.name, spec.label().replace('/', "_")));
         io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
     }
     Ok(())
@@ -138,8 +141,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => run(a),
-        Command::Scenarios(a) => compare::bench::write_all(&a.golden, &a.out)
-            .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
+        Command::Reproduce(a) => reproduce(a),
+        Command::Scenarios(a) => {
+            compare::bench::write_all(&a.golden, &a.out).map(|n| println!("wrote {n} scenarios to {}", a.out.display()))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,9 +4,7 @@
 use apf_wilschut::{Profile, Wilschut, WilschutConfig};
 use newton_mouton::{Mouton, MoutonConfig};
 use serde::{Deserialize, Serialize};
-use world::{
-    CompletionRule, Configurable, Ghost, Observation, Planner, Scenario, SettingError, Settings,
-};
+use world::{CompletionRule, Configurable, Ghost, Observation, Planner, Scenario, SettingError, Settings};
 
 /// Which planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -42,18 +40,9 @@ pub struct PlannerSpec {
 }
 
 impl PlannerSpec {
-    pub const MOUTON: PlannerSpec = PlannerSpec {
-        kind: PlannerKind::Mouton,
-        profile: None,
-    };
-    pub const AS_PRINTED: PlannerSpec = PlannerSpec {
-        kind: PlannerKind::Wilschut,
-        profile: Some(Profile::AsPrinted),
-    };
-    pub const CORRECTED: PlannerSpec = PlannerSpec {
-        kind: PlannerKind::Wilschut,
-        profile: Some(Profile::Corrected),
-    };
+    pub const MOUTON: PlannerSpec = PlannerSpec { kind: PlannerKind::Mouton, profile: None };
+    pub const AS_PRINTED: PlannerSpec = PlannerSpec { kind: PlannerKind::Wilschut, profile: Some(Profile::AsPrinted) };
+    pub const CORRECTED: PlannerSpec = PlannerSpec { kind: PlannerKind::Wilschut, profile: Some(Profile::Corrected) };
 
     /// The three planners of the comparison.
     pub const ALL: [PlannerSpec; 3] = [Self::MOUTON, Self::AS_PRINTED, Self::CORRECTED];
@@ -96,10 +85,7 @@ impl PlannerSpec {
                 Ok(AnyPlanner::Mouton(Mouton::new(c)))
             }
             PlannerKind::Wilschut => {
-                let mut c = WilschutConfig {
-                    profile: self.profile.unwrap_or_default(),
-                    ..WilschutConfig::default()
-                };
+                let mut c = WilschutConfig { profile: self.profile.unwrap_or_default(), ..WilschutConfig::default() };
                 if let Some(s) = own {
                     c.apply(s)?;
                 }
@@ -143,9 +129,7 @@ fn select_settings(all: &Settings, kind: PlannerKind) -> Vec<(String, world::Set
     let mut out = Vec::new();
     for (k, v) in all {
         match k.split_once('.') {
-            Some((prefix, rest)) if prefix == kind.as_str() => {
-                out.push((rest.to_string(), v.clone()))
-            }
+            Some((prefix, rest)) if prefix == kind.as_str() => out.push((rest.to_string(), v.clone())),
             Some((prefix, _)) if PlannerKind::parse(prefix).is_some() => {}
             _ => out.push((k.clone(), v.clone())),
         }
@@ -218,10 +202,7 @@ pub fn parse_planner_label(text: &str) -> Option<PlannerSpec> {
     match (kind, profile) {
         (PlannerKind::Mouton, None) => Some(PlannerSpec::MOUTON),
         (PlannerKind::Wilschut, None) => Some(PlannerSpec::CORRECTED),
-        (PlannerKind::Wilschut, Some(p)) => Some(PlannerSpec {
-            kind,
-            profile: Some(Profile::parse(p)?),
-        }),
+        (PlannerKind::Wilschut, Some(p)) => Some(PlannerSpec { kind, profile: Some(Profile::parse(p)?) }),
         _ => None,
     }
 }

@@ -78,11 +78,7 @@ pub struct Table {
 impl Table {
     #[must_use]
     pub fn new(title: impl Into<String>, columns: &[&str]) -> Table {
-        Table {
-            title: title.into(),
-            columns: columns.iter().map(|c| (*c).to_string()).collect(),
-            rows: Vec::new(),
-        }
+        Table { title: title.into(), columns: columns.iter().map(|c| (*c).to_string()).collect(), rows: Vec::new() }
     }
 
     pub fn push(&mut self, row: Vec<Cell>) {
@@ -115,11 +111,8 @@ impl Exporter for Markdown {
         if self.heading > 0 && !table.title.is_empty() {
             let _ = writeln!(out, "{} {}\n", "#".repeat(self.heading), table.title);
         }
-        let cells: Vec<Vec<String>> = table
-            .rows
-            .iter()
-            .map(|r| r.iter().map(|c| c.display().replace('|', "\\|")).collect())
-            .collect();
+        let cells: Vec<Vec<String>> =
+            table.rows.iter().map(|r| r.iter().map(|c| c.display().replace('|', "\\|")).collect()).collect();
         let widths: Vec<usize> = (0..table.columns.len())
             .map(|i| {
                 cells
@@ -133,10 +126,7 @@ impl Exporter for Markdown {
         let numeric: Vec<bool> = (0..table.columns.len())
             .map(|i| {
                 table.rows.iter().any(|r| r[i].numeric())
-                    && table
-                        .rows
-                        .iter()
-                        .all(|r| r[i].numeric() || r[i] == Cell::Empty)
+                    && table.rows.iter().all(|r| r[i].numeric() || r[i] == Cell::Empty)
             })
             .collect();
         let line = |out: &mut String, items: &[String]| {
@@ -177,10 +167,7 @@ pub struct Csv;
 #[must_use]
 pub fn machine_name(human: &str) -> String {
     let mut out = String::new();
-    for word in human
-        .split(|c: char| !c.is_ascii_alphanumeric())
-        .filter(|w| !w.is_empty())
-    {
+    for word in human.split(|c: char| !c.is_ascii_alphanumeric()).filter(|w| !w.is_empty()) {
         if !out.is_empty() {
             out.push('_');
         }
@@ -195,14 +182,10 @@ impl Exporter for Csv {
     }
 
     fn render(&self, table: &Table) -> String {
-        let mut w = csv::WriterBuilder::new()
-            .terminator(csv::Terminator::Any(b'\n'))
-            .from_writer(Vec::new());
-        w.write_record(table.columns.iter().map(|c| machine_name(c)))
-            .expect("writing to memory");
+        let mut w = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
+        w.write_record(table.columns.iter().map(|c| machine_name(c))).expect("writing to memory");
         for r in &table.rows {
-            w.write_record(r.iter().map(Cell::raw))
-                .expect("writing to memory");
+            w.write_record(r.iter().map(Cell::raw)).expect("writing to memory");
         }
         String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 in, UTF-8 out")
     }
@@ -214,18 +197,8 @@ mod tests {
 
     fn sample() -> Table {
         let mut t = Table::new("Sample", &["name", "reached", "time s", "note"]);
-        t.push(vec![
-            Cell::text("a"),
-            Cell::Bool(true),
-            Cell::real(2.28125, 3),
-            Cell::text("x|y"),
-        ]);
-        t.push(vec![
-            Cell::text("longer name"),
-            Cell::Bool(false),
-            Cell::Empty,
-            Cell::text(""),
-        ]);
+        t.push(vec![Cell::text("a"), Cell::Bool(true), Cell::real(2.28125, 3), Cell::text("x|y")]);
+        t.push(vec![Cell::text("longer name"), Cell::Bool(false), Cell::Empty, Cell::text("")]);
         t
     }
 

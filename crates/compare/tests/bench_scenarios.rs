@@ -13,8 +13,7 @@ fn committed_scenarios_equal_the_generator() {
     let built = compare::bench::build_all(&root().join("reference/golden/scenarios")).unwrap();
     for s in &built {
         let path = root().join(format!("bench-scenarios/{}.json", s.name));
-        let committed =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert_eq!(
             committed,
             s.to_json_pretty(),

@@ -25,15 +25,7 @@ fn main() {
     }
     let mut planner = Mouton::new(cfg);
     let mut trace = Trace::new();
-    let r = Simulator::run(
-        &scenario,
-        &mut planner,
-        SimConfig {
-            max_steps: max,
-            ..SimConfig::default()
-        },
-        &mut trace,
-    );
+    let r = Simulator::run(&scenario, &mut planner, SimConfig { max_steps: max, ..SimConfig::default() }, &mut trace);
     let m = MetricsWorkspace::new().metrics(&trace, &r, &scenario.robot.params());
     if verbose {
         for rec in trace.records.iter().step_by(4) {

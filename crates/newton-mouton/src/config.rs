@@ -133,10 +133,7 @@ impl Configurable for MoutonConfig {
             "critical_angle" => {
                 let a = value.positive(key)?;
                 if a >= std::f64::consts::FRAC_PI_2 {
-                    return Err(SettingError::invalid(
-                        key,
-                        format!("must be below π/2, got {a}"),
-                    ));
+                    return Err(SettingError::invalid(key, format!("must be below π/2, got {a}")));
                 }
                 self.critical_angle = a;
             }
@@ -148,9 +145,7 @@ impl Configurable for MoutonConfig {
             "velocity_cap" => {
                 self.velocity_cap = match value.text(key)? {
                     "stopping" | "stopping-distance" => VelocityCap::StoppingDistance,
-                    "linear" => VelocityCap::Linear {
-                        full_speed_distance: 1.0,
-                    },
+                    "linear" => VelocityCap::Linear { full_speed_distance: 1.0 },
                     "off" => VelocityCap::Off,
                     other => {
                         return Err(SettingError::invalid(
@@ -161,9 +156,7 @@ impl Configurable for MoutonConfig {
                 }
             }
             "velocity_cap_distance" => {
-                self.velocity_cap = VelocityCap::Linear {
-                    full_speed_distance: value.positive(key)?,
-                };
+                self.velocity_cap = VelocityCap::Linear { full_speed_distance: value.positive(key)? };
             }
             "ghosts" => self.ghosts = value.boolean(key)?,
             "stuck_window" => self.stuck_window = value.positive(key)?,
@@ -175,10 +168,7 @@ impl Configurable for MoutonConfig {
             "max_ghosts" => {
                 let x = value.non_negative(key)?;
                 if x.fract() != 0.0 || x > 1024.0 {
-                    return Err(SettingError::invalid(
-                        key,
-                        format!("must be a whole number up to 1024, got {x}"),
-                    ));
+                    return Err(SettingError::invalid(key, format!("must be a whole number up to 1024, got {x}")));
                 }
                 self.max_ghosts = x as usize;
             }
@@ -187,10 +177,7 @@ impl Configurable for MoutonConfig {
             "virtual_fraction" => {
                 let x = value.positive(key)?;
                 if x > 1.0 {
-                    return Err(SettingError::invalid(
-                        key,
-                        format!("must lie in (0, 1], got {x}"),
-                    ));
+                    return Err(SettingError::invalid(key, format!("must lie in (0, 1], got {x}")));
                 }
                 self.virtual_fraction = x;
             }

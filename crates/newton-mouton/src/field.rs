@@ -41,8 +41,7 @@ impl Barrier {
         }
         let s2 = s * s;
         let g = (-2.0 * self.weight / s2) * r;
-        let h =
-            self.weight * (Mat2::identity() * (-2.0 / s2) + (r * r.transpose()) * (8.0 / (s2 * s)));
+        let h = self.weight * (Mat2::identity() * (-2.0 / s2) + (r * r.transpose()) * (8.0 / (s2 * s)));
         Some((g, h))
     }
 }
@@ -71,10 +70,7 @@ impl TargetFunction {
     /// `∇T_s = 2 w_t (p − p_T)`, `∇²T_s = 2 w_t I`.
     #[must_use]
     pub fn gradient_hessian(&self, p: Vec2) -> (Vec2, Mat2) {
-        (
-            2.0 * self.weight * (p - self.target),
-            Mat2::identity() * (2.0 * self.weight),
-        )
+        (2.0 * self.weight * (p - self.target), Mat2::identity() * (2.0 * self.weight))
     }
 }
 
@@ -114,10 +110,7 @@ mod tests {
     use world::math::vec2;
 
     fn lambda_min(h: &Mat2) -> Real {
-        h.symmetric_eigenvalues()
-            .iter()
-            .copied()
-            .fold(Real::INFINITY, Real::min)
+        h.symmetric_eigenvalues().iter().copied().fold(Real::INFINITY, Real::min)
     }
 
     #[test]
@@ -150,34 +143,18 @@ mod tests {
 
     #[test]
     fn barrier_derivatives_match_finite_differences() {
-        let b = Barrier {
-            centre: vec2(1.0, 2.0),
-            reach: 0.6,
-            weight: 0.7,
-        };
+        let b = Barrier { centre: vec2(1.0, 2.0), reach: 0.6, weight: 0.7 };
         let h = 1e-5;
-        for p in [
-            vec2(0.0, 0.0),
-            vec2(1.9, 2.4),
-            vec2(1.0, 2.8),
-            vec2(-0.4, 3.1),
-        ] {
+        for p in [vec2(0.0, 0.0), vec2(1.9, 2.4), vec2(1.0, 2.8), vec2(-0.4, 3.1)] {
             let (g, hess) = b.gradient_hessian(p).unwrap();
             for i in 0..2 {
                 let e = if i == 0 { vec2(h, 0.0) } else { vec2(0.0, h) };
                 let fd = (b.value(p + e) - b.value(p - e)) / (2.0 * h);
-                assert!(
-                    (fd - g[i]).abs() < 1e-6 * (1.0 + g.norm()),
-                    "gradient {i} at {p:?}: {fd} vs {}",
-                    g[i]
-                );
+                assert!((fd - g[i]).abs() < 1e-6 * (1.0 + g.norm()), "gradient {i} at {p:?}: {fd} vs {}", g[i]);
                 let (gp, _) = b.gradient_hessian(p + e).unwrap();
                 let (gm, _) = b.gradient_hessian(p - e).unwrap();
                 let col = (gp - gm) / (2.0 * h);
-                assert!(
-                    (col - hess.column(i)).norm() < 1e-5 * (1.0 + hess.norm()),
-                    "hessian column {i} at {p:?}"
-                );
+                assert!((col - hess.column(i)).norm() < 1e-5 * (1.0 + hess.norm()), "hessian column {i} at {p:?}");
             }
         }
         assert_eq!(b.value(vec2(1.0, 2.0)), Real::INFINITY);
@@ -201,11 +178,7 @@ mod tests {
 
     #[test]
     fn with_no_obstacle_the_newton_direction_points_at_the_target() {
-        for &(p, q) in &[
-            (vec2(0.0, 0.0), 1.0),
-            (vec2(3.5, 1.0), 2.0),
-            (vec2(4.5, 4.5), 0.0),
-        ] {
+        for &(p, q) in &[(vec2(0.0, 0.0), 1.0), (vec2(3.5, 1.0), 2.0), (vec2(4.5, 4.5), 0.0)] {
             let target = vec2(4.0, 4.0);
             let t = TargetFunction::frozen_at(p, target, q);
             let (g, h) = t.gradient_hessian(p);

@@ -32,8 +32,7 @@ impl PositionLog {
 
     /// The position `window` steps ago, once the log reaches back that far.
     pub(crate) fn oldest(&self) -> Option<Vec2> {
-        (self.filled == self.ring.len() && !self.ring.is_empty())
-            .then(|| self.ring[self.next % self.ring.len()])
+        (self.filled == self.ring.len() && !self.ring.is_empty()).then(|| self.ring[self.next % self.ring.len()])
     }
 }
 
@@ -73,13 +72,7 @@ impl StuckGhosts {
     /// One step: `back` is the position one window ago (if the log reaches back that far),
     /// `significant` whether any obstacle has a non-zero penalty. Returns whether the robot
     /// counts as stuck.
-    pub(crate) fn update(
-        &mut self,
-        p: Vec2,
-        back: Option<Vec2>,
-        significant: bool,
-        rule: &GhostRule,
-    ) -> bool {
+    pub(crate) fn update(&mut self, p: Vec2, back: Option<Vec2>, significant: bool, rule: &GhostRule) -> bool {
         let stuck = match back {
             Some(b) => significant && (p - b).norm() < rule.stuck_distance,
             None => false,
@@ -93,16 +86,9 @@ impl StuckGhosts {
         let b = back.expect("stuck implies a logged position");
         // A ghost on top of the robot would push nowhere; one next to another adds little.
         let clear_of_robot = (b - p).norm() > rule.radius + rule.spacing;
-        let crowded = self
-            .ghosts
-            .iter()
-            .any(|g| g.weight > 0.0 && (g.position - b).norm() < rule.spacing);
+        let crowded = self.ghosts.iter().any(|g| g.weight > 0.0 && (g.position - b).norm() < rule.spacing);
         if clear_of_robot && !crowded && self.capacity > 0 {
-            let ghost = Ghost {
-                position: b,
-                radius: rule.radius,
-                weight: rule.weight,
-            };
+            let ghost = Ghost { position: b, radius: rule.radius, weight: rule.weight };
             if self.ghosts.len() < self.capacity {
                 self.ghosts.push(ghost);
             } else {
@@ -156,17 +142,9 @@ pub fn virtual_obstacle(
     let contact = p + v * t_c;
     let obstacle_then = obstacle + obstacle_v * t_c;
     let side = obstacle_then - contact;
-    let heading = if v.norm() > 0.0 {
-        v.normalize()
-    } else {
-        Vec2::zeros()
-    };
+    let heading = if v.norm() > 0.0 { v.normalize() } else { Vec2::zeros() };
     let lateral = side - side.dot(&heading) * heading;
-    let lateral = if lateral.norm() > 1e-12 {
-        lateral.normalize()
-    } else {
-        Vec2::zeros()
-    };
+    let lateral = if lateral.norm() > 1e-12 { lateral.normalize() } else { Vec2::zeros() };
     Some(p + fraction * (contact - p) + shift * lateral)
 }
 
@@ -189,13 +167,7 @@ mod tests {
         assert_eq!(log.oldest(), Some(vec2(1.0, 0.0)));
     }
 
-    const RULE: GhostRule = GhostRule {
-        stuck_distance: 1.0,
-        radius: 0.1,
-        weight: 1.0,
-        decay: 0.05,
-        spacing: 0.25,
-    };
+    const RULE: GhostRule = GhostRule { stuck_distance: 1.0, radius: 0.1, weight: 1.0, decay: 0.05, spacing: 0.25 };
 
     #[test]
     fn ghosts_appear_when_stuck_and_decay_when_free() {
@@ -231,17 +203,11 @@ mod tests {
         let virt = virtual_obstacle(p, v, o, vo, 0.5, 0.5, 0.25).unwrap();
         // Contact when the gap closes to 0.5: before t = 1, with the obstacle above the robot.
         assert!(virt.x > 0.0 && virt.x < 1.0, "{virt:?}");
-        assert!(
-            virt.y > 0.0,
-            "shifted towards the obstacle's side: {virt:?}"
-        );
+        assert!(virt.y > 0.0, "shifted towards the obstacle's side: {virt:?}");
         // Diverging: no prediction.
         assert!(virtual_obstacle(p, v, vec2(-2.0, 0.0), vec2(-1.0, 0.0), 0.5, 0.5, 0.25).is_none());
         // Head-on, on the line: no lateral shift.
         let virt = virtual_obstacle(p, v, vec2(5.0, 0.0), vec2(-2.0, 0.0), 0.5, 0.5, 0.25).unwrap();
-        assert!(
-            virt.y.abs() < 1e-12 && (virt.x - 0.5 * 2.0 * 1.125).abs() < 1e-12,
-            "{virt:?}"
-        );
+        assert!(virt.y.abs() < 1e-12 && (virt.x - 0.5 * 2.0 * 1.125).abs() < 1e-12, "{virt:?}");
     }
 }

@@ -6,17 +6,12 @@ mod ghosts;
 mod velocity;
 
 pub use config::{MoutonConfig, VelocityCap};
-pub use field::{
-    is_positive_definite, newton_direction, positive_definite_correction, Barrier, TargetFunction,
-};
+pub use field::{is_positive_definite, newton_direction, positive_definite_correction, Barrier, TargetFunction};
 pub use ghosts::virtual_obstacle;
 pub use velocity::{velocity_change, VelocityCase};
 
 use world::planner::{Command, CommandFlags};
-use world::{
-    Configurable, Ghost, Mat2, Observation, Planner, Real, SettingError, SettingValue, Vec2,
-    WallGhost,
-};
+use world::{Configurable, Ghost, Mat2, Observation, Planner, Real, SettingError, SettingValue, Vec2, WallGhost};
 
 use ghosts::{GhostRule, PositionLog, StuckGhosts};
 
@@ -34,12 +29,7 @@ pub struct Diagnostics {
 
 impl Default for Diagnostics {
     fn default() -> Self {
-        Diagnostics {
-            direction: Vec2::zeros(),
-            v_cap: 0.0,
-            case: VelocityCase::Intersection,
-            total_penalty: 0.0,
-        }
+        Diagnostics { direction: Vec2::zeros(), v_cap: 0.0, case: VelocityCase::Intersection, total_penalty: 0.0 }
     }
 }
 
@@ -110,17 +100,8 @@ impl Mouton {
         let v = obs.robot.velocity;
         let to_target = obs.target.position - p;
         let rho_t = to_target.norm();
-        let n_rt = if rho_t > 0.0 {
-            to_target / rho_t
-        } else {
-            Vec2::zeros()
-        };
-        for ((penalty, virt), o) in self
-            .penalties
-            .iter_mut()
-            .zip(&self.virtuals)
-            .zip(obs.obstacles)
-        {
+        let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
+        for ((penalty, virt), o) in self.penalties.iter_mut().zip(&self.virtuals).zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
             if virt.is_some() {
                 *penalty = 0.0;
@@ -128,16 +109,8 @@ impl Mouton {
             }
             let d = o.position - p;
             let rho_s = d.norm();
-            let n_ro = if rho_s > 0.0 {
-                d / rho_s
-            } else {
-                Vec2::zeros()
-            };
-            let cos_c = if c.collision_cone {
-                (reach / rho_s.max(reach)).asin().cos()
-            } else {
-                c.critical_angle.cos()
-            };
+            let n_ro = if rho_s > 0.0 { d / rho_s } else { Vec2::zeros() };
+            let cos_c = if c.collision_cone { (reach / rho_s.max(reach)).asin().cos() } else { c.critical_angle.cos() };
             let obstruction = n_ro.dot(&n_rt) > cos_c && rho_s < rho_t;
             let rel = v - o.velocity;
             let rel_speed = rel.norm();
@@ -158,34 +131,17 @@ impl Mouton {
         let r = obs.limits.radius;
         for (penalty, o) in self.penalties.iter().zip(obs.obstacles) {
             if *penalty > 0.0 {
-                f(Barrier {
-                    centre: o.position,
-                    reach: o.radius + r,
-                    weight: *penalty,
-                });
+                f(Barrier { centre: o.position, reach: o.radius + r, weight: *penalty });
             }
         }
         for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
             if let Some(c) = virt {
-                f(Barrier {
-                    centre: *c,
-                    reach: o.radius + r,
-                    weight: 1.0,
-                });
+                f(Barrier { centre: *c, reach: o.radius + r, weight: 1.0 });
             }
         }
-        for g in self
-            .stuck_ghosts
-            .ghosts
-            .iter()
-            .chain(std::iter::once(&self.wall_ghost.ghost))
-        {
+        for g in self.stuck_ghosts.ghosts.iter().chain(std::iter::once(&self.wall_ghost.ghost)) {
             if g.is_placed() && g.weight > 0.0 {
-                f(Barrier {
-                    centre: g.position,
-                    reach: g.radius + r,
-                    weight: g.weight,
-                });
+                f(Barrier { centre: g.position, reach: g.radius + r, weight: g.weight });
             }
         }
     }
@@ -194,8 +150,7 @@ impl Mouton {
     /// barrier the robot is inside of.
     fn direction(&self, obs: &Observation<'_>) -> Option<Vec2> {
         let p = obs.robot.position;
-        let target =
-            TargetFunction::frozen_at(p, obs.target.position, self.config.target_weight_exponent);
+        let target = TargetFunction::frozen_at(p, obs.target.position, self.config.target_weight_exponent);
         let (mut g, mut h) = target.gradient_hessian(p);
         let mut inside: Option<(Real, Vec2)> = None;
         self.for_each_barrier(obs, |b| match b.gradient_hessian(p) {
@@ -244,9 +199,7 @@ impl Mouton {
                 let ahead = (nearest - obs.robot.velocity.norm() * obs.dt).max(0.0);
                 v_max.min(-half_step + (half_step * half_step + 2.0 * a * ahead).sqrt())
             }
-            VelocityCap::Linear {
-                full_speed_distance,
-            } => v_max * (nearest.max(0.0) / full_speed_distance).min(1.0),
+            VelocityCap::Linear { full_speed_distance } => v_max * (nearest.max(0.0) / full_speed_distance).min(1.0),
             VelocityCap::Off => v_max,
         }
     }
@@ -255,19 +208,10 @@ impl Mouton {
         self.ghost_view.clear();
         for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
             if let Some(c) = virt {
-                self.ghost_view.push(Ghost {
-                    position: *c,
-                    radius: o.radius,
-                    weight: 1.0,
-                });
+                self.ghost_view.push(Ghost { position: *c, radius: o.radius, weight: 1.0 });
             }
         }
-        for g in self
-            .stuck_ghosts
-            .ghosts
-            .iter()
-            .chain(std::iter::once(&self.wall_ghost.ghost))
-        {
+        for g in self.stuck_ghosts.ghosts.iter().chain(std::iter::once(&self.wall_ghost.ghost)) {
             if g.is_placed() && g.weight > 0.0 {
                 self.ghost_view.push(*g);
             }
@@ -294,8 +238,7 @@ impl Planner for Mouton {
         self.virtuals.resize(n, None);
         self.wall_ghost = WallGhost::default();
         self.stuck_ghosts.reset(self.config.max_ghosts);
-        self.log
-            .reset((self.config.stuck_window / initial.dt).round().max(1.0) as usize);
+        self.log.reset((self.config.stuck_window / initial.dt).round().max(1.0) as usize);
         self.ghost_view.clear();
         self.ghost_view.reserve(n + self.config.max_ghosts + 1);
         self.diagnostics = Diagnostics::default();
@@ -313,18 +256,10 @@ impl Planner for Mouton {
         for (virt, o) in self.virtuals.iter_mut().zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
             *virt = if c.virtual_obstacles && o.velocity != Vec2::zeros() {
-                virtual_obstacle(
-                    p,
-                    v,
-                    o.position,
-                    o.velocity,
-                    reach,
-                    c.virtual_fraction,
-                    c.virtual_shift * reach,
-                )
-                // A virtual obstacle on top of the robot (a robot at rest is its own
-                // predicted contact point) would push nowhere: the real one counts then.
-                .filter(|virt| (virt - p).norm() > reach)
+                virtual_obstacle(p, v, o.position, o.velocity, reach, c.virtual_fraction, c.virtual_shift * reach)
+                    // A virtual obstacle on top of the robot (a robot at rest is its own
+                    // predicted contact point) would push nowhere: the real one counts then.
+                    .filter(|virt| (virt - p).norm() > reach)
             } else {
                 None
             };
@@ -344,8 +279,7 @@ impl Planner for Mouton {
                 decay: c.ghost_decay,
                 spacing: c.ghost_spacing,
             };
-            self.stuck_ghosts
-                .update(p, self.log.oldest(), total_penalty > 0.0, &rule);
+            self.stuck_ghosts.update(p, self.log.oldest(), total_penalty > 0.0, &rule);
             if self.stuck_ghosts.active() {
                 flags.insert(CommandFlags::GHOST);
             }
@@ -362,20 +296,11 @@ impl Planner for Mouton {
                 // No direction (an exact equilibrium): brake.
                 flags.insert(CommandFlags::EQUILIBRIUM);
                 let speed = v.norm();
-                let dv = if speed > 0.0 {
-                    -(dv_max.min(speed)) * v / speed
-                } else {
-                    Vec2::zeros()
-                };
+                let dv = if speed > 0.0 { -(dv_max.min(speed)) * v / speed } else { Vec2::zeros() };
                 (dv, VelocityCase::Decelerate, Vec2::zeros())
             }
         };
-        self.diagnostics = Diagnostics {
-            direction,
-            v_cap,
-            case,
-            total_penalty,
-        };
+        self.diagnostics = Diagnostics { direction, v_cap, case, total_penalty };
         self.refresh_ghost_view(obs);
 
         // The force that gives exactly this velocity change in one step: M·Δv/dt + N.

@@ -34,12 +34,7 @@ fn clip(x: Vec2, max: Real) -> Vec2 {
 
 /// The velocity change for one step. `direction` must be a unit vector.
 #[must_use]
-pub fn velocity_change(
-    v: Vec2,
-    direction: Vec2,
-    dv_max: Real,
-    v_cap: Real,
-) -> (Vec2, VelocityCase) {
+pub fn velocity_change(v: Vec2, direction: Vec2, dv_max: Real, v_cap: Real) -> (Vec2, VelocityCase) {
     let speed = v.norm();
     let s = v.dot(&direction);
     if s < 0.0 {
@@ -72,18 +67,10 @@ mod tests {
     fn check(v: Vec2, n: Vec2, cap: Real, expect: VelocityCase) -> Vec2 {
         let (dv, case) = velocity_change(v, n, DV, cap);
         assert_eq!(case, expect, "v={v:?} n={n:?}");
-        assert!(
-            dv.norm() <= DV * (1.0 + 1e-12),
-            "|Δv| = {} > {DV}",
-            dv.norm()
-        );
+        assert!(dv.norm() <= DV * (1.0 + 1e-12), "|Δv| = {} > {DV}", dv.norm());
         let new = v + dv;
         if v.norm() <= cap {
-            assert!(
-                new.norm() <= cap * (1.0 + 1e-12),
-                "|v'| = {} above cap {cap}",
-                new.norm()
-            );
+            assert!(new.norm() <= cap * (1.0 + 1e-12), "|v'| = {} above cap {cap}", new.norm());
         } else {
             assert!(new.norm() < v.norm(), "over the cap and not slowing");
         }
@@ -96,12 +83,7 @@ mod tests {
         let dv = check(v, vec2(-0.6, 0.8), 4.0, VelocityCase::Decelerate);
         assert!((dv - vec2(-DV, 0.0)).norm() < 1e-15);
         // Slower than one step's change: stop dead.
-        let dv = check(
-            vec2(0.1, 0.0),
-            vec2(-1.0, 0.0),
-            4.0,
-            VelocityCase::Decelerate,
-        );
+        let dv = check(vec2(0.1, 0.0), vec2(-1.0, 0.0), 4.0, VelocityCase::Decelerate);
         assert!((vec2(0.1, 0.0) + dv).norm() < 1e-15);
     }
 
@@ -133,12 +115,7 @@ mod tests {
         assert!((new.x - (1.0 + (DV * DV - 0.0025f64).sqrt())).abs() < 1e-12);
         assert!((dv.norm() - DV).abs() < 1e-12);
         // From rest: full rate along the direction.
-        let dv = check(
-            Vec2::zeros(),
-            vec2(0.6, 0.8),
-            4.0,
-            VelocityCase::Intersection,
-        );
+        let dv = check(Vec2::zeros(), vec2(0.6, 0.8), 4.0, VelocityCase::Intersection);
         assert!((dv - DV * vec2(0.6, 0.8)).norm() < 1e-15);
     }
 

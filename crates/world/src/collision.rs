@@ -21,12 +21,7 @@ impl RelativeMotion {
     /// at constant velocity `vo`.
     #[must_use]
     pub fn new(p0: Vec2, v0: Vec2, acc: Vec2, c0: Vec2, vo: Vec2, dt: Real) -> Self {
-        RelativeMotion {
-            a: c0 - p0,
-            b: vo - v0,
-            c: -0.5 * acc,
-            dt,
-        }
+        RelativeMotion { a: c0 - p0, b: vo - v0, c: -0.5 * acc, dt }
     }
 
     #[inline]
@@ -60,10 +55,7 @@ impl RelativeMotion {
         let mut cuts = [0.0, self.dt, self.dt, self.dt];
         let mut n_cuts = 1;
         // g'(t) = g1 + 2 g2 t + 3 g3 t²
-        for r in quadratic_roots(3.0 * g3, 2.0 * g2, g1)
-            .into_iter()
-            .flatten()
-        {
+        for r in quadratic_roots(3.0 * g3, 2.0 * g2, g1).into_iter().flatten() {
             if r > 0.0 && r < self.dt {
                 cuts[n_cuts] = r;
                 n_cuts += 1;
@@ -101,11 +93,7 @@ impl RelativeMotion {
 /// Real roots of `a t² + b t + c = 0` (a linear equation when `a = 0`).
 fn quadratic_roots(a: Real, b: Real, c: Real) -> [Option<Real>; 2] {
     if a == 0.0 {
-        return if b == 0.0 {
-            [None, None]
-        } else {
-            [Some(-c / b), None]
-        };
+        return if b == 0.0 { [None, None] } else { [Some(-c / b), None] };
     }
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
@@ -124,9 +112,7 @@ mod tests {
     use crate::math::vec2;
 
     fn brute(m: &RelativeMotion) -> Real {
-        (0..=100_000)
-            .map(|i| m.at(m.dt * i as Real / 100_000.0).norm())
-            .fold(Real::INFINITY, Real::min)
+        (0..=100_000).map(|i| m.at(m.dt * i as Real / 100_000.0).norm()).fold(Real::INFINITY, Real::min)
     }
 
     #[test]
@@ -147,38 +133,10 @@ mod tests {
     #[test]
     fn curved_robot_paths_agree_with_brute_force() {
         let cases = [
-            (
-                vec2(0.0, 0.0),
-                vec2(3.0, 0.5),
-                vec2(-5.0, 2.0),
-                vec2(0.3, 0.2),
-                vec2(-2.0, 1.0),
-                0.1,
-            ),
-            (
-                vec2(1.0, 1.0),
-                vec2(0.0, 4.0),
-                vec2(5.0, 0.0),
-                vec2(1.2, 1.3),
-                vec2(0.0, 0.0),
-                0.05,
-            ),
-            (
-                vec2(0.0, 0.0),
-                vec2(0.0, 0.0),
-                vec2(0.0, 0.0),
-                vec2(1.0, 0.0),
-                vec2(0.0, 0.0),
-                0.03125,
-            ),
-            (
-                vec2(-1.0, 0.5),
-                vec2(2.0, -1.0),
-                vec2(-3.0, 4.0),
-                vec2(-0.8, 0.45),
-                vec2(1.0, -2.0),
-                0.2,
-            ),
+            (vec2(0.0, 0.0), vec2(3.0, 0.5), vec2(-5.0, 2.0), vec2(0.3, 0.2), vec2(-2.0, 1.0), 0.1),
+            (vec2(1.0, 1.0), vec2(0.0, 4.0), vec2(5.0, 0.0), vec2(1.2, 1.3), vec2(0.0, 0.0), 0.05),
+            (vec2(0.0, 0.0), vec2(0.0, 0.0), vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(0.0, 0.0), 0.03125),
+            (vec2(-1.0, 0.5), vec2(2.0, -1.0), vec2(-3.0, 4.0), vec2(-0.8, 0.45), vec2(1.0, -2.0), 0.2),
         ];
         for (p, v, acc, c, vo, dt) in cases {
             let m = RelativeMotion::new(p, v, acc, c, vo, dt);

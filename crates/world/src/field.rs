@@ -19,12 +19,7 @@ pub struct Field {
 
 impl Field {
     /// The report's 5 m × 5 m field.
-    pub const REPORT: Field = Field {
-        left: 0.0,
-        bottom: 0.0,
-        right: 5.0,
-        top: 5.0,
-    };
+    pub const REPORT: Field = Field { left: 0.0, bottom: 0.0, right: 5.0, top: 5.0 };
 
     /// Whether `p` lies in the closed rectangle.
     #[inline]

@@ -19,11 +19,7 @@ pub struct Ghost {
 
 impl Ghost {
     /// The row the report initialises: position NaN, radius and weight zero.
-    pub const UNSET: Ghost = Ghost {
-        position: Vec2::new(Real::NAN, Real::NAN),
-        radius: 0.0,
-        weight: 0.0,
-    };
+    pub const UNSET: Ghost = Ghost { position: Vec2::new(Real::NAN, Real::NAN), radius: 0.0, weight: 0.0 };
 
     /// Whether the ghost has a position (NaN until first placed).
     #[must_use]
@@ -41,9 +37,7 @@ pub struct WallGhost {
 
 impl Default for WallGhost {
     fn default() -> Self {
-        WallGhost {
-            ghost: Ghost::UNSET,
-        }
+        WallGhost { ghost: Ghost::UNSET }
     }
 }
 
@@ -112,10 +106,7 @@ mod tests {
     use crate::math::vec2;
 
     fn at(p: Vec2, v: Vec2) -> RobotState {
-        RobotState {
-            position: p,
-            velocity: v,
-        }
+        RobotState { position: p, velocity: v }
     }
 
     #[test]
@@ -147,14 +138,8 @@ mod tests {
         // Top wall at x = 2 + 0.4·0.3 = 2.12, plus 0.1 along v.
         let u = vec2(0.3, 1.0).normalize();
         let expect = vec2(2.12, 5.0) + u * 0.1;
-        assert!(
-            (g.ghost.position - expect).norm() < 1e-12,
-            "{:?}",
-            g.ghost.position
-        );
-        assert!(
-            (g.ghost.weight - (1.0f64 / (expect - vec2(2.0, 4.6)).norm()).min(1.0)).abs() < 1e-12
-        );
+        assert!((g.ghost.position - expect).norm() < 1e-12, "{:?}", g.ghost.position);
+        assert!((g.ghost.weight - (1.0f64 / (expect - vec2(2.0, 4.6)).norm()).min(1.0)).abs() < 1e-12);
     }
 
     #[test]

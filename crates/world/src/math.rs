@@ -89,20 +89,11 @@ mod tests {
 
     #[test]
     fn scaled_norm_matches_the_plain_norm_to_rounding() {
-        for &(x, y) in &[
-            (3.0, 4.0),
-            (0.0, 0.0),
-            (-1e-300, 1e-300),
-            (1e300, 1e300),
-            (0.1, -0.7),
-        ] {
+        for &(x, y) in &[(3.0, 4.0), (0.0, 0.0), (-1e-300, 1e-300), (1e300, 1e300), (0.1, -0.7)] {
             let v = vec2(x, y);
             let a = scaled_norm(v);
             let b = x.hypot(y);
-            assert!(
-                (a - b).abs() <= 4.0 * f64::EPSILON * b,
-                "{x},{y}: {a} vs {b}"
-            );
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b, "{x},{y}: {a} vs {b}");
         }
         assert_eq!(scaled_norm(vec2(3.0, 4.0)), 5.0);
         assert!(scaled_norm(vec2(f64::NAN, 1.0)).is_nan());

@@ -89,9 +89,7 @@ pub struct MetricsWorkspace {
 
 impl std::fmt::Debug for MetricsWorkspace {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MetricsWorkspace")
-            .field("config", &self.config)
-            .finish_non_exhaustive()
+        f.debug_struct("MetricsWorkspace").field("config", &self.config).finish_non_exhaustive()
     }
 }
 
@@ -136,11 +134,9 @@ impl MetricsWorkspace {
             }
         };
         self.spectrum.clear();
-        self.spectrum
-            .extend(speed.iter().map(|&s| Complex::new(s, 0.0)));
+        self.spectrum.extend(speed.iter().map(|&s| Complex::new(s, 0.0)));
         self.spectrum.resize(nfft, Complex::new(0.0, 0.0));
-        self.scratch
-            .resize(fft.get_inplace_scratch_len(), Complex::new(0.0, 0.0));
+        self.scratch.resize(fft.get_inplace_scratch_len(), Complex::new(0.0, 0.0));
         fft.process_with_scratch(&mut self.spectrum, &mut self.scratch);
 
         let peak = self.spectrum.iter().map(|z| z.norm()).fold(0.0, Real::max);
@@ -152,9 +148,7 @@ impl MetricsWorkspace {
         let last_bin = ((c.sparc_cutoff / df).floor() as usize).min(nfft - 1);
         let mag = |k: usize| self.spectrum[k].norm() / peak;
         let lo = (0..=last_bin).find(|&k| mag(k) >= c.sparc_threshold)?;
-        let hi = (lo..=last_bin)
-            .rev()
-            .find(|&k| mag(k) >= c.sparc_threshold)?;
+        let hi = (lo..=last_bin).rev().find(|&k| mag(k) >= c.sparc_threshold)?;
         if hi == lo {
             return Some(0.0);
         }
@@ -169,18 +163,10 @@ impl MetricsWorkspace {
     }
 
     /// Metrics of a finished episode.
-    pub fn metrics(
-        &mut self,
-        trace: &Trace,
-        result: &EpisodeResult,
-        limits: &RobotParams,
-    ) -> Metrics {
+    pub fn metrics(&mut self, trace: &Trace, result: &EpisodeResult, limits: &RobotParams) -> Metrics {
         let dt = trace.dt;
         let recs = &trace.records;
-        let path_length: Real = recs
-            .windows(2)
-            .map(|w| (w[1].position - w[0].position).norm())
-            .sum();
+        let path_length: Real = recs.windows(2).map(|w| (w[1].position - w[0].position).norm()).sum();
         let elapsed = result.steps as Real * dt;
         self.speeds.clear();
         self.speeds.extend(trace.speeds());
@@ -199,10 +185,8 @@ impl MetricsWorkspace {
         let rms_jerk = if moving.len() < 2 {
             0.0
         } else {
-            let sum: Real = moving
-                .windows(2)
-                .map(|w| ((w[1].acceleration - w[0].acceleration) / dt).norm_squared())
-                .sum();
+            let sum: Real =
+                moving.windows(2).map(|w| ((w[1].acceleration - w[0].acceleration) / dt).norm_squared()).sum();
             (sum / (moving.len() - 1) as Real).sqrt()
         };
         let level = self.config.reversal_level * limits.a_max;
@@ -222,8 +206,7 @@ impl MetricsWorkspace {
                 last_counted = Some(k);
             }
         }
-        let count =
-            |flag: CommandFlags| recs.iter().filter(|r| r.flags.contains(flag)).count() as u32;
+        let count = |flag: CommandFlags| recs.iter().filter(|r| r.flags.contains(flag)).count() as u32;
         Metrics {
             outcome: result.outcome,
             reached: result.reached,
@@ -231,11 +214,7 @@ impl MetricsWorkspace {
             steps: result.steps,
             completion_time: result.reached.then_some(elapsed),
             path_length,
-            average_speed: if elapsed > 0.0 {
-                path_length / elapsed
-            } else {
-                0.0
-            },
+            average_speed: if elapsed > 0.0 { path_length / elapsed } else { 0.0 },
             min_clearance: result.min_clearance,
             time_outside_field: result.time_outside_field,
             final_distance: result.final_distance,
@@ -260,10 +239,7 @@ pub fn dimensionless_jerk(speed: &[Real], fs: Real) -> Option<Real> {
     }
     let dt = 1.0 / fs;
     let duration = speed.len() as Real * dt;
-    let sum: Real = speed
-        .windows(3)
-        .map(|w| ((w[2] - 2.0 * w[1] + w[0]) / (dt * dt)).powi(2))
-        .sum();
+    let sum: Real = speed.windows(3).map(|w| ((w[2] - 2.0 * w[1] + w[0]) / (dt * dt)).powi(2)).sum();
     let scale = duration.powi(3) / (peak * peak);
     Some(-scale * sum * dt)
 }
@@ -271,9 +247,7 @@ pub fn dimensionless_jerk(speed: &[Real], fs: Real) -> Option<Real> {
 /// The log dimensionless jerk, `−ln|DJ|`.
 #[must_use]
 pub fn log_dimensionless_jerk(speed: &[Real], fs: Real) -> Option<Real> {
-    dimensionless_jerk(speed, fs)
-        .filter(|dj| *dj != 0.0)
-        .map(|dj| -dj.abs().ln())
+    dimensionless_jerk(speed, fs).filter(|dj| *dj != 0.0).map(|dj| -dj.abs().ln())
 }
 
 /// Speed peaks with hysteresis: a local maximum counts once the profile has risen at least
@@ -316,10 +290,7 @@ mod tests {
     use super::*;
 
     fn gaussian_speed() -> Vec<Real> {
-        (0..200)
-            .map(|i| -1.0 + i as Real / 100.0)
-            .map(|t| (-5.0 * t * t).exp())
-            .collect()
+        (0..200).map(|i| -1.0 + i as Real / 100.0).map(|t| (-5.0 * t * t).exp()).collect()
     }
 
     #[test]
@@ -338,29 +309,17 @@ mod tests {
     #[test]
     fn a_rougher_profile_scores_lower() {
         let smooth = gaussian_speed();
-        let rough: Vec<Real> = smooth
-            .iter()
-            .enumerate()
-            .map(|(i, s)| s + 0.05 * ((i as Real) * 0.15).sin())
-            .collect();
+        let rough: Vec<Real> = smooth.iter().enumerate().map(|(i, s)| s + 0.05 * ((i as Real) * 0.15).sin()).collect();
         let mut ws = MetricsWorkspace::new();
         assert!(ws.sparc(&rough, 100.0).unwrap() < ws.sparc(&smooth, 100.0).unwrap());
-        assert!(
-            log_dimensionless_jerk(&rough, 100.0).unwrap()
-                < log_dimensionless_jerk(&smooth, 100.0).unwrap()
-        );
+        assert!(log_dimensionless_jerk(&rough, 100.0).unwrap() < log_dimensionless_jerk(&smooth, 100.0).unwrap());
     }
 
     #[test]
     fn peaks_are_counted_with_hysteresis() {
         assert_eq!(count_peaks(&gaussian_speed(), 0.02), 1);
-        let four: Vec<Real> = (0..400)
-            .map(|i| {
-                ((i as Real) / 400.0 * 4.0 * std::f64::consts::PI)
-                    .sin()
-                    .abs()
-            })
-            .collect();
+        let four: Vec<Real> =
+            (0..400).map(|i| ((i as Real) / 400.0 * 4.0 * std::f64::consts::PI).sin().abs()).collect();
         assert_eq!(count_peaks(&four, 0.02), 4);
         // Ripples smaller than the prominence do not count.
         let flat: Vec<Real> = (0..100).map(|i| 1.0 + 0.001 * ((i % 2) as Real)).collect();

@@ -26,9 +26,7 @@ pub enum Motion {
 
 impl Default for Motion {
     fn default() -> Self {
-        Motion::ConstantVelocity {
-            velocity: [0.0, 0.0],
-        }
+        Motion::ConstantVelocity { velocity: [0.0, 0.0] }
     }
 }
 
@@ -49,21 +47,13 @@ impl ObstacleSpec {
     /// A static obstacle.
     #[must_use]
     pub fn fixed(x: Real, y: Real, radius: Real) -> Self {
-        ObstacleSpec {
-            centre: [x, y],
-            radius,
-            motion: Motion::default(),
-        }
+        ObstacleSpec { centre: [x, y], radius, motion: Motion::default() }
     }
 
     /// An obstacle moving at constant velocity.
     #[must_use]
     pub fn moving(x: Real, y: Real, vx: Real, vy: Real, radius: Real) -> Self {
-        ObstacleSpec {
-            centre: [x, y],
-            radius,
-            motion: Motion::ConstantVelocity { velocity: [vx, vy] },
-        }
+        ObstacleSpec { centre: [x, y], radius, motion: Motion::ConstantVelocity { velocity: [vx, vy] } }
     }
 
     /// The state at `t = 0`.
@@ -72,11 +62,7 @@ impl ObstacleSpec {
         let velocity = match self.motion {
             Motion::ConstantVelocity { velocity } => Vec2::from(velocity),
         };
-        ObstacleState {
-            position: Vec2::from(self.centre),
-            velocity,
-            radius: self.radius,
-        }
+        ObstacleState { position: Vec2::from(self.centre), velocity, radius: self.radius }
     }
 
     /// Advances `state` by one step of `dt` (the simulator calls this after the robot moved).
@@ -114,9 +100,6 @@ pub struct TargetSpec {
 impl TargetSpec {
     #[must_use]
     pub fn initial_state(&self) -> TargetState {
-        TargetState {
-            position: Vec2::from(self.position),
-            velocity: Vec2::from(self.velocity),
-        }
+        TargetState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity) }
     }
 }

@@ -67,10 +67,7 @@ pub struct Command {
 impl Command {
     #[must_use]
     pub fn force(tau: Vec2) -> Self {
-        Command {
-            tau,
-            flags: CommandFlags::NONE,
-        }
+        Command { tau, flags: CommandFlags::NONE }
     }
 }
 

@@ -97,9 +97,6 @@ impl RobotSpec {
 
     #[must_use]
     pub fn start_state(&self) -> RobotState {
-        RobotState {
-            position: Vec2::from(self.position),
-            velocity: Vec2::from(self.velocity),
-        }
+        RobotState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity) }
     }
 }

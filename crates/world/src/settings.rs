@@ -36,14 +36,8 @@ impl SettingValue {
     pub fn number(&self, key: &str) -> Result<f64, SettingError> {
         match self {
             SettingValue::Number(x) if x.is_finite() => Ok(*x),
-            SettingValue::Number(x) => Err(SettingError::invalid(
-                key,
-                format!("must be finite, got {x}"),
-            )),
-            other => Err(SettingError::invalid(
-                key,
-                format!("expected a number, got {other}"),
-            )),
+            SettingValue::Number(x) => Err(SettingError::invalid(key, format!("must be finite, got {x}"))),
+            other => Err(SettingError::invalid(key, format!("expected a number, got {other}"))),
         }
     }
 
@@ -53,10 +47,7 @@ impl SettingValue {
         if x > 0.0 {
             Ok(x)
         } else {
-            Err(SettingError::invalid(
-                key,
-                format!("must be positive, got {x}"),
-            ))
+            Err(SettingError::invalid(key, format!("must be positive, got {x}")))
         }
     }
 
@@ -66,10 +57,7 @@ impl SettingValue {
         if x >= 0.0 {
             Ok(x)
         } else {
-            Err(SettingError::invalid(
-                key,
-                format!("must be zero or positive, got {x}"),
-            ))
+            Err(SettingError::invalid(key, format!("must be zero or positive, got {x}")))
         }
     }
 
@@ -79,10 +67,7 @@ impl SettingValue {
             SettingValue::Bool(b) => Ok(*b),
             SettingValue::Number(x) if *x == 1.0 => Ok(true),
             SettingValue::Number(x) if *x == 0.0 => Ok(false),
-            other => Err(SettingError::invalid(
-                key,
-                format!("expected true or false, got {other}"),
-            )),
+            other => Err(SettingError::invalid(key, format!("expected true or false, got {other}"))),
         }
     }
 
@@ -90,10 +75,7 @@ impl SettingValue {
     pub fn text(&self, key: &str) -> Result<&str, SettingError> {
         match self {
             SettingValue::Text(s) => Ok(s),
-            other => Err(SettingError::invalid(
-                key,
-                format!("expected a name, got {other}"),
-            )),
+            other => Err(SettingError::invalid(key, format!("expected a name, got {other}"))),
         }
     }
 }
@@ -122,17 +104,11 @@ pub enum SettingError {
 
 impl SettingError {
     pub fn invalid(key: &str, problem: impl Into<String>) -> Self {
-        SettingError::Invalid {
-            key: key.to_string(),
-            problem: problem.into(),
-        }
+        SettingError::Invalid { key: key.to_string(), problem: problem.into() }
     }
 
     pub fn unknown(key: &str, known: &[&str]) -> Self {
-        SettingError::Unknown {
-            key: key.to_string(),
-            known: known.join(", "),
-        }
+        SettingError::Unknown { key: key.to_string(), known: known.join(", ") }
     }
 }
 
@@ -162,10 +138,7 @@ mod tests {
         assert_eq!(SettingValue::parse("true"), SettingValue::Bool(true));
         assert_eq!(SettingValue::parse(" off "), SettingValue::Bool(false));
         assert_eq!(SettingValue::parse("2.5e-1"), SettingValue::Number(0.25));
-        assert_eq!(
-            SettingValue::parse("corrected"),
-            SettingValue::Text("corrected".into())
-        );
+        assert_eq!(SettingValue::parse("corrected"), SettingValue::Text("corrected".into()));
     }
 
     #[test]

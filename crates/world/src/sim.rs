@@ -55,11 +55,7 @@ pub struct SimConfig {
 
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig {
-            stop_on_collision: true,
-            completion: None,
-            max_steps: None,
-        }
+        SimConfig { stop_on_collision: true, completion: None, max_steps: None }
     }
 }
 
@@ -150,11 +146,7 @@ impl<'s> Simulator<'s> {
     /// Starts an episode of `scenario` and resets `planner` on its initial observation.
     ///
     /// The scenario is assumed valid ([`Scenario::validate`]).
-    pub fn new<P: Planner + ?Sized>(
-        scenario: &'s Scenario,
-        planner: &mut P,
-        config: SimConfig,
-    ) -> Self {
+    pub fn new<P: Planner + ?Sized>(scenario: &'s Scenario, planner: &mut P, config: SimConfig) -> Self {
         let params = scenario.robot.params();
         let inverse_inertia = params.inertia.try_inverse().unwrap_or_else(Mat2::identity);
         let mut sim = Simulator {
@@ -166,11 +158,7 @@ impl<'s> Simulator<'s> {
             limit: config.max_steps.unwrap_or_else(|| scenario.step_limit()),
             robot: scenario.robot.start_state(),
             target: scenario.target.initial_state(),
-            obstacles: scenario
-                .obstacles
-                .iter()
-                .map(|o| o.initial_state())
-                .collect(),
+            obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
             step: 0,
             finished: None,
             reached: false,
@@ -180,13 +168,9 @@ impl<'s> Simulator<'s> {
             invalid_commands: 0,
         };
         planner.reset(&sim.observation());
-        sim.rule = config
-            .completion
-            .unwrap_or_else(|| planner.completion_rule());
+        sim.rule = config.completion.unwrap_or_else(|| planner.completion_rule());
         sim.min_clearance = sim.clearance();
-        if sim.rule == CompletionRule::AfterStep
-            && sim.distance_to_target() <= scenario.completion_tolerance
-        {
+        if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
             sim.reached = true;
             sim.finished = Some(Outcome::Reached);
         }
@@ -267,10 +251,7 @@ impl<'s> Simulator<'s> {
     fn clearance(&self) -> Option<Real> {
         let p = self.robot.position;
         let r = self.params.radius;
-        self.obstacles
-            .iter()
-            .map(|o| (o.position - p).norm() - o.radius - r)
-            .min_by(Real::total_cmp)
+        self.obstacles.iter().map(|o| (o.position - p).norm() - o.radius - r).min_by(Real::total_cmp)
     }
 
     /// Takes one step. Call only while [`Simulator::finished`] is `None`.
@@ -285,10 +266,7 @@ impl<'s> Simulator<'s> {
             tau = Vec2::zeros();
         }
         let tau = clamp_norm(tau, self.params.tau0);
-        let acc = clamp_norm(
-            self.inverse_inertia * (tau - self.params.body_force),
-            self.params.a_max,
-        );
+        let acc = clamp_norm(self.inverse_inertia * (tau - self.params.body_force), self.params.a_max);
 
         let p0 = self.robot.position;
         let v0 = self.robot.velocity;
@@ -337,26 +315,18 @@ impl<'s> Simulator<'s> {
             self.first_collision_step = Some(self.step);
         }
         let done_reaching = match self.rule {
-            CompletionRule::AfterStep => {
-                record.distance_to_target <= self.scenario.completion_tolerance
-            }
+            CompletionRule::AfterStep => record.distance_to_target <= self.scenario.completion_tolerance,
             CompletionRule::BeforeStep => pre_distance <= self.scenario.completion_tolerance,
         };
         if self.first_collision_step.is_some() && self.config.stop_on_collision {
             self.finished = Some(Outcome::Collided);
         } else if done_reaching {
             self.reached = true;
-            self.finished = Some(if self.first_collision_step.is_some() {
-                Outcome::Collided
-            } else {
-                Outcome::Reached
-            });
+            self.finished =
+                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::Reached });
         } else if self.step >= self.limit {
-            self.finished = Some(if self.first_collision_step.is_some() {
-                Outcome::Collided
-            } else {
-                Outcome::TimedOut
-            });
+            self.finished =
+                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::TimedOut });
         }
         record
     }
@@ -378,11 +348,7 @@ impl<'s> Simulator<'s> {
     }
 
     /// Runs to the end, appending every state (the initial one first) to `trace`.
-    pub fn run_to_end<P: Planner + ?Sized>(
-        &mut self,
-        planner: &mut P,
-        trace: &mut Trace,
-    ) -> EpisodeResult {
+    pub fn run_to_end<P: Planner + ?Sized>(&mut self, planner: &mut P, trace: &mut Trace) -> EpisodeResult {
         trace.dt = self.scenario.dt;
         trace.records.push(self.initial_record());
         while self.finished.is_none() {

@@ -24,10 +24,7 @@ fn err(text: &str) -> ScenarioError {
 
 fn assert_field(e: &ScenarioError, field: &str, words: &str) {
     assert_eq!(e.field(), Some(field), "{e}");
-    assert!(
-        e.to_string().contains(words),
-        "`{e}` should mention `{words}`"
-    );
+    assert!(e.to_string().contains(words), "`{e}` should mention `{words}`");
 }
 
 #[test]
@@ -74,9 +71,7 @@ fn unknown_and_missing_fields() {
 fn wrong_types_name_the_path() {
     let e = err(&with(|v| v["robot"]["v_max"] = "fast".into()));
     assert_field(&e, "robot.v_max", "invalid type");
-    let e = err(&with(|v| {
-        v["obstacles"][0]["radius"] = serde_json::Value::Null
-    }));
+    let e = err(&with(|v| v["obstacles"][0]["radius"] = serde_json::Value::Null));
     assert_field(&e, "obstacles[0].radius", "invalid type");
 }
 
@@ -125,33 +120,21 @@ fn negative_or_zero_sizes_and_limits() {
     assert_field(&e, "robot.radius", "zero or positive");
     let e = err(&with(|v| v["max_steps"] = 0.into()));
     assert_field(&e, "max_steps", "at least 1");
-    let e = err(&with(|v| {
-        v["robot"]["inertia"] = serde_json::json!([[1, 0], [0, -1]])
-    }));
+    let e = err(&with(|v| v["robot"]["inertia"] = serde_json::json!([[1, 0], [0, -1]])));
     assert_field(&e, "robot.inertia", "positive definite");
 }
 
 #[test]
 fn geometry_errors() {
-    let e = err(&with(|v| {
-        v["robot"]["position"] = serde_json::json!([1.5, 1.5])
-    }));
+    let e = err(&with(|v| v["robot"]["position"] = serde_json::json!([1.5, 1.5])));
     assert_field(&e, "robot.position", "starts inside obstacles[0]");
-    let e = err(&with(|v| {
-        v["target"]["position"] = serde_json::json!([1.6, 1.5])
-    }));
+    let e = err(&with(|v| v["target"]["position"] = serde_json::json!([1.6, 1.5])));
     assert_field(&e, "target.position", "inside obstacles[0]");
-    let e = err(&with(|v| {
-        v["robot"]["position"] = serde_json::json!([-1, 0])
-    }));
+    let e = err(&with(|v| v["robot"]["position"] = serde_json::json!([-1, 0])));
     assert_field(&e, "robot.position", "outside the field");
-    let e = err(&with(|v| {
-        v["target"]["position"] = serde_json::json!([6, 4])
-    }));
+    let e = err(&with(|v| v["target"]["position"] = serde_json::json!([6, 4])));
     assert_field(&e, "target.position", "outside the field");
-    let e = err(&with(|v| {
-        v["target"]["position"] = serde_json::json!([0.05, 0])
-    }));
+    let e = err(&with(|v| v["target"]["position"] = serde_json::json!([0.05, 0])));
     assert_field(&e, "target.position", "completion tolerance");
     let e = err(&with(|v| v["field"]["right"] = 0.into()));
     assert_field(&e, "field.right", "no area");
@@ -161,15 +144,8 @@ fn geometry_errors() {
 
 #[test]
 fn machine_protecting_limits_are_stated() {
-    let limits = world::Limits {
-        max_obstacles: 2,
-        max_steps: 1000,
-    };
-    let e = Scenario::from_json_with(
-        &with(|v| v["max_steps"] = 1_000_000_000_000u64.into()),
-        &limits,
-    )
-    .unwrap_err();
+    let limits = world::Limits { max_obstacles: 2, max_steps: 1000 };
+    let e = Scenario::from_json_with(&with(|v| v["max_steps"] = 1_000_000_000_000u64.into()), &limits).unwrap_err();
     assert_field(&e, "max_steps", "exceeds the limit of 1000 steps");
     let e = Scenario::from_json_with(
         &with(|v| {
@@ -200,10 +176,7 @@ fn the_appendix_format_is_read_and_converted() {
     assert_eq!(s.name, "mfile_move1_diag_headon");
     assert_eq!(s.max_steps, 150);
     assert_eq!(s.dt, 0.03125);
-    assert_eq!(
-        s.obstacles[0],
-        ObstacleSpec::moving(7.1, 7.0, -2.8284271247461903, -2.8284271247461903, 0.5)
-    );
+    assert_eq!(s.obstacles[0], ObstacleSpec::moving(7.1, 7.0, -2.8284271247461903, -2.8284271247461903, 0.5));
     let w = &s.settings["wilschut"];
     assert_eq!(w["alpha_v"], world::SettingValue::Number(4.47213595499958));
     assert_eq!(w["escape_weight_base"], world::SettingValue::Number(20.0));
@@ -211,15 +184,13 @@ fn the_appendix_format_is_read_and_converted() {
     // Appendix files are checked like ours.
     let e = Scenario::from_json(&text.replace("[7.1, 7.0,", "[0.1, 0.1,")).unwrap_err();
     assert_field(&e, "robot.position", "starts inside obstacles[0]");
-    let e =
-        Scenario::from_json(&text.replace("\"VO\": 4,", "\"VO\": 4, \"Colour\": 1,")).unwrap_err();
+    let e = Scenario::from_json(&text.replace("\"VO\": 4,", "\"VO\": 4, \"Colour\": 1,")).unwrap_err();
     assert!(e.to_string().contains("unknown field `Colour`"), "{e}");
 }
 
 #[test]
 fn every_golden_scenario_reads() {
-    let dir =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/golden/scenarios");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/golden/scenarios");
     let Ok(entries) = std::fs::read_dir(&dir) else {
         eprintln!("skipped: {} not present", dir.display());
         return;

@@ -16,12 +16,7 @@ impl Planner for Constant {
 
 fn open_field() -> Scenario {
     let mut s = Scenario::report("open", vec![]);
-    s.field = world::Field {
-        left: -100.0,
-        bottom: -100.0,
-        right: 100.0,
-        top: 100.0,
-    };
+    s.field = world::Field { left: -100.0, bottom: -100.0, right: 100.0, top: 100.0 };
     s.target.position = [90.0, 90.0];
     s
 }
@@ -48,13 +43,7 @@ fn constant_force_gives_closed_form_constant_acceleration_motion() {
         let t = rec.t;
         let p = v0 * t + a * (0.5 * t * t);
         let v = v0 + a * t;
-        assert!(
-            (rec.position - p).norm() < 1e-12,
-            "step {}: {:?} vs {:?}",
-            rec.step,
-            rec.position,
-            p
-        );
+        assert!((rec.position - p).norm() < 1e-12, "step {}: {:?} vs {:?}", rec.step, rec.position, p);
         assert!((rec.velocity - v).norm() < 1e-12);
         if rec.step > 0 {
             assert!((rec.acceleration - a).norm() < 1e-9);
@@ -70,12 +59,7 @@ fn force_acceleration_and_speed_limits_hold() {
     s.max_steps = 200;
     // Ask for 50 N: the world gives tau0 = 5 N, |a| = 5 m/s², and the speed stops at 4 m/s.
     let mut trace = Trace::new();
-    Simulator::run(
-        &s,
-        &mut Constant(vec2(30.0, 40.0)),
-        SimConfig::default(),
-        &mut trace,
-    );
+    Simulator::run(&s, &mut Constant(vec2(30.0, 40.0)), SimConfig::default(), &mut trace);
     let dir = vec2(0.6, 0.8);
     for rec in &trace.records[1..] {
         assert!((rec.tau.norm() - 5.0).abs() < 1e-12);
@@ -91,12 +75,7 @@ fn force_acceleration_and_speed_limits_hold() {
     // An acceleration limit below tau0/m binds on its own.
     s.robot.a_max = 2.0;
     s.robot.tau0 = Some(5.0);
-    Simulator::run(
-        &s,
-        &mut Constant(vec2(5.0, 0.0)),
-        SimConfig::default(),
-        &mut trace,
-    );
+    Simulator::run(&s, &mut Constant(vec2(5.0, 0.0)), SimConfig::default(), &mut trace);
     assert!((trace.records[1].acceleration.norm() - 2.0).abs() < 1e-12);
 }
 
@@ -105,22 +84,14 @@ fn a_non_finite_command_is_counted_and_ignored() {
     let mut s = open_field();
     s.max_steps = 5;
     let mut trace = Trace::new();
-    let r = Simulator::run(
-        &s,
-        &mut Constant(vec2(f64::NAN, 1.0)),
-        SimConfig::default(),
-        &mut trace,
-    );
+    let r = Simulator::run(&s, &mut Constant(vec2(f64::NAN, 1.0)), SimConfig::default(), &mut trace);
     assert_eq!(r.invalid_commands, 5);
     assert!(trace.records.iter().all(|r| r.position == Vec2::zeros()));
 }
 
 /// A robot at rest, and an obstacle at 4 m/s that jumps over it between two samples.
 fn crossing(offset: f64) -> Scenario {
-    let mut s = Scenario::report(
-        "crossing",
-        vec![ObstacleSpec::moving(0.93, 1.0 + offset, 4.0, 0.0, 0.01)],
-    );
+    let mut s = Scenario::report("crossing", vec![ObstacleSpec::moving(0.93, 1.0 + offset, 4.0, 0.0, 0.01)]);
     s.robot.position = [1.0, 1.0];
     s.max_steps = 3;
     s
@@ -130,12 +101,7 @@ fn crossing(offset: f64) -> Scenario {
 fn a_fast_obstacle_crossing_between_samples_is_a_collision() {
     let s = crossing(0.005);
     let mut trace = Trace::new();
-    let r = Simulator::run(
-        &s,
-        &mut Constant(Vec2::zeros()),
-        SimConfig::default(),
-        &mut trace,
-    );
+    let r = Simulator::run(&s, &mut Constant(Vec2::zeros()), SimConfig::default(), &mut trace);
     // Sampled clearances: 0.07 − 0.01 before, 0.055 − 0.01 after: both positive.
     assert!(trace.records[0].clearance.unwrap() > 0.05);
     assert!(trace.records[1].clearance.unwrap() > 0.04);
@@ -145,12 +111,7 @@ fn a_fast_obstacle_crossing_between_samples_is_a_collision() {
     assert!((r.min_clearance.unwrap() - (0.005 - 0.01)).abs() < 1e-12);
 
     // 0.02 m off the robot's line it passes at 0.01 m clearance: no collision.
-    let r = Simulator::run(
-        &crossing(0.02),
-        &mut Constant(Vec2::zeros()),
-        SimConfig::default(),
-        &mut trace,
-    );
+    let r = Simulator::run(&crossing(0.02), &mut Constant(Vec2::zeros()), SimConfig::default(), &mut trace);
     assert_eq!(r.outcome, Outcome::TimedOut);
     assert!((r.min_clearance.unwrap() - 0.01).abs() < 1e-12);
 }
@@ -159,10 +120,7 @@ fn a_fast_obstacle_crossing_between_samples_is_a_collision() {
 fn without_stop_on_collision_the_robot_drives_through_and_both_are_recorded() {
     let s = Scenario::report("through", vec![ObstacleSpec::fixed(2.0, 2.0, 0.5)]);
     let mut trace = Trace::new();
-    let cfg = SimConfig {
-        stop_on_collision: false,
-        ..SimConfig::default()
-    };
+    let cfg = SimConfig { stop_on_collision: false, ..SimConfig::default() };
     let r = Simulator::run(&s, &mut StraightLine, cfg, &mut trace);
     assert!(r.reached && r.collided);
     assert_eq!(r.outcome, Outcome::Collided);
@@ -181,10 +139,7 @@ fn the_straight_line_planner_reaches_an_open_target_and_the_rules_differ_by_one_
     assert_eq!(after.outcome, Outcome::Reached);
     assert!(trace.records.last().unwrap().distance_to_target <= 0.1);
     assert!(trace.records[trace.records.len() - 2].distance_to_target > 0.1);
-    let cfg = SimConfig {
-        completion: Some(world::CompletionRule::BeforeStep),
-        ..SimConfig::default()
-    };
+    let cfg = SimConfig { completion: Some(world::CompletionRule::BeforeStep), ..SimConfig::default() };
     let before = Simulator::run(&s, &mut StraightLine, cfg, &mut trace);
     assert_eq!(before.steps, after.steps + 1);
 }
@@ -200,21 +155,13 @@ fn time_outside_the_field_is_recorded() {
     assert_eq!(r.time_outside_field, 0.0);
     // Pushed downwards, it leaves the field at once and stays out.
     s.max_steps = 32;
-    let r = Simulator::run(
-        &s,
-        &mut Constant(vec2(0.0, -5.0)),
-        SimConfig::default(),
-        &mut trace,
-    );
+    let r = Simulator::run(&s, &mut Constant(vec2(0.0, -5.0)), SimConfig::default(), &mut trace);
     assert_eq!(r.time_outside_field, 1.0);
 }
 
 #[test]
 fn a_moving_target_and_obstacles_advance_by_v_dt() {
-    let mut s = Scenario::report(
-        "moving",
-        vec![ObstacleSpec::moving(3.0, 1.0, -1.0, 0.5, 0.2)],
-    );
+    let mut s = Scenario::report("moving", vec![ObstacleSpec::moving(3.0, 1.0, -1.0, 0.5, 0.2)]);
     s.target.velocity = [-0.5, 0.0];
     s.max_steps = 10;
     let mut sim = Simulator::new(&s, &mut Constant(Vec2::zeros()), SimConfig::default());

@@ -37,9 +37,7 @@ pub(crate) fn looks_like(keys: &serde_json::Map<String, serde_json::Value>) -> b
 }
 
 /// The names the `wilschut` planner gives to the entries of `Constants`, in order.
-pub const CONSTANT_KEYS: [&str; 9] = [
-    "m", "n", "k", "alpha_p", "alpha_v", "eta", "rho_r", "rho_0", "a_max",
-];
+pub const CONSTANT_KEYS: [&str; 9] = ["m", "n", "k", "alpha_p", "alpha_v", "eta", "rho_r", "rho_0", "a_max"];
 
 /// A scenario file as `run_scenario.m` reads it.
 #[derive(Debug, Clone, Deserialize)]
@@ -102,10 +100,7 @@ impl AppendixScenario {
     /// Converts to the project's format. The step counter `Reality[1]` must be 0.
     pub fn into_scenario(self) -> Result<Scenario, ScenarioError> {
         if self.Reality[1] != 0.0 {
-            return Err(ScenarioError::invalid(
-                "Reality[1]",
-                "the step counter must start at 0",
-            ));
+            return Err(ScenarioError::invalid("Reality[1]", "the step counter must start at 0"));
         }
         let [x, y, vx, vy, _a, _dist, _nx, _ny, v_max, a_max, mass] = self.Robot;
         let mut wilschut = Settings::new();
@@ -125,19 +120,10 @@ impl AppendixScenario {
         settings.insert("wilschut".to_string(), wilschut);
         let [l, b, r, u] = self.Field;
         Ok(Scenario {
-            name: if self.name.is_empty() {
-                "appendix".into()
-            } else {
-                self.name
-            },
+            name: if self.name.is_empty() { "appendix".into() } else { self.name },
             description: self.source,
             source: "report appendix A.6 (Algorithm() parameter arrays)".into(),
-            field: Field {
-                left: l,
-                bottom: b,
-                right: r,
-                top: u,
-            },
+            field: Field { left: l, bottom: b, right: r, top: u },
             dt: self.Reality[0],
             max_steps: self.MaxSteps,
             time_limit: None,

@@ -69,10 +69,7 @@ pub struct Limits {
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits {
-            max_obstacles: 100_000,
-            max_steps: 10_000_000,
-        }
+        Limits { max_obstacles: 100_000, max_steps: 10_000_000 }
     }
 }
 
@@ -82,28 +79,16 @@ pub enum ScenarioError {
     #[error("the file is empty")]
     Empty,
     #[error("not valid JSON: {message} (line {line}, column {column})")]
-    Syntax {
-        message: String,
-        line: usize,
-        column: usize,
-    },
+    Syntax { message: String, line: usize, column: usize },
     #[error("field `{path}`: {message} (line {line}, column {column})")]
-    Schema {
-        path: String,
-        message: String,
-        line: usize,
-        column: usize,
-    },
+    Schema { path: String, message: String, line: usize, column: usize },
     #[error("field `{field}`: {problem}")]
     Invalid { field: String, problem: String },
 }
 
 impl ScenarioError {
     pub fn invalid(field: impl Into<String>, problem: impl Into<String>) -> Self {
-        ScenarioError::Invalid {
-            field: field.into(),
-            problem: problem.into(),
-        }
+        ScenarioError::Invalid { field: field.into(), problem: problem.into() }
     }
 
     /// The field the error is about, when there is one.
@@ -133,27 +118,14 @@ pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T
                 return Err(syntax(&inner));
             }
             let message = strip_location(&inner.to_string());
-            let path = if path == "." {
-                "(top level)".to_string()
-            } else {
-                path
-            };
-            Err(ScenarioError::Schema {
-                path,
-                message,
-                line: inner.line(),
-                column: inner.column(),
-            })
+            let path = if path == "." { "(top level)".to_string() } else { path };
+            Err(ScenarioError::Schema { path, message, line: inner.line(), column: inner.column() })
         }
     }
 }
 
 fn syntax(e: &serde_json::Error) -> ScenarioError {
-    ScenarioError::Syntax {
-        message: strip_location(&e.to_string()),
-        line: e.line(),
-        column: e.column(),
-    }
+    ScenarioError::Syntax { message: strip_location(&e.to_string()), line: e.line(), column: e.column() }
 }
 
 /// serde_json appends " at line L column C"; we report the location in our own words.
@@ -190,10 +162,7 @@ impl Scenario {
                 a_max: 5.0,
                 tau0: None,
             },
-            target: TargetSpec {
-                position: [4.0, 4.0],
-                velocity: [0.0, 0.0],
-            },
+            target: TargetSpec { position: [4.0, 4.0], velocity: [0.0, 0.0] },
             obstacles,
             settings: BTreeMap::new(),
         }
@@ -267,10 +236,7 @@ impl Scenario {
         if self.max_steps > limits.max_steps {
             return Err(E::invalid(
                 "max_steps",
-                format!(
-                    "{} exceeds the limit of {} steps",
-                    self.max_steps, limits.max_steps
-                ),
+                format!("{} exceeds the limit of {} steps", self.max_steps, limits.max_steps),
             ));
         }
         if let Some(t) = self.time_limit {
@@ -285,30 +251,21 @@ impl Scenario {
         positive("completion_tolerance", self.completion_tolerance)?;
 
         let f = &self.field;
-        for (name, x) in [
-            ("field.left", f.left),
-            ("field.bottom", f.bottom),
-            ("field.right", f.right),
-            ("field.top", f.top),
-        ] {
+        for (name, x) in
+            [("field.left", f.left), ("field.bottom", f.bottom), ("field.right", f.right), ("field.top", f.top)]
+        {
             finite(name, x)?;
         }
         if f.right <= f.left {
             return Err(E::invalid(
                 "field.right",
-                format!(
-                    "must exceed field.left ({} <= {}): the field has no area",
-                    f.right, f.left
-                ),
+                format!("must exceed field.left ({} <= {}): the field has no area", f.right, f.left),
             ));
         }
         if f.top <= f.bottom {
             return Err(E::invalid(
                 "field.top",
-                format!(
-                    "must exceed field.bottom ({} <= {}): the field has no area",
-                    f.top, f.bottom
-                ),
+                format!("must exceed field.bottom ({} <= {}): the field has no area", f.top, f.bottom),
             ));
         }
 
@@ -325,10 +282,7 @@ impl Scenario {
             // Sylvester's criterion: leading minors positive.
             let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
             if !sym || m[0][0] <= 0.0 || det <= 0.0 {
-                return Err(E::invalid(
-                    "robot.inertia",
-                    "must be symmetric positive definite",
-                ));
+                return Err(E::invalid("robot.inertia", "must be symmetric positive definite"));
             }
         }
         finite2("robot.body_force", r.body_force)?;
@@ -340,10 +294,7 @@ impl Scenario {
         let start = Vec2::from(r.position);
         let speed = Vec2::from(r.velocity).norm();
         if speed > r.v_max * (1.0 + 1e-12) {
-            return Err(E::invalid(
-                "robot.velocity",
-                format!("start speed {speed} exceeds v_max {}", r.v_max),
-            ));
+            return Err(E::invalid("robot.velocity", format!("start speed {speed} exceeds v_max {}", r.v_max)));
         }
 
         finite2("target.position", self.target.position)?;
@@ -353,35 +304,22 @@ impl Scenario {
         if self.obstacles.len() > limits.max_obstacles {
             return Err(E::invalid(
                 "obstacles",
-                format!(
-                    "{} obstacles exceed the limit of {}",
-                    self.obstacles.len(),
-                    limits.max_obstacles
-                ),
+                format!("{} obstacles exceed the limit of {}", self.obstacles.len(), limits.max_obstacles),
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             finite2(&format!("obstacles[{i}].centre"), o.centre)?;
             positive(&format!("obstacles[{i}].radius"), o.radius)?;
             if !o.motion_is_finite() {
-                return Err(E::invalid(
-                    format!("obstacles[{i}].motion"),
-                    "must hold finite numbers",
-                ));
+                return Err(E::invalid(format!("obstacles[{i}].motion"), "must hold finite numbers"));
             }
         }
 
         if !f.contains(start) {
-            return Err(E::invalid(
-                "robot.position",
-                format!("({}, {}) lies outside the field", start.x, start.y),
-            ));
+            return Err(E::invalid("robot.position", format!("({}, {}) lies outside the field", start.x, start.y)));
         }
         if !f.contains(target) {
-            return Err(E::invalid(
-                "target.position",
-                format!("({}, {}) lies outside the field", target.x, target.y),
-            ));
+            return Err(E::invalid("target.position", format!("({}, {}) lies outside the field", target.x, target.y)));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             let c = Vec2::from(o.centre);
@@ -389,19 +327,13 @@ impl Scenario {
             if (start - c).norm() < reach {
                 return Err(E::invalid(
                     "robot.position",
-                    format!(
-                        "the robot starts inside obstacles[{i}] (centre ({}, {}), radius {})",
-                        c.x, c.y, o.radius
-                    ),
+                    format!("the robot starts inside obstacles[{i}] (centre ({}, {}), radius {})", c.x, c.y, o.radius),
                 ));
             }
             if (target - c).norm() < reach {
                 return Err(E::invalid(
                     "target.position",
-                    format!(
-                        "the target lies inside obstacles[{i}] (centre ({}, {}), radius {})",
-                        c.x, c.y, o.radius
-                    ),
+                    format!("the target lies inside obstacles[{i}] (centre ({}, {}), radius {})", c.x, c.y, o.radius),
                 ));
             }
         }
@@ -423,10 +355,7 @@ fn compact_number_arrays(pretty: &str) -> String {
     while i < bytes.len() {
         if bytes[i] == b'[' {
             if let Some(end) = number_array_end(bytes, i) {
-                let inner: String = pretty[i..=end]
-                    .split_whitespace()
-                    .collect::<Vec<_>>()
-                    .join(" ");
+                let inner: String = pretty[i..=end].split_whitespace().collect::<Vec<_>>().join(" ");
                 out.push_str(&inner.replace("[ ", "[").replace(" ]", "]"));
                 i = end + 1;
                 continue;
@@ -462,10 +391,7 @@ fn finite(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(
-            field,
-            format!("must be finite, got {x}"),
-        ))
+        Err(ScenarioError::invalid(field, format!("must be finite, got {x}")))
     }
 }
 
@@ -473,10 +399,7 @@ fn finite2(field: &str, v: [Real; 2]) -> Result<(), ScenarioError> {
     if v.iter().all(|c| c.is_finite()) {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(
-            field,
-            format!("must be finite, got [{}, {}]", v[0], v[1]),
-        ))
+        Err(ScenarioError::invalid(field, format!("must be finite, got [{}, {}]", v[0], v[1])))
     }
 }
 
@@ -485,10 +408,7 @@ fn positive(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x > 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(
-            field,
-            format!("must be positive, got {x}"),
-        ))
+        Err(ScenarioError::invalid(field, format!("must be positive, got {x}")))
     }
 }
 
@@ -497,9 +417,6 @@ fn non_negative(field: &str, x: Real) -> Result<(), ScenarioError> {
     if x >= 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(
-            field,
-            format!("must be zero or positive, got {x}"),
-        ))
+        Err(ScenarioError::invalid(field, format!("must be zero or positive, got {x}")))
     }
 }
