@@ -28,4 +28,6 @@ pub mod io;
 pub mod planners;
 pub mod plot;
 pub mod reproduce;
+pub mod stats;
+pub mod sweep;
 pub mod table;

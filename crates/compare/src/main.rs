@@ -26,6 +26,86 @@ enum Command {
     Scenarios(ScenariosArgs),
     /// Reproduce the report's chapter 7 and 8 experiments: table, claims and figures.
     Reproduce(ReproduceArgs),
+    /// Run a parameter sweep: every scenario × planner × axis value, in parallel.
+    Sweep(SweepArgs),
+    /// Join the outputs of the shards of one sweep into the output of a single run.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct SweepArgs {
+    /// The sweep file (JSON); see the README for its format.
+    spec: PathBuf,
+    /// Output folder; default results/sweeps/<name>.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only part K of N of the cells (cells i with i mod N = K-1), for job arrays.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Continue a sweep that was interrupted, from its manifest.
+    #[arg(long)]
+    resume: bool,
+    /// Cells per batch: rows are flushed and the manifest updated after each.
+    #[arg(long, default_value_t = 2048)]
+    batch: u64,
+    /// Refuse sweeps with more cells than this.
+    #[arg(long, default_value_t = 20_000_000)]
+    max_cells: u64,
+    /// Refuse scenarios with more obstacles than this.
+    #[arg(long, default_value_t = 100_000)]
+    max_obstacles: usize,
+    /// Refuse scenarios with a step limit above this.
+    #[arg(long, default_value_t = 10_000_000)]
+    max_steps_limit: u64,
+    /// Do not print the summary.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, clap::Args)]
+struct MergeArgs {
+    /// Where to write the merged output.
+    #[arg(long)]
+    out: PathBuf,
+    /// The shard output folders, in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+}
+
+fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
+    use compare::sweep::{RunOptions, Shard, Sweep, SweepLimits};
+    let limits = SweepLimits {
+        scenario: Limits { max_obstacles: args.max_obstacles, max_steps: args.max_steps_limit },
+        max_cells: args.max_cells,
+    };
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
+    if args.threads == Some(0) {
+        return Err(input("--threads: must be at least 1"));
+    }
+    let sweep = Sweep::load(&args.spec, &limits)?;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/sweeps").join(&sweep.name));
+    let opts = RunOptions {
+        out: out.clone(),
+        shard,
+        threads: args.threads,
+        resume: args.resume,
+        batch: args.batch,
+        progress: true,
+    };
+    let outcome = compare::sweep::run(&sweep, &opts)?;
+    if !args.quiet {
+        print!("{}", outcome.summary);
+        eprintln!(
+            "{} episodes in {}{}",
+            outcome.cells,
+            out.display(),
+            if outcome.resumed_from > 0 { format!(" (resumed after {})", outcome.resumed_from) } else { String::new() }
+        );
+    }
+    Ok(())
 }
 
 #[derive(Debug, clap::Args)]
@@ -139,13 +219,16 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match &cli.command {
-        Command::Run(a) => run(a),
-        Command::Reproduce(a) => reproduce(a),
-        Command::Scenarios(a) => {
-            compare::bench::write_all(&a.golden, &a.out).map(|n| println!("wrote {n} scenarios to {}", a.out.display()))
-        }
-    };
+    let result =
+        match &cli.command {
+            Command::Run(a) => run(a),
+            Command::Reproduce(a) => reproduce(a),
+            Command::Sweep(a) => sweep(a),
+            Command::Merge(a) => compare::sweep::merge(&a.out, &a.shards)
+                .map(|n| eprintln!("merged {n} episodes into {}", a.out.display())),
+            Command::Scenarios(a) => compare::bench::write_all(&a.golden, &a.out)
+                .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
+        };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
