@@ -1,6 +1,7 @@
 //! Project tasks: `cargo xtask <task>`.
 //!
 //! - `compare`: reproduce the report's chapter 8 into `results/chapter8/` and print the table;
+//! - `sweeps`: run the sweep presets into `results/sweeps/`;
 //! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate.
 
 use std::path::{Path, PathBuf};
@@ -35,6 +36,43 @@ fn compare(args: &[&str]) -> anyhow::Result<()> {
     run(c)
 }
 
+/// Puts `results/chapter8/chapter8.md` and the claims count into the README, between its
+/// markers, so that the README shows the numbers the code produces now.
+fn update_readme() -> anyhow::Result<()> {
+    let readme_path = root().join("README.md");
+    let readme = std::fs::read_to_string(&readme_path)?;
+    let table = std::fs::read_to_string(root().join("results/chapter8/chapter8.md"))?;
+    let claims = std::fs::read_to_string(root().join("results/chapter8/claims.md"))?;
+    let count = claims.lines().find(|l| l.contains("judgements pass")).unwrap_or("").trim().to_string();
+    let (begin, end) = ("<!-- chapter8:begin -->", "<!-- chapter8:end -->");
+    let (Some(a), Some(b)) = (readme.find(begin), readme.find(end)) else {
+        bail!("README.md has no {begin} ... {end} markers");
+    };
+    let updated = format!("{}{begin}\n{table}\n{count} (`results/chapter8/claims.md`)\n{}", &readme[..a], &readme[b..]);
+    if updated != readme {
+        std::fs::write(&readme_path, updated)?;
+    }
+    Ok(())
+}
+
+/// Runs every sweep preset of `bench-scenarios/sweeps` into `results/sweeps/<preset>`.
+fn sweeps() -> anyhow::Result<()> {
+    let dir = root().join("bench-scenarios/sweeps");
+    let mut presets: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    presets.sort();
+    for p in presets {
+        let name = p.file_stem().expect("a file name").to_string_lossy().to_string();
+        let out = format!("results/sweeps/{name}");
+        let spec = p.to_string_lossy().to_string();
+        compare(&["sweep", &spec, "--out", &out, "--quiet"])?;
+    }
+    Ok(())
+}
+
 fn ci() -> anyhow::Result<()> {
     let mut c = cargo();
     c.args(["fmt", "--all", "--", "--check"]);
@@ -55,11 +93,12 @@ fn main() -> std::process::ExitCode {
         Some("compare") => {
             let mut a = vec!["reproduce"];
             a.extend(&rest);
-            compare(&a)
+            compare(&a).and_then(|()| update_readme())
         }
         Some("ci") => ci(),
+        Some("sweeps") => sweeps(),
         _ => {
-            eprintln!("usage: cargo xtask <compare|ci>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  ci        formatting, lints, docs and the performance gate");
+            eprintln!("usage: cargo xtask <compare|sweeps|ci>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  ci        formatting, lints, docs and the performance gate");
             return std::process::ExitCode::from(2);
         }
     };

@@ -31,3 +31,8 @@ pub mod reproduce;
 pub mod stats;
 pub mod sweep;
 pub mod table;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

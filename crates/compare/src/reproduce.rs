@@ -352,6 +352,46 @@ pub fn table(rows: &[Row]) -> Table {
     t
 }
 
+/// The chapter 8 rows only, with the columns that carry the comparison, for the README.
+#[must_use]
+pub fn chapter8_table(rows: &[Row]) -> Table {
+    let mut t = Table::new(
+        "Chapter 8",
+        &[
+            "experiment",
+            "scenario",
+            "variant",
+            "planner",
+            "reached",
+            "collided",
+            "completion time s",
+            "path length m",
+            "average speed m/s",
+            "min clearance m",
+            "SPARC",
+            "acceleration reversals",
+        ],
+    );
+    for r in rows.iter().filter(|r| r.experiment.starts_with('8')) {
+        let m = &r.metrics;
+        t.push(vec![
+            Cell::text(r.experiment),
+            Cell::text(r.scenario),
+            Cell::text(r.variant),
+            Cell::text(r.spec.label()),
+            Cell::Bool(m.reached),
+            Cell::Bool(m.collided),
+            Cell::opt(m.completion_time, 2),
+            Cell::real(m.path_length, 2),
+            Cell::real(m.average_speed, 2),
+            Cell::opt(m.min_clearance, 2),
+            Cell::opt(m.sparc, 2),
+            Cell::Int(u64::from(m.acceleration_reversals)),
+        ]);
+    }
+    t
+}
+
 fn figure_name(r: &Row) -> String {
     let v = if r.variant == "-" {
         String::new()
@@ -376,6 +416,7 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
         Claims: `claims.md`. Figures: `figures/`.\n\n";
     io::write_atomic(&out.join("table.md"), format!("{preamble}{md}").as_bytes())?;
     io::write_atomic(&out.join("table.csv"), Csv.render(&t).as_bytes())?;
+    io::write_atomic(&out.join("chapter8.md"), Markdown { heading: 0 }.render(&chapter8_table(rows)).as_bytes())?;
     io::write_atomic(&out.join("claims.md"), claims::render(&claims::evaluate(rows)).as_bytes())?;
 
     // One figure per experiment, scenario and variant, with every planner drawn.
