@@ -59,26 +59,8 @@ impl WallGhost {
     /// robot at rest proposes none (`ttc` is `±∞` or NaN, and every test fails, as in MATLAB).
     pub fn update(&mut self, robot: &RobotState, field: &Field) {
         let previous = self.ghost.position;
-        let bounds = field.as_lbru();
-        let (p, v) = (robot.position, robot.velocity);
-        let mut candidate = self.ghost.position;
-        for (n, &wall) in bounds.iter().enumerate() {
-            // The report's loop runs n = 1..4; odd n are the vertical walls x = L, x = R.
-            let vertical = n % 2 == 0;
-            if vertical {
-                let ttc = (wall - p.x) / v.x;
-                let y = p.y + ttc * v.y;
-                if ttc > 0.0 && y > field.bottom && y < field.top {
-                    candidate = Vec2::new(wall, y) + unit_direction(v) * Self::OFFSET;
-                }
-            } else {
-                let ttc = (wall - p.y) / v.y;
-                let x = p.x + ttc * v.x;
-                if ttc > 0.0 && x > field.left && x < field.right {
-                    candidate = Vec2::new(x, wall) + unit_direction(v) * Self::OFFSET;
-                }
-            }
-        }
+        let p = robot.position;
+        let candidate = Self::candidate(robot, field).unwrap_or(self.ghost.position);
         self.ghost.position = candidate;
         if scaled_norm(candidate - p) < Self::RANGE {
             self.ghost.radius = Self::RADIUS;
@@ -87,6 +69,33 @@ impl WallGhost {
             self.ghost.position = previous;
             self.ghost.weight = (self.ghost.weight - Self::DECAY).max(0.0);
         }
+    }
+
+    /// The candidate position: 0.1 m beyond the point where the velocity ray leaves the
+    /// field, or `None` when no wall is ahead (a robot at rest).
+    #[must_use]
+    pub fn candidate(robot: &RobotState, field: &Field) -> Option<Vec2> {
+        let bounds = field.as_lbru();
+        let (p, v) = (robot.position, robot.velocity);
+        let mut candidate = None;
+        for (n, &wall) in bounds.iter().enumerate() {
+            // The report's loop runs n = 1..4; odd n are the vertical walls x = L, x = R.
+            let vertical = n % 2 == 0;
+            if vertical {
+                let ttc = (wall - p.x) / v.x;
+                let y = p.y + ttc * v.y;
+                if ttc > 0.0 && y > field.bottom && y < field.top {
+                    candidate = Some(Vec2::new(wall, y) + unit_direction(v) * Self::OFFSET);
+                }
+            } else {
+                let ttc = (wall - p.y) / v.y;
+                let x = p.x + ttc * v.x;
+                if ttc > 0.0 && x > field.left && x < field.right {
+                    candidate = Some(Vec2::new(x, wall) + unit_direction(v) * Self::OFFSET);
+                }
+            }
+        }
+        candidate
     }
 }
 
@@ -112,6 +121,8 @@ mod tests {
     #[test]
     fn ray_to_the_right_wall_gives_a_candidate_beyond_it() {
         // equations.md section 9: from (2.5, 2.5) with v = (1, 0) the candidate is (5.1, 2.5).
+        let robot = at(vec2(2.5, 2.5), vec2(1.0, 0.0));
+        assert_eq!(WallGhost::candidate(&robot, &Field::REPORT), Some(vec2(5.1, 2.5)));
         // It is 2.6 m away, so it is not committed and the ghost keeps its (unset) position.
         let mut g = WallGhost::default();
         g.update(&at(vec2(2.5, 2.5), vec2(1.0, 0.0)), &Field::REPORT);
@@ -125,10 +136,11 @@ mod tests {
         assert_eq!(g.ghost.radius, 0.1);
         assert_eq!(g.ghost.weight, 1.0);
 
+        // Committed at 0.8 m: weight min(1, 1/0.8) = 1; at 0.95 m the weight is still 1.
         let mut g = WallGhost::default();
-        g.update(&at(vec2(4.2, 2.5), vec2(2.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(4.3, 2.5), vec2(2.0, 0.0)), &Field::REPORT);
         assert!((g.ghost.position - vec2(5.1, 2.5)).norm() < 1e-15);
-        assert!((g.ghost.weight - 1.0 / 0.9).abs() < 1e-12 || g.ghost.weight == 1.0);
+        assert_eq!(g.ghost.weight, 1.0);
     }
 
     #[test]
@@ -158,6 +170,7 @@ mod tests {
 
     #[test]
     fn a_robot_at_rest_proposes_nothing() {
+        assert_eq!(WallGhost::candidate(&at(vec2(4.9, 2.5), Vec2::zeros()), &Field::REPORT), None);
         let mut g = WallGhost::default();
         g.update(&at(vec2(4.9, 2.5), Vec2::zeros()), &Field::REPORT);
         assert!(!g.ghost.is_placed());

@@ -5,8 +5,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use apf_wilschut::{Profile, Wilschut, WilschutConfig};
-use world::{ObstacleSpec, Planner, Scenario, SimConfig, Simulator};
+use compare::planners::PlannerSpec;
+use world::{ObstacleSpec, Planner, Scenario, SettingValue, Settings, SimConfig, Simulator};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -49,27 +49,47 @@ impl<P: Planner> Planner for Watched<P> {
 
 #[test]
 fn planner_steps_do_not_allocate() {
+    // Ten moving obstacles: penalties, virtual obstacles, ghosts, escape and decay all work.
     let scenario = Scenario::report(
         "clutter",
         (0..10)
             .map(|i| ObstacleSpec::moving(0.5 + 0.4 * i as f64, 2.5 + 0.3 * (i % 3) as f64, 0.1, -0.2, 0.2))
             .collect(),
     );
-    for profile in [Profile::AsPrinted, Profile::Corrected] {
-        for hessian in [false, true] {
-            let cfg =
-                WilschutConfig { profile, hessian, decay: true, landing_limit: true, ..WilschutConfig::default() };
-            let mut planner = Watched(Wilschut::new(cfg), 0);
-            let mut trace = world::Trace::new();
-            trace.records.reserve(2000);
-            let r = Simulator::run(
-                &scenario,
-                &mut planner,
-                SimConfig { stop_on_collision: false, ..SimConfig::default() },
-                &mut trace,
-            );
-            assert!(r.steps > 50, "{profile}: only {} steps", r.steps);
-            assert_eq!(planner.1, 0, "{profile} hessian={hessian}: {} allocations in {} steps", planner.1, r.steps);
+    let pocket = Scenario::report(
+        "pocket",
+        vec![
+            ObstacleSpec::fixed(1.5, 2.4, 0.5),
+            ObstacleSpec::fixed(2.4, 1.5, 0.5),
+            ObstacleSpec::fixed(2.3, 2.3, 0.5),
+        ],
+    );
+    for s in [&scenario, &pocket] {
+        for spec in PlannerSpec::ALL {
+            for hessian in [false, true] {
+                let settings: Settings = [
+                    ("wilschut.hessian".to_string(), SettingValue::Bool(hessian)),
+                    ("wilschut.decay".to_string(), SettingValue::Bool(true)),
+                    ("wilschut.landing_limit".to_string(), SettingValue::Bool(true)),
+                ]
+                .into_iter()
+                .collect();
+                let mut planner = Watched(spec.build(s, &settings).unwrap(), 0);
+                let mut trace = world::Trace::new();
+                trace.records.reserve(2000);
+                let r = Simulator::run(
+                    s,
+                    &mut planner,
+                    SimConfig { stop_on_collision: false, ..SimConfig::default() },
+                    &mut trace,
+                );
+                assert!(r.steps > 50, "{spec} on {}: only {} steps", s.name, r.steps);
+                assert_eq!(
+                    planner.1, 0,
+                    "{spec} hessian={hessian} on {}: {} allocations in {} steps",
+                    s.name, planner.1, r.steps
+                );
+            }
         }
     }
 }
