@@ -182,11 +182,30 @@ struct Axis {
     values: Vec<AxisValue>,
 }
 
+/// A run of scenarios of a sweep: files read up front, or random fields generated from their
+/// seed when a cell needs them, so that memory does not grow with the number of fields.
+#[derive(Debug, Clone)]
+enum Block {
+    Files(Vec<Scenario>),
+    Random(RandomFields),
+}
+
+impl Block {
+    fn len(&self) -> u64 {
+        match self {
+            Block::Files(v) => v.len() as u64,
+            Block::Random(r) => r.count,
+        }
+    }
+}
+
 /// A sweep ready to run.
 #[derive(Debug, Clone)]
 pub struct Sweep {
     pub name: String,
-    scenarios: Vec<Scenario>,
+    blocks: Vec<Block>,
+    scenario_count: u64,
+    max_steps: Option<u64>,
     planners: Vec<PlannerSpec>,
     fixed: Settings,
     axes: Vec<Axis>,
@@ -384,15 +403,19 @@ impl Sweep {
         if spec.name.trim().is_empty() {
             return Err(input("field `name`: must not be empty"));
         }
-        let mut scenarios = Vec::new();
+        let mut blocks: Vec<Block> = Vec::new();
         for (i, src) in spec.scenarios.iter().enumerate() {
             let at = format!("scenarios[{i}]");
             match src {
-                ScenarioSource::File(p) => scenarios.push(io::read_scenario(&base.join(p), &limits.scenario)?),
+                ScenarioSource::File(p) => {
+                    blocks.push(Block::Files(vec![io::read_scenario(&base.join(p), &limits.scenario)?]))
+                }
                 ScenarioSource::Glob(g) => {
+                    let mut v = Vec::new();
                     for p in io::expand_glob(base, g).map_err(|e| input(format!("{at}: {e:#}")))? {
-                        scenarios.push(io::read_scenario(&p, &limits.scenario)?);
+                        v.push(io::read_scenario(&p, &limits.scenario)?);
                     }
+                    blocks.push(Block::Files(v));
                 }
                 ScenarioSource::Random(r) => {
                     r.check(&format!("{at}.random"))?;
@@ -402,16 +425,12 @@ impl Sweep {
                             r.count, limits.max_cells
                         )));
                     }
-                    for k in 0..r.count {
-                        let s = r.generate(k);
-                        s.validate_with(&limits.scenario)
-                            .map_err(|e| input(format!("{at}: generated field {k}: {e}")))?;
-                        scenarios.push(s);
-                    }
+                    blocks.push(Block::Random(r.clone()));
                 }
             }
         }
-        if scenarios.is_empty() {
+        let scenario_count: u64 = blocks.iter().map(Block::len).sum();
+        if scenario_count == 0 {
             return Err(input("field `scenarios`: the sweep names no scenario"));
         }
         if spec.planners.is_empty() {
@@ -445,7 +464,7 @@ impl Sweep {
             }
         }
 
-        let mut cells: u64 = u64::try_from(scenarios.len()).unwrap_or(u64::MAX).saturating_mul(planners.len() as u64);
+        let mut cells: u64 = scenario_count.saturating_mul(planners.len() as u64);
         for a in &axes {
             cells = cells.saturating_mul(a.values.len() as u64);
         }
@@ -459,22 +478,25 @@ impl Sweep {
             if m == 0 || m > limits.scenario.max_steps {
                 return Err(input(format!("field `max_steps`: must lie in 1..={}", limits.scenario.max_steps)));
             }
-            scenarios.iter_mut().for_each(|s| s.max_steps = m);
         }
 
         let sweep = Sweep {
             name: spec.name.clone(),
-            scenarios,
+            blocks,
+            scenario_count,
+            max_steps: spec.max_steps,
             planners,
             fixed: spec.settings.clone(),
             axes,
             sim: SimConfig { stop_on_collision: spec.stop_on_collision, ..SimConfig::default() },
             digest: 0,
         };
-        // Every scenario variant the scenario axes make must be valid.
+        // Every scenario, and every variant the scenario axes make of it, must be valid.
         let scenario_axes: Vec<&Axis> = sweep.axes.iter().filter(|a| a.scenario_key.is_some()).collect();
         let variants: u64 = scenario_axes.iter().map(|a| a.values.len() as u64).product();
-        for s in &sweep.scenarios {
+        for index in 0..sweep.scenario_count {
+            let s = sweep.scenario(index);
+            s.validate_with(&limits.scenario).map_err(|e| input(format!("scenario {}: {e}", s.name)))?;
             for k in 0..variants {
                 let mut v = s.clone();
                 let mut rest = k;
@@ -495,12 +517,34 @@ impl Sweep {
         Ok(sweep)
     }
 
+    /// Scenario `index`, with the sweep's step limit applied.
+    fn scenario(&self, mut index: u64) -> Scenario {
+        for b in &self.blocks {
+            if index < b.len() {
+                let mut s = match b {
+                    Block::Files(v) => v[index as usize].clone(),
+                    Block::Random(r) => r.generate(index),
+                };
+                if let Some(m) = self.max_steps {
+                    s.max_steps = m;
+                }
+                return s;
+            }
+            index -= b.len();
+        }
+        unreachable!("scenario index {index} beyond the sweep")
+    }
+
     fn compute_digest(&self) -> u64 {
         let mut h = 0xcbf2_9ce4_8422_2325;
         fnv(&mut h, self.name.as_bytes());
-        for s in &self.scenarios {
-            fnv(&mut h, s.to_json_pretty().as_bytes());
+        for b in &self.blocks {
+            match b {
+                Block::Files(v) => v.iter().for_each(|s| fnv(&mut h, s.to_json_pretty().as_bytes())),
+                Block::Random(r) => fnv(&mut h, serde_json::to_string(r).unwrap_or_default().as_bytes()),
+            }
         }
+        fnv(&mut h, format!("{:?}", self.max_steps).as_bytes());
         for p in &self.planners {
             fnv(&mut h, p.label().as_bytes());
         }
@@ -518,7 +562,7 @@ impl Sweep {
     /// Number of cells.
     #[must_use]
     pub fn cells(&self) -> u64 {
-        let mut n = self.scenarios.len() as u64 * self.planners.len() as u64;
+        let mut n = self.scenario_count * self.planners.len() as u64;
         for a in &self.axes {
             n *= a.values.len() as u64;
         }
@@ -549,11 +593,11 @@ impl Sweep {
         String::from_utf8(w.into_inner().expect("memory")).expect("UTF-8")
     }
 
-    /// Runs cell `i`, giving its CSV row.
-    fn run_cell(&self, i: u64, trace: &mut Trace, ws: &mut MetricsWorkspace) -> anyhow::Result<String> {
+    /// Runs cell `i`, giving its CSV fields.
+    fn run_cell(&self, i: u64, trace: &mut Trace, ws: &mut MetricsWorkspace) -> anyhow::Result<csv::StringRecord> {
         let (s, p, digits) = self.decode(i);
         let spec = self.planners[p];
-        let mut scenario = self.scenarios[s].clone();
+        let mut scenario = self.scenario(s as u64);
         let mut settings = self.fixed.clone();
         for (a, d) in self.axes.iter().zip(&digits) {
             let v = &a.values[*d];
@@ -572,9 +616,7 @@ impl Sweep {
             vec![i.to_string(), scenario.name.clone(), spec.planner_name().into(), spec.profile_name().into()];
         record.extend(self.axes.iter().zip(&digits).map(|(a, d)| a.values[*d].text.clone()));
         record.extend(episode::metric_cells(&m).iter().map(Cell::raw));
-        let mut w = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
-        w.write_record(&record).expect("memory");
-        Ok(String::from_utf8(w.into_inner().expect("memory")).expect("UTF-8"))
+        Ok(csv::StringRecord::from(record))
     }
 }
 
@@ -969,7 +1011,7 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         .with_context(|| format!("{}: cannot open", partial_path.display()))?;
     while manifest.done < total {
         let end = (manifest.done + opts.batch.max(1)).min(total);
-        let rows: Vec<anyhow::Result<String>> = pool.install(|| {
+        let rows: Vec<anyhow::Result<csv::StringRecord>> = pool.install(|| {
             (manifest.done..end)
                 .into_par_iter()
                 .map_init(
@@ -978,19 +1020,15 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
                 )
                 .collect()
         });
-        let mut chunk = String::new();
+        // The summary reads the same fields that go to disk, as a resumed run reads them back.
+        let mut writer = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
         for r in rows {
-            let line = r?;
-            let record = csv::ReaderBuilder::new()
-                .has_headers(false)
-                .from_reader(line.as_bytes())
-                .records()
-                .next()
-                .expect("one row")?;
+            let record = r?;
             summary.push(&record)?;
-            chunk.push_str(&line);
+            writer.write_record(&record)?;
         }
-        file.write_all(chunk.as_bytes())?;
+        let chunk = writer.into_inner().map_err(|e| anyhow::anyhow!("buffering rows: {e}"))?;
+        file.write_all(&chunk)?;
         file.sync_data()?;
         manifest.done = end;
         manifest.bytes += chunk.len() as u64;

@@ -12,8 +12,8 @@
 
 use std::sync::Arc;
 
-use rustfft::num_complex::Complex;
-use rustfft::{Fft, FftPlanner};
+use realfft::num_complex::Complex;
+use realfft::{RealFftPlanner, RealToComplex};
 
 use crate::math::Real;
 use crate::planner::CommandFlags;
@@ -79,8 +79,9 @@ impl Default for SmoothnessConfig {
 
 /// Reusable buffers and FFT plans, so that a sweep does not re-plan for every episode.
 pub struct MetricsWorkspace {
-    planner: FftPlanner<Real>,
-    plan: Option<(usize, Arc<dyn Fft<Real>>)>,
+    planner: RealFftPlanner<Real>,
+    plan: Option<(usize, Arc<dyn RealToComplex<Real>>)>,
+    signal: Vec<Real>,
     spectrum: Vec<Complex<Real>>,
     scratch: Vec<Complex<Real>>,
     speeds: Vec<Real>,
@@ -108,8 +109,9 @@ impl MetricsWorkspace {
     #[must_use]
     pub fn with_config(config: SmoothnessConfig) -> Self {
         MetricsWorkspace {
-            planner: FftPlanner::new(),
+            planner: RealFftPlanner::new(),
             plan: None,
+            signal: Vec::new(),
             spectrum: Vec::new(),
             scratch: Vec::new(),
             speeds: Vec::new(),
@@ -133,31 +135,39 @@ impl MetricsWorkspace {
                 f
             }
         };
-        self.spectrum.clear();
-        self.spectrum.extend(speed.iter().map(|&s| Complex::new(s, 0.0)));
-        self.spectrum.resize(nfft, Complex::new(0.0, 0.0));
-        self.scratch.resize(fft.get_inplace_scratch_len(), Complex::new(0.0, 0.0));
-        fft.process_with_scratch(&mut self.spectrum, &mut self.scratch);
+        // A real-input FFT of the zero-padded profile: bins 0..=nfft/2; the others mirror them.
+        self.signal.clear();
+        self.signal.extend_from_slice(speed);
+        self.signal.resize(nfft, 0.0);
+        self.spectrum.resize(nfft / 2 + 1, Complex::new(0.0, 0.0));
+        self.scratch.resize(fft.get_scratch_len(), Complex::new(0.0, 0.0));
+        fft.process_with_scratch(&mut self.signal, &mut self.spectrum, &mut self.scratch)
+            .expect("buffer sizes match the plan");
 
-        let peak = self.spectrum.iter().map(|z| z.norm()).fold(0.0, Real::max);
+        let half = &self.spectrum;
+        let magnitude_sq = |k: usize| half[if k <= nfft / 2 { k } else { nfft - k }].norm_sqr();
+        let peak = half.iter().map(Complex::norm_sqr).fold(0.0, Real::max).sqrt();
         if peak <= 0.0 {
             return None;
         }
         let df = fs / nfft as Real;
         // Bins up to the cut-off: f = k·df <= fc.
         let last_bin = ((c.sparc_cutoff / df).floor() as usize).min(nfft - 1);
-        let mag = |k: usize| self.spectrum[k].norm() / peak;
+        let mag = |k: usize| magnitude_sq(k).sqrt() / peak;
         let lo = (0..=last_bin).find(|&k| mag(k) >= c.sparc_threshold)?;
         let hi = (lo..=last_bin).rev().find(|&k| mag(k) >= c.sparc_threshold)?;
         if hi == lo {
             return Some(0.0);
         }
         let span = (hi - lo) as Real * df;
+        let dfn = df / span;
         let mut arc = 0.0;
-        for k in lo..hi {
-            let dfn = df / span;
-            let dm = mag(k + 1) - mag(k);
+        let mut previous = mag(lo);
+        for k in lo + 1..=hi {
+            let m = mag(k);
+            let dm = m - previous;
             arc += (dfn * dfn + dm * dm).sqrt();
+            previous = m;
         }
         Some(-arc)
     }
@@ -304,6 +314,41 @@ mod tests {
         assert!((dj - -335.74684).abs() < 5e-5, "DJ {dj}");
         let ldlj = log_dimensionless_jerk(&s, 100.0).unwrap();
         assert!((ldlj - -5.81636).abs() < 5e-6, "LDLJ {ldlj}");
+    }
+
+    /// SPARC from a plain DFT over every bin, as the reference code computes it.
+    fn naive_sparc(speed: &[Real], fs: Real) -> Real {
+        let nfft = 1usize << ((speed.len() as f64).log2().ceil() as u32 + 4);
+        let mag: Vec<Real> = (0..nfft)
+            .map(|k| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (j, s) in speed.iter().enumerate() {
+                    let a = -2.0 * std::f64::consts::PI * (j * k) as Real / nfft as Real;
+                    re += s * a.cos();
+                    im += s * a.sin();
+                }
+                (re * re + im * im).sqrt()
+            })
+            .collect();
+        let peak = mag.iter().copied().fold(0.0, Real::max);
+        let df = fs / nfft as Real;
+        let sel: Vec<usize> = (0..nfft).filter(|&k| k as Real * df <= 10.0 && mag[k] / peak >= 0.05).collect();
+        let (lo, hi) = (sel[0], *sel.last().unwrap());
+        let span = (hi - lo) as Real * df;
+        -(lo..hi).map(|k| ((df / span).powi(2) + ((mag[k + 1] - mag[k]) / peak).powi(2)).sqrt()).sum::<Real>()
+    }
+
+    #[test]
+    fn the_real_fft_agrees_with_a_plain_dft_also_above_nyquist() {
+        // fs = 8 Hz: the 10 Hz cut-off lies above Nyquist, where the spectrum mirrors.
+        let speed: Vec<Real> =
+            (0..40).map(|i| 1.0 + 0.5 * (i as Real * 0.7).sin() + 0.2 * (i as Real * 2.9).cos()).collect();
+        let mut ws = MetricsWorkspace::new();
+        for fs in [8.0, 32.0] {
+            let fast = ws.sparc(&speed, fs).unwrap();
+            let slow = naive_sparc(&speed, fs);
+            assert!((fast - slow).abs() < 1e-9, "fs {fs}: {fast} vs {slow}");
+        }
     }
 
     #[test]
