@@ -60,8 +60,9 @@ struct Body {
 struct Terms {
     /// Unit vector robot → body.
     n: Vec2,
-    /// Centre distance.
+    /// Centre distance and its inverse (0 at the centre).
     rho_s: Real,
+    inv_rho_s: Real,
     /// Approach speed `v_RO = (v − v_i)·n`, positive when approaching.
     v_ro: Real,
     /// Perpendicular relative velocity `(v − v_i) − v_RO n`.
@@ -115,12 +116,14 @@ impl<'a> Potential<'a> {
     fn terms(&self, body: &Body, p: Vec2, v: Vec2) -> Terms {
         let diff = body.position - p;
         let rho_s = diff.norm();
-        let n = if rho_s > 0.0 { diff / rho_s } else { Vec2::zeros() };
+        // One division per body: the loop over obstacles is bound by its latency.
+        let inv_rho_s = if rho_s > 0.0 { 1.0 / rho_s } else { 0.0 };
+        let n = diff * inv_rho_s;
         let rel = v - body.velocity;
         let v_ro = rel.dot(&n);
         let w = rel - v_ro * n;
-        let d = rho_s - body.reach - v_ro * v_ro / (2.0 * self.a_max);
-        Terms { n, rho_s, v_ro, w, d }
+        let d = rho_s - body.reach - v_ro * v_ro * (0.5 / self.a_max);
+        Terms { n, rho_s, inv_rho_s, v_ro, w, d }
     }
 
     fn in_range(&self, t: &Terms) -> bool {
@@ -163,7 +166,7 @@ impl<'a> Potential<'a> {
             att_v: c.n * c.alpha_v * pow_or_zero(speed_t, c.n - 1.0) * n_vrt,
             ..ForceParts::default()
         };
-        let g = rho_t.powf(c.k);
+        let g = pow_or_zero(rho_t, c.k);
         let g_k1 = c.k * pow_or_zero(rho_t, c.k - 1.0);
         for (slot, (index, body)) in self.bodies().enumerate() {
             let t = self.terms(&body, p, v);
@@ -180,15 +183,14 @@ impl<'a> Potential<'a> {
                 }
             } else if active {
                 let eta = body.weight * c.eta;
-                let inv_d2 = 1.0 / (t.d * t.d);
+                let inv_d = 1.0 / t.d;
+                let inv_d2 = inv_d * inv_d;
+                let inv_a = 1.0 / self.a_max;
                 let f_a = -eta * g * inv_d2 * t.n;
-                let f_b = if t.rho_s > 0.0 {
-                    (eta * g * t.v_ro * inv_d2 / (t.rho_s * self.a_max)) * t.w
-                } else {
-                    Vec2::zeros()
-                };
-                let f_c = eta * g_k1 * (1.0 / t.d - 1.0 / c.rho_0) * n_rt;
-                let f_v = (-eta * g * t.v_ro * inv_d2 / self.a_max) * t.n;
+                // inv_rho_s is 0 at an obstacle's centre, where the term has no direction.
+                let f_b = (eta * g * t.v_ro * inv_d2 * t.inv_rho_s * inv_a) * t.w;
+                let f_c = eta * g_k1 * (inv_d - 1.0 / c.rho_0) * n_rt;
+                let f_v = (-eta * g * t.v_ro * inv_d2 * inv_a) * t.n;
                 parts.rep_p += f_a + f_b + f_c;
                 parts.rep_v += f_v;
                 force = f_a + f_b + f_c + f_v;
@@ -268,6 +270,8 @@ fn pow_or_zero(x: Real, y: Real) -> Real {
         x
     } else if y == 0.0 {
         1.0
+    } else if y == 2.0 {
+        x * x
     } else {
         x.powf(y)
     }
@@ -392,16 +396,21 @@ fn escape_force(
     let rho_t = (obs.target.position - p).norm();
     let att_norm = attractive.norm();
     let ratio = field.norm() / rep_norm < e.force_ratio;
-    let opposed = att_norm > 0.0 && attractive.dot(&repulsive) / (att_norm * rep_norm) < e.opposition_angle.cos();
+    let opposed = || att_norm > 0.0 && attractive.dot(&repulsive) / (att_norm * rep_norm) < e.opposition_angle.cos();
     let far_from_target = rho_t > e.min_target_distance;
-    let (closest, closest_clearance) = obs
-        .obstacles
-        .iter()
-        .enumerate()
-        .map(|(i, o)| (i, (o.position - p).norm() - potential.reach(o.radius)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    let behind_obstacle = rho_t > (obs.obstacles[closest].position - obs.target.position).norm();
-    let triggered = ratio && opposed && far_from_target && behind_obstacle;
+    // The closest obstacle (smallest surface clearance) is needed only when the other
+    // conditions hold, or for the printed weight.
+    let closest = || {
+        obs.obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (i, (o.position - p).norm() - potential.reach(o.radius)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    };
+    let triggered = ratio
+        && far_from_target
+        && opposed()
+        && closest().is_some_and(|(q, _)| rho_t > (obs.obstacles[q].position - obs.target.position).norm());
     if !triggered && memory.hold == 0 {
         *memory = EscapeMemory::default();
         return None;
@@ -433,6 +442,7 @@ fn escape_force(
     let weight = match e.weight {
         EscapeWeight::Relative => e.gain * rep_norm,
         EscapeWeight::Printed => {
+            let (closest, closest_clearance) = closest()?;
             let o = &obs.obstacles[closest];
             let v_ro = (obs.robot.velocity - o.velocity).dot(&(o.position - p).normalize());
             let d = closest_clearance - v_ro * v_ro / (2.0 * potential.a_max);

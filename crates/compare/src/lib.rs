@@ -31,6 +31,7 @@ pub mod reproduce;
 pub mod stats;
 pub mod sweep;
 pub mod table;
+pub mod workload;
 
 /// The README's Rust examples, compiled and run as doctests.
 #[doc = include_str!("../../../README.md")]

@@ -101,6 +101,7 @@ impl Mouton {
         let to_target = obs.target.position - p;
         let rho_t = to_target.norm();
         let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
+        let fixed_cos = c.critical_angle.cos();
         for ((penalty, virt), o) in self.penalties.iter_mut().zip(&self.virtuals).zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
             if virt.is_some() {
@@ -110,7 +111,13 @@ impl Mouton {
             let d = o.position - p;
             let rho_s = d.norm();
             let n_ro = if rho_s > 0.0 { d / rho_s } else { Vec2::zeros() };
-            let cos_c = if c.collision_cone { (reach / rho_s.max(reach)).asin().cos() } else { c.critical_angle.cos() };
+            // cos(asin(x)) = √(1 − x²).
+            let cos_c = if c.collision_cone {
+                let x = reach / rho_s.max(reach);
+                (1.0 - x * x).sqrt()
+            } else {
+                fixed_cos
+            };
             let obstruction = n_ro.dot(&n_rt) > cos_c && rho_s < rho_t;
             let rel = v - o.velocity;
             let rel_speed = rel.norm();

@@ -25,6 +25,26 @@ pub fn vec2(x: Real, y: Real) -> Vec2 {
 #[inline]
 #[must_use]
 pub fn scaled_norm(v: Vec2) -> Real {
+    // Octave's accumulator (scale 0, sum 1; for each |t|: equal → sum += 1, larger → rescale,
+    // smaller → add (t/scale)²) reduces, for two elements, to `big·√(1 + (small/big)²)`,
+    // evaluated in the same order, so the result is the same to the bit.
+    let (a, b) = (v.x.abs(), v.y.abs());
+    let (big, small) = if a < b { (b, a) } else { (a, b) };
+    if big == 0.0 {
+        return if small.is_nan() { Real::NAN } else { 0.0 };
+    }
+    if small == big {
+        // Octave's `sum += 1`: √2 exactly as `sqrt(2.0)`, and right for infinities too.
+        return big * std::f64::consts::SQRT_2;
+    }
+    let r = small / big;
+    big * (r * r + 1.0).sqrt()
+}
+
+/// The accumulator itself, as Octave's `norm_accumulator_2`; [`scaled_norm`] must agree with
+/// it bit for bit.
+#[cfg(test)]
+fn octave_accumulator(v: Vec2) -> Real {
     let mut scale: Real = 0.0;
     let mut sum: Real = 1.0;
     for t in [v.x.abs(), v.y.abs()] {
@@ -99,6 +119,28 @@ mod tests {
         assert!(scaled_norm(vec2(f64::NAN, 1.0)).is_nan());
         // The plain formula overflows here; the scaled one does not.
         assert!(scaled_norm(vec2(1e200, 1e200)).is_finite());
+    }
+
+    #[test]
+    fn scaled_norm_is_the_octave_accumulator_to_the_bit() {
+        let specials = [0.0, -0.0, 1.0, -1.0, 3.0, 1e-310, 1e308, f64::INFINITY, f64::NAN, 0.1, 0.7];
+        for &x in &specials {
+            for &y in &specials {
+                let (a, b) = (scaled_norm(vec2(x, y)), octave_accumulator(vec2(x, y)));
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "({x}, {y}): {a} vs {b}");
+            }
+        }
+        let mut state = 12345u64;
+        for _ in 0..200_000 {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let x = f64::from_bits(state >> 2) * if state & 1 == 0 { 1.0 } else { -1.0 };
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let y = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10.0;
+            for v in [vec2(x, y), vec2(y, x), vec2(y, y * 0.5)] {
+                let (a, b) = (scaled_norm(v), octave_accumulator(v));
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{v:?}: {a} vs {b}");
+            }
+        }
     }
 
     #[test]

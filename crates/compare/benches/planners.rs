@@ -1,0 +1,76 @@
+//! `cargo bench`: one planner step with 1, 10, 100 and 300 obstacles, whole episodes of the
+//! bundled scenarios, and sweep throughput on 1 and 2 threads, for each planner and profile.
+
+use std::path::Path;
+
+use compare::planners::PlannerSpec;
+use compare::sweep::{RunOptions, Shard, Sweep, SweepLimits};
+use compare::workload::{self, StepBench};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use world::metrics::MetricsWorkspace;
+use world::{Limits, Trace};
+
+fn steps(c: &mut Criterion) {
+    let mut g = c.benchmark_group("step");
+    for spec in PlannerSpec::ALL {
+        for n in [1usize, 10, 100, 300] {
+            let mut bench = StepBench::new(spec, n);
+            g.bench_with_input(BenchmarkId::new(spec.label(), n), &n, |b, _| b.iter(|| bench.run(1)));
+        }
+    }
+    g.finish();
+}
+
+fn episodes(c: &mut Criterion) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenarios");
+    let mut g = c.benchmark_group("episode");
+    g.sample_size(30);
+    for name in ["ch8_1_one_obstacle", "ch8_2_2_three_obstacles", "mfile_move1_diag_headon"] {
+        let scenario = compare::io::read_scenario(&dir.join(format!("{name}.json")), &Limits::default()).unwrap();
+        for spec in PlannerSpec::ALL {
+            let mut trace = Trace::new();
+            let mut ws = MetricsWorkspace::new();
+            g.bench_function(BenchmarkId::new(spec.label(), name), |b| {
+                b.iter(|| workload::episode(&scenario, spec, &mut trace, &mut ws))
+            });
+        }
+    }
+    g.finish();
+}
+
+fn sweeps(c: &mut Criterion) {
+    let tmp = std::env::temp_dir().join(format!("compare-bench-{}", std::process::id()));
+    let spec_path = tmp.join("spec.json");
+    std::fs::create_dir_all(&tmp).unwrap();
+    std::fs::write(
+        &spec_path,
+        r#"{"name": "bench", "scenarios": [{"random": {"count": 200, "seed": 2011, "obstacles": [3, 12], "moving_fraction": 0.25}}],
+            "planners": ["mouton", "wilschut/as-printed", "wilschut/corrected"]}"#,
+    )
+    .unwrap();
+    let sweep = Sweep::load(&spec_path, &SweepLimits::default()).unwrap();
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(sweep.cells()));
+    for threads in [1usize, 2] {
+        let out = tmp.join(format!("out{threads}"));
+        g.bench_function(BenchmarkId::new("random-fields-600-episodes", threads), |b| {
+            b.iter(|| {
+                let opts = RunOptions {
+                    out: out.clone(),
+                    shard: Shard::ALL,
+                    threads: Some(threads),
+                    resume: false,
+                    batch: 2048,
+                    progress: false,
+                };
+                compare::sweep::run(&sweep, &opts).unwrap()
+            })
+        });
+    }
+    g.finish();
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+criterion_group!(benches, steps, episodes, sweeps);
+criterion_main!(benches);
