@@ -124,7 +124,6 @@ fn acos_real(x: Real) -> Real {
 /// One column of `ConfigurationFunction`/`Normalfunction` for an obstacle or ghost.
 #[derive(Debug, Clone, Copy)]
 struct Column {
-    difference: Vec2,
     distance: Real,
     relative_velocity: Vec2,
     normal: Vec2,
@@ -138,7 +137,7 @@ impl Column {
         let distance = norm(difference);
         // `Normalfunction`, with the norm computed once (the same value `Force` computes again).
         let normal = difference / distance.max(0.001);
-        Column { difference, distance, relative_velocity, normal, perpendicular: vec2(normal.y, -normal.x) }
+        Column { distance, relative_velocity, normal, perpendicular: vec2(normal.y, -normal.x) }
     }
 }
 
