@@ -25,6 +25,7 @@ pub mod claims;
 pub mod episode;
 pub mod error;
 pub mod io;
+pub mod perfcount;
 pub mod planners;
 pub mod plot;
 pub mod reproduce;

@@ -9,45 +9,32 @@ use world::{Observation, ObstacleSpec, Planner, Scenario, Settings, SimConfig, S
 use crate::episode::run_episode;
 use crate::planners::{AnyPlanner, PlannerSpec};
 
-/// A scene with `n` obstacles around a robot in mid-course: at (2, 2), moving at (1.5, 1.2)
-/// m/s towards the target at (4, 4). With up to 10 obstacles they sit on a ring 1.2 m away
-/// (radius 0.3 m); with more, on a jittered grid over the field (radius 0.075 m, BARN's
-/// cylinders), every fifth one moving. Many are inside the influence range and approached,
-/// so every repulsive term and the escape-force conditions are evaluated.
+/// A scene with `n` obstacles around a robot in mid-course: at (2.5, 2.5), moving at
+/// (1.5, 1.2) m/s towards the target at (4.5, 4.5) in a 5 m × 5 m field. The obstacles (radius
+/// 0.1 m, every fifth one moving) lie on a golden-angle spiral filling the annulus 0.6 to 2.4 m
+/// around the robot evenly, so that whatever `n`, about the same share of them is inside the
+/// influence range and approached, and every repulsive term and the escape-force conditions
+/// are evaluated.
 #[must_use]
 pub fn crowded_scenario(n: usize) -> Scenario {
-    let centre = Vec2::new(2.0, 2.0);
-    let mut obstacles = Vec::with_capacity(n);
-    if n <= 10 {
-        for i in 0..n {
-            let a = i as f64 / n as f64 * std::f64::consts::TAU + 0.3;
-            obstacles.push(ObstacleSpec::fixed(centre.x + 1.2 * a.cos(), centre.y + 1.2 * a.sin(), 0.3));
-        }
-    } else {
-        let side = (n as f64).sqrt().ceil() as usize + 1;
-        let mut k = 0usize;
-        'grid: for i in 0..side {
-            for j in 0..side {
-                let jitter = ((i * 31 + j * 17) % 7) as f64 * 0.01;
-                let p = Vec2::new(
-                    0.3 + 4.4 * (i as f64 + 0.5) / side as f64 + jitter,
-                    0.3 + 4.4 * (j as f64 + 0.5) / side as f64 - jitter,
-                );
-                if (p - centre).norm() < 0.3 || (p - Vec2::new(4.0, 4.0)).norm() < 0.3 || p.norm() < 0.3 {
-                    continue;
-                }
-                let (vx, vy) = if k % 5 == 0 { (0.2, -0.1) } else { (0.0, 0.0) };
-                obstacles.push(ObstacleSpec::moving(p.x, p.y, vx, vy, 0.075));
-                k += 1;
-                if k == n {
-                    break 'grid;
-                }
-            }
-        }
-    }
+    let centre = Vec2::new(2.5, 2.5);
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let (r_in, r_out) = (0.6f64, 2.4f64);
+    let obstacles = (0..n)
+        .map(|i| {
+            // Equal-area radii: r² evenly spaced between the inner and outer radius.
+            let u = (i as f64 + 0.5) / n as f64;
+            let r = (r_in * r_in + u * (r_out * r_out - r_in * r_in)).sqrt();
+            let a = i as f64 * golden;
+            let p = centre + r * Vec2::new(a.cos(), a.sin());
+            let (vx, vy) = if i % 5 == 4 { (0.2, -0.1) } else { (0.0, 0.0) };
+            ObstacleSpec::moving(p.x, p.y, vx, vy, 0.1)
+        })
+        .collect();
     let mut s = Scenario::report(&format!("crowded-{n}"), obstacles);
     s.robot.position = [centre.x, centre.y];
     s.robot.velocity = [1.5, 1.2];
+    s.target.position = [4.5, 4.5];
     s
 }
 

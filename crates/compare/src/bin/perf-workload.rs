@@ -1,0 +1,56 @@
+//! Fixed workloads for the instruction-count gate (`cargo xtask perf`), one per invocation:
+//!
+//! ```text
+//! perf-workload step PLANNER OBSTACLES STEPS
+//! perf-workload episode PLANNER SCENARIO.json REPEATS
+//! perf-workload fields PLANNER COUNT
+//! ```
+//!
+//! Each prints a checksum of what it computed, so that a workload that stops doing its work
+//! is caught, not just one that does it more slowly.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use compare::planners::parse_planner_label;
+use compare::workload::{self, StepBench};
+use world::metrics::MetricsWorkspace;
+use world::{Limits, Trace};
+
+fn run(args: &[String]) -> anyhow::Result<f64> {
+    let arg = |i: usize| args.get(i).map(String::as_str).ok_or_else(|| anyhow::anyhow!("missing argument {i}"));
+    let spec =
+        parse_planner_label(arg(1)?).ok_or_else(|| anyhow::anyhow!("unknown planner {}", arg(1).unwrap_or("")))?;
+    match arg(0)? {
+        "step" => {
+            let mut bench = StepBench::new(spec, arg(2)?.parse()?);
+            Ok(bench.run(arg(3)?.parse()?))
+        }
+        "episode" => {
+            let scenario = compare::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
+            let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
+            let repeats: u64 = arg(3)?.parse()?;
+            Ok((0..repeats).map(|_| workload::episode(&scenario, spec, &mut trace, &mut ws)).sum())
+        }
+        "fields" => {
+            let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
+            let fields = workload::random_fields(arg(2)?.parse()?);
+            Ok(fields.iter().map(|s| workload::episode(s, spec, &mut trace, &mut ws)).sum())
+        }
+        other => anyhow::bail!("unknown workload {other:?}"),
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(checksum) => {
+            println!("checksum={checksum:.9e}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}\nusage: perf-workload step|episode|fields PLANNER ARG COUNT");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! Instruction counts of fixed workloads under `valgrind --tool=callgrind`: repeatable for the
+//! same binary and inputs whatever else the machine is doing, so a gate on them cannot be
+//! fooled by a noisy machine (`cargo xtask perf`).
+//!
+//! Each benchmark runs its workload twice, with a small and a large count, and reports the
+//! instructions per unit (step, episode) as the difference over the difference of counts, so
+//! that process start-up cancels out.
+
+use std::path::Path;
+use std::process::Command;
+
+use anyhow::{bail, Context};
+use serde::{Deserialize, Serialize};
+
+/// One gated workload.
+#[derive(Debug, Clone)]
+pub struct Bench {
+    pub name: String,
+    /// Arguments of `perf-workload` before the count.
+    pub args: Vec<String>,
+    pub small: u64,
+    pub large: u64,
+    /// What one unit of the count is.
+    pub unit: &'static str,
+}
+
+/// A measured workload.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    pub name: String,
+    pub unit: String,
+    pub instructions_per_unit: f64,
+    /// The workload's checksum at the large count.
+    pub checksum: String,
+}
+
+/// The obstacle counts of the step benchmarks.
+pub const STEP_OBSTACLES: [usize; 4] = [1, 10, 100, 300];
+
+/// The gated workloads; `scenarios` is the folder of the bundled scenarios.
+#[must_use]
+pub fn benches(scenarios: &Path) -> Vec<Bench> {
+    let planners = ["mouton", "wilschut/as-printed", "wilschut/corrected"];
+    let mut out = Vec::new();
+    for p in planners {
+        for n in STEP_OBSTACLES {
+            out.push(Bench {
+                name: format!("step/{p}/{n}"),
+                args: vec!["step".into(), p.into(), n.to_string()],
+                small: 50,
+                large: 550,
+                unit: "step",
+            });
+        }
+    }
+    for p in planners {
+        for s in ["ch8_1_one_obstacle", "ch8_2_2_three_obstacles", "mfile_move1_diag_headon"] {
+            out.push(Bench {
+                name: format!("episode/{p}/{s}"),
+                args: vec![
+                    "episode".into(),
+                    p.into(),
+                    scenarios.join(format!("{s}.json")).to_string_lossy().to_string(),
+                ],
+                small: 1,
+                large: 3,
+                unit: "episode",
+            });
+        }
+    }
+    for p in planners {
+        out.push(Bench {
+            name: format!("fields/{p}"),
+            args: vec!["fields".into(), p.into()],
+            small: 5,
+            large: 25,
+            unit: "episode",
+        });
+    }
+    out
+}
+
+/// Runs `exe args` under callgrind: its total instruction count and its standard output.
+pub fn callgrind(exe: &Path, args: &[String]) -> anyhow::Result<(u64, String)> {
+    let out = Command::new("valgrind")
+        .args(["--tool=callgrind", "--callgrind-out-file=/dev/null"])
+        .arg(exe)
+        .args(args)
+        .output()
+        .context("running valgrind (install it: apt-get install valgrind)")?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() {
+        bail!("{} {} failed under valgrind: {stderr}", exe.display(), args.join(" "));
+    }
+    let collected = stderr
+        .lines()
+        .find_map(|l| l.split("Collected :").nth(1))
+        .with_context(|| format!("no instruction count in valgrind's output: {stderr}"))?;
+    let n = collected.trim().parse().with_context(|| format!("not a count: {collected}"))?;
+    Ok((n, String::from_utf8_lossy(&out.stdout).trim().to_string()))
+}
+
+/// Measures one benchmark.
+pub fn measure(exe: &Path, bench: &Bench) -> anyhow::Result<Measurement> {
+    let with = |count: u64| {
+        let mut a = bench.args.clone();
+        a.push(count.to_string());
+        callgrind(exe, &a)
+    };
+    let (small, _) = with(bench.small)?;
+    let (large, checksum) = with(bench.large)?;
+    let per_unit = (large as f64 - small as f64) / (bench.large - bench.small) as f64;
+    Ok(Measurement { name: bench.name.clone(), unit: bench.unit.into(), instructions_per_unit: per_unit, checksum })
+}
+
+/// The cost per added obstacle at the high end over the cost per added obstacle at the low
+/// end: `((y₄ − y₃)/(x₄ − x₃)) / ((y₃ − y₂)/(x₃ − x₂))` for the last three points. 1 for a
+/// straight line; for a cost growing with the square of the obstacles, `(x₄ + x₃)/(x₃ + x₂)`
+/// (3.6 for 10, 100, 300 obstacles).
+#[must_use]
+pub fn slope_ratio(points: &[(f64, f64)]) -> f64 {
+    let n = points.len();
+    let [(x2, y2), (x3, y3), (x4, y4)] = [points[n - 3], points[n - 2], points[n - 1]];
+    ((y4 - y3) / (x4 - x3)) / ((y3 - y2) / (x3 - x2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_slope_ratio_tells_a_line_from_a_parabola() {
+        let line: Vec<(f64, f64)> = [1.0, 10.0, 100.0, 300.0].iter().map(|&x| (x, 500.0 + 40.0 * x)).collect();
+        assert!((slope_ratio(&line) - 1.0).abs() < 1e-12);
+        let quad: Vec<(f64, f64)> = [1.0, 10.0, 100.0, 300.0].iter().map(|&x| (x, 500.0 + 0.5 * x * x)).collect();
+        assert!((slope_ratio(&quad) - 400.0 / 110.0).abs() < 1e-9);
+    }
+}
