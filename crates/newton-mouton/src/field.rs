@@ -58,7 +58,13 @@ impl TargetFunction {
     #[must_use]
     pub fn frozen_at(frozen_at: Vec2, target: Vec2, exponent: Real) -> Self {
         let rho = (target - frozen_at).norm();
-        let weight = if rho > 0.0 { rho.powf(-exponent) } else { 1.0 };
+        let weight = if rho <= 0.0 {
+            1.0
+        } else if exponent == 1.0 {
+            1.0 / rho
+        } else {
+            rho.powf(-exponent)
+        };
         TargetFunction { target, weight }
     }
 

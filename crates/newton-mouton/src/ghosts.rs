@@ -46,9 +46,9 @@ impl PositionLog {
 /// and also how they "create extra local minima ... and slow the robot" (report 3.1).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StuckGhosts {
+    /// Live ghosts only: a ghost whose weight has decayed to zero is dropped.
     pub(crate) ghosts: Vec<Ghost>,
     capacity: usize,
-    next: usize,
 }
 
 /// Constants of the ghost rule, from the config.
@@ -66,7 +66,6 @@ impl StuckGhosts {
         self.ghosts.clear();
         self.ghosts.reserve(capacity);
         self.capacity = capacity;
-        self.next = 0;
     }
 
     /// One step: `back` is the position one window ago (if the log reaches back that far),
@@ -81,6 +80,7 @@ impl StuckGhosts {
             for g in &mut self.ghosts {
                 g.weight = (g.weight - rule.decay).max(0.0);
             }
+            self.ghosts.retain(|g| g.weight > 0.0);
             return false;
         }
         let b = back.expect("stuck implies a logged position");
@@ -91,9 +91,9 @@ impl StuckGhosts {
             let ghost = Ghost { position: b, radius: rule.radius, weight: rule.weight };
             if self.ghosts.len() < self.capacity {
                 self.ghosts.push(ghost);
-            } else {
-                self.ghosts[self.next] = ghost;
-                self.next = (self.next + 1) % self.capacity;
+            } else if let Some(weakest) = self.ghosts.iter_mut().min_by(|a, b| a.weight.total_cmp(&b.weight)) {
+                // Full: the weakest (the first of equals, the oldest) makes way.
+                *weakest = ghost;
             }
         }
         true
@@ -187,10 +187,14 @@ mod tests {
         g.update(vec2(1.0, 1.0), Some(vec2(1.0, 3.0)), true, &RULE);
         g.update(vec2(1.0, 3.0), Some(vec2(1.05, 3.0)), true, &RULE);
         assert!(g.ghosts.iter().all(|x| x.position != vec2(1.05, 3.0)));
-        // Not stuck without a significant obstacle: the ghosts decay.
+        // Not stuck without a significant obstacle: the ghosts decay, and are dropped at zero.
         let w = g.ghosts[0].weight;
         assert!(!g.update(vec2(1.0, 1.0), Some(vec2(1.5, 1.1)), false, &RULE));
         assert!((g.ghosts[0].weight - (w - 0.05)).abs() < 1e-15);
+        for _ in 0..30 {
+            g.update(vec2(1.0, 1.0), None, false, &RULE);
+        }
+        assert!(g.ghosts.is_empty());
     }
 
     #[test]

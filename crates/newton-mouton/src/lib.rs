@@ -47,11 +47,14 @@ pub struct Mouton {
     /// Every ghost and virtual obstacle, refreshed each step, for [`Planner::ghosts`].
     ghost_view: Vec<Ghost>,
     diagnostics: Diagnostics,
+    /// `cos θ_c`, computed once per episode.
+    critical_cos: Real,
 }
 
 impl Mouton {
     #[must_use]
     pub fn new(config: MoutonConfig) -> Self {
+        let critical_cos = config.critical_angle.cos();
         Mouton {
             config,
             penalties: Vec::new(),
@@ -61,6 +64,7 @@ impl Mouton {
             log: PositionLog::default(),
             ghost_view: Vec::new(),
             diagnostics: Diagnostics::default(),
+            critical_cos,
         }
     }
 
@@ -71,7 +75,9 @@ impl Mouton {
 
     /// Sets one option by name (the keys of [`MoutonConfig`]'s [`Configurable`] impl).
     pub fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
-        self.config.set(key, value)
+        self.config.set(key, value)?;
+        self.critical_cos = self.config.critical_angle.cos();
+        Ok(())
     }
 
     #[must_use]
@@ -93,15 +99,17 @@ impl Mouton {
 
     /// The relevance criteria (14), (15) and proximity, and the penalty factor (16) or its
     /// decay, for every real obstacle. An obstacle with a virtual obstacle standing in for it
-    /// this step is rated insignificant.
-    fn update_penalties(&mut self, obs: &Observation<'_>) {
+    /// this step is rated insignificant. Returns the sum of the penalty factors and the
+    /// surface clearance of the nearest significant obstacle.
+    fn update_penalties(&mut self, obs: &Observation<'_>) -> (Real, Real) {
         let c = &self.config;
         let p = obs.robot.position;
         let v = obs.robot.velocity;
         let to_target = obs.target.position - p;
         let rho_t = to_target.norm();
         let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
-        let fixed_cos = c.critical_angle.cos();
+        let fixed_cos = self.critical_cos;
+        let (mut total, mut nearest) = (0.0, Real::INFINITY);
         for ((penalty, virt), o) in self.penalties.iter_mut().zip(&self.virtuals).zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
             if virt.is_some() {
@@ -129,7 +137,12 @@ impl Mouton {
             } else {
                 *penalty = (*penalty - c.penalty_decay).max(0.0);
             }
+            if *penalty > 0.0 {
+                total += *penalty;
+                nearest = nearest.min(clearance);
+            }
         }
+        (total, nearest)
     }
 
     /// Each barrier of the total field (17): significant real obstacles, virtual obstacles,
@@ -147,7 +160,7 @@ impl Mouton {
             }
         }
         for g in self.stuck_ghosts.ghosts.iter().chain(std::iter::once(&self.wall_ghost.ghost)) {
-            if g.is_placed() && g.weight > 0.0 {
+            if g.weight > 0.0 && g.is_placed() {
                 f(Barrier { centre: g.position, reach: g.radius + r, weight: g.weight });
             }
         }
@@ -178,21 +191,11 @@ impl Mouton {
         newton_direction(g, symmetrise(h), self.config.hessian_margin).map(|n| n.normalize())
     }
 
-    /// The lowered speed limit near significant obstacles (20). Ghosts do not count: they
-    /// are not there to be hit, and capping at them stalls the robot among its own ghosts.
-    fn velocity_cap(&self, obs: &Observation<'_>) -> Real {
-        let p = obs.robot.position;
+    /// The lowered speed limit near significant obstacles (20), from the surface clearance of
+    /// the nearest significant or virtual obstacle. Ghosts do not count: they are not there to
+    /// be hit, and capping at them stalls the robot among its own ghosts.
+    fn velocity_cap(&self, obs: &Observation<'_>, nearest: Real) -> Real {
         let v_max = obs.limits.v_max;
-        let r = obs.limits.radius;
-        let mut nearest = Real::INFINITY;
-        for ((penalty, virt), o) in self.penalties.iter().zip(&self.virtuals).zip(obs.obstacles) {
-            if *penalty > 0.0 {
-                nearest = nearest.min((p - o.position).norm() - o.radius - r);
-            }
-            if let Some(c) = virt {
-                nearest = nearest.min((p - c).norm() - o.radius - r);
-            }
-        }
         if !nearest.is_finite() {
             return v_max;
         }
@@ -249,6 +252,7 @@ impl Planner for Mouton {
         self.ghost_view.clear();
         self.ghost_view.reserve(n + self.config.max_ghosts + 1);
         self.diagnostics = Diagnostics::default();
+        self.critical_cos = self.config.critical_angle.cos();
     }
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {
@@ -260,6 +264,7 @@ impl Planner for Mouton {
         if c.wall_ghost && obs.step > 0 {
             self.wall_ghost.update(&obs.robot, obs.field);
         }
+        let mut nearest_virtual = Real::INFINITY;
         for (virt, o) in self.virtuals.iter_mut().zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
             *virt = if c.virtual_obstacles && o.velocity != Vec2::zeros() {
@@ -270,12 +275,12 @@ impl Planner for Mouton {
             } else {
                 None
             };
-            if virt.is_some() {
+            if let Some(c) = virt {
                 flags.insert(CommandFlags::VIRTUAL_OBSTACLE);
+                nearest_virtual = nearest_virtual.min((*c - p).norm() - reach);
             }
         }
-        self.update_penalties(obs);
-        let total_penalty: Real = self.penalties.iter().sum();
+        let (total_penalty, nearest_significant) = self.update_penalties(obs);
 
         self.log.push(p);
         if c.ghosts {
@@ -293,7 +298,7 @@ impl Planner for Mouton {
         }
 
         let dv_max = obs.limits.a_max * obs.dt;
-        let v_cap = self.velocity_cap(obs);
+        let v_cap = self.velocity_cap(obs, nearest_significant.min(nearest_virtual));
         let (dv, case, direction) = match self.direction(obs) {
             Some(n) => {
                 let (dv, case) = velocity_change(v, n, dv_max, v_cap);

@@ -81,6 +81,13 @@ impl WallGhost {
         for (n, &wall) in bounds.iter().enumerate() {
             // The report's loop runs n = 1..4; odd n are the vertical walls x = L, x = R.
             let vertical = n % 2 == 0;
+            // `ttc > 0` needs the gap to the wall and the velocity towards it to have the same
+            // strict sign (a zero or NaN velocity component gives ±∞ or NaN, and then the
+            // crossing point fails the extent test): the division is done only then.
+            let (gap, speed) = if vertical { (wall - p.x, v.x) } else { (wall - p.y, v.y) };
+            if !((gap > 0.0 && speed > 0.0) || (gap < 0.0 && speed < 0.0)) {
+                continue;
+            }
             if vertical {
                 let ttc = (wall - p.x) / v.x;
                 let y = p.y + ttc * v.y;

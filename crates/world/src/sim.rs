@@ -133,6 +133,8 @@ pub struct Simulator<'s> {
     robot: RobotState,
     target: TargetState,
     obstacles: Vec<ObstacleState>,
+    /// An upper bound of how far each obstacle moves in one step.
+    obstacle_sweep: Vec<Real>,
     step: u64,
     finished: Option<Outcome>,
     reached: bool,
@@ -159,6 +161,11 @@ impl<'s> Simulator<'s> {
             robot: scenario.robot.start_state(),
             target: scenario.target.initial_state(),
             obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
+            obstacle_sweep: scenario
+                .obstacles
+                .iter()
+                .map(|o| o.initial_state().velocity.norm() * scenario.dt * (1.0 + 1e-9))
+                .collect(),
             step: 0,
             finished: None,
             reached: false,
@@ -279,16 +286,33 @@ impl<'s> Simulator<'s> {
         self.robot.position = p0 + displacement;
         self.robot.velocity = v1;
 
-        // Swept clearance over the step, against each obstacle's motion during it.
+        // Swept clearance over the step, against each obstacle's motion during it, and the
+        // clearance at the new sample. Both loops over obstacles work in squared distances and
+        // take a square root only for an obstacle that can lower the minimum found so far.
         let reach = self.params.radius;
+        let p1 = self.robot.position;
         let mut step_min = self.min_clearance.unwrap_or(Real::INFINITY);
-        for (state, spec) in self.obstacles.iter_mut().zip(&self.scenario.obstacles) {
+        let mut sample_min = Real::INFINITY;
+        // How far the relative position can move over the step, apart from the obstacle's own
+        // motion: |v₀|·dt + ½|a|·dt².
+        let robot_sweep = v0.norm() * dt + 0.5 * acc.norm() * dt * dt;
+        for ((state, spec), sweep) in self.obstacles.iter_mut().zip(&self.scenario.obstacles).zip(&self.obstacle_sweep)
+        {
             let c0 = state.position;
             spec.advance(state, dt);
-            let motion = RelativeMotion::new(p0, v0, acc, c0, (state.position - c0) / dt, dt);
+            let moved = state.position - c0;
             let combined = state.radius + reach;
-            if motion.distance_lower_bound() - combined < step_min {
+            let start = (c0 - p0).norm_squared();
+            // Lower bound of the distance over the step: |a| − |Δc| − robot_sweep.
+            let slack = step_min + combined + robot_sweep + sweep;
+            if slack > 0.0 && start < slack * slack {
+                let motion = RelativeMotion::new(p0, v0, acc, c0, moved / dt, dt);
                 step_min = step_min.min(motion.min_distance() - combined);
+            }
+            let end = (state.position - p1).norm_squared();
+            let bound = sample_min + combined;
+            if !(bound > 0.0 && end >= bound * bound) {
+                sample_min = sample_min.min(end.sqrt() - combined);
             }
         }
         if !self.obstacles.is_empty() {
@@ -305,7 +329,7 @@ impl<'s> Simulator<'s> {
             acceleration: (v1 - v0) / dt,
             tau,
             distance_to_target: self.distance_to_target(),
-            clearance: self.clearance(),
+            clearance: (!self.obstacles.is_empty()).then_some(sample_min),
             flags: command.flags,
         };
         if !self.scenario.field.contains(self.robot.position) {
