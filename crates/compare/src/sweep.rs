@@ -1009,17 +1009,19 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         .append(true)
         .open(&partial_path)
         .with_context(|| format!("{}: cannot open", partial_path.display()))?;
-    while manifest.done < total {
-        let end = (manifest.done + opts.batch.max(1)).min(total);
-        let rows: Vec<anyhow::Result<csv::StringRecord>> = pool.install(|| {
-            (manifest.done..end)
-                .into_par_iter()
-                .map_init(
-                    || (Trace::new(), MetricsWorkspace::new()),
-                    |(trace, ws), j| sweep.run_cell(opts.shard.cell(j), trace, ws),
-                )
-                .collect()
-        });
+    // A batch is computed while the one before it is written, so that the cores are not
+    // idle while rows are formatted and flushed.
+    let start = manifest.done;
+    let compute = |from: u64, to: u64| -> Vec<anyhow::Result<csv::StringRecord>> {
+        (from..to)
+            .into_par_iter()
+            .map_init(
+                || (Trace::new(), MetricsWorkspace::new()),
+                |(trace, ws), j| sweep.run_cell(opts.shard.cell(j), trace, ws),
+            )
+            .collect()
+    };
+    let mut write = |rows: Vec<anyhow::Result<csv::StringRecord>>, end: u64| -> anyhow::Result<()> {
         // The summary reads the same fields that go to disk, as a resumed run reads them back.
         let mut writer = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
         for r in rows {
@@ -1036,7 +1038,26 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         if let Some(b) = &bar {
             b.set_position(end);
         }
+        Ok(())
+    };
+    let batch = opts.batch.max(1);
+    let mut pending: Option<(Vec<anyhow::Result<csv::StringRecord>>, u64)> = None;
+    let mut next = start;
+    while next < total || pending.is_some() {
+        let end = (next + batch).min(total);
+        let (rows, written) = pool.install(|| {
+            rayon::join(
+                || if next < end { compute(next, end) } else { Vec::new() },
+                || pending.take().map_or(Ok(()), |(rows, at)| write(rows, at)),
+            )
+        });
+        written?;
+        if next < end {
+            pending = Some((rows, end));
+        }
+        next = end;
     }
+    drop(write);
     if let Some(b) = bar {
         b.finish_and_clear();
     }

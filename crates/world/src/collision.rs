@@ -36,6 +36,16 @@ impl RelativeMotion {
         self.a.norm() - self.b.norm() * self.dt - self.c.norm() * self.dt * self.dt
     }
 
+    /// A tighter lower bound: the closest approach of the straight chord `a + b·t`, less the
+    /// most the curved path can depart from it, `|c|·dt²`.
+    #[inline]
+    #[must_use]
+    pub fn chord_lower_bound(&self) -> Real {
+        let bb = self.b.norm_squared();
+        let t = if bb > 0.0 { (-self.a.dot(&self.b) / bb).clamp(0.0, self.dt) } else { 0.0 };
+        (self.a + self.b * t).norm() - self.c.norm() * self.dt * self.dt
+    }
+
     /// The smallest distance over `[0, dt]`.
     ///
     /// `|d|²` is a quartic whose derivative `g(t) = d·d'` is a cubic. The roots of `g'` (a
@@ -73,7 +83,9 @@ impl RelativeMotion {
             if !(glo < 0.0 && ghi > 0.0) {
                 continue;
             }
-            for _ in 0..64 {
+            // 44 halvings take the bracket below 1e-13 of the step, far finer than a distance
+            // needs.
+            for _ in 0..44 {
                 let mid = 0.5 * (lo + hi);
                 if mid <= lo || mid >= hi {
                     break;
@@ -145,6 +157,8 @@ mod tests {
             assert!(exact <= b + 1e-12, "exact {exact} above brute {b}");
             assert!(b - exact < 1e-8, "exact {exact} vs brute {b}");
             assert!(m.distance_lower_bound() <= exact + 1e-12);
+            assert!(m.chord_lower_bound() <= exact + 1e-12);
+            assert!(m.chord_lower_bound() >= m.distance_lower_bound() - 1e-12);
         }
     }
 }

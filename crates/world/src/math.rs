@@ -95,9 +95,10 @@ pub fn is_finite(v: Vec2) -> bool {
 #[inline]
 #[must_use]
 pub fn clamp_norm(v: Vec2, max: Real) -> Vec2 {
-    let n = v.norm();
-    if n > max * (1.0 + 1e-12) {
-        v * (max / n)
+    let limit = max * (1.0 + 1e-12);
+    // Compared squared, so that the common case (within the limit) takes no square root.
+    if v.norm_squared() > limit * limit {
+        v * (max / v.norm())
     } else {
         v
     }

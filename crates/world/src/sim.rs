@@ -265,7 +265,7 @@ impl<'s> Simulator<'s> {
     pub fn step<P: Planner + ?Sized>(&mut self, planner: &mut P) -> StepRecord {
         let dt = self.scenario.dt;
         let command: Command = planner.command(&self.observation());
-        let pre_distance = self.distance_to_target();
+        let pre_distance = if self.rule == CompletionRule::BeforeStep { self.distance_to_target() } else { 0.0 };
 
         let mut tau = command.tau;
         if !is_finite(tau) {
@@ -307,7 +307,9 @@ impl<'s> Simulator<'s> {
             let slack = step_min + combined + robot_sweep + sweep;
             if slack > 0.0 && start < slack * slack {
                 let motion = RelativeMotion::new(p0, v0, acc, c0, moved / dt, dt);
-                step_min = step_min.min(motion.min_distance() - combined);
+                if motion.chord_lower_bound() - combined < step_min {
+                    step_min = step_min.min(motion.min_distance() - combined);
+                }
             }
             let end = (state.position - p1).norm_squared();
             let bound = sample_min + combined;
