@@ -1057,7 +1057,6 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         }
         next = end;
     }
-    drop(write);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
