@@ -44,7 +44,7 @@ fn sweeps(c: &mut Criterion) {
     std::fs::create_dir_all(&tmp).unwrap();
     std::fs::write(
         &spec_path,
-        r#"{"name": "bench", "scenarios": [{"random": {"count": 200, "seed": 2011, "obstacles": [3, 12], "moving_fraction": 0.25}}],
+        r#"{"name": "bench", "scenarios": [{"random": {"count": 1000, "seed": 2011, "obstacles": [3, 12], "moving_fraction": 0.25}}],
             "planners": ["mouton", "wilschut/as-printed", "wilschut/corrected"]}"#,
     )
     .unwrap();
@@ -54,7 +54,7 @@ fn sweeps(c: &mut Criterion) {
     g.throughput(Throughput::Elements(sweep.cells()));
     for threads in [1usize, 2] {
         let out = tmp.join(format!("out{threads}"));
-        g.bench_function(BenchmarkId::new("random-fields-600-episodes", threads), |b| {
+        g.bench_function(BenchmarkId::new("random-fields-3000-episodes", threads), |b| {
             b.iter(|| {
                 let opts = RunOptions {
                     out: out.clone(),

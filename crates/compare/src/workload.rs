@@ -88,6 +88,14 @@ pub fn episode(scenario: &Scenario, spec: PlannerSpec, trace: &mut Trace, ws: &m
     m.steps as f64 + m.path_length
 }
 
+/// A whole episode, planner and simulator only (no metrics); the checksum is steps plus the
+/// final distance to the target.
+pub fn simulate(scenario: &Scenario, spec: PlannerSpec, trace: &mut Trace) -> f64 {
+    let mut planner = spec.build(scenario, &Settings::new()).expect("default settings");
+    let r = Simulator::run(scenario, &mut planner, SimConfig::default(), trace);
+    r.steps as f64 + r.final_distance
+}
+
 /// The random-field family of the sweep preset, `count` fields.
 #[must_use]
 pub fn random_fields(count: u64) -> Vec<Scenario> {

@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! perf-workload step PLANNER OBSTACLES STEPS
-//! perf-workload episode PLANNER SCENARIO.json REPEATS
+//! perf-workload episode PLANNER SCENARIO.json REPEATS     (with metrics)
+//! perf-workload simulate PLANNER SCENARIO.json REPEATS    (planner and simulator only)
 //! perf-workload fields PLANNER COUNT
 //! ```
 //!
@@ -31,6 +32,12 @@ fn run(args: &[String]) -> anyhow::Result<f64> {
             let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
             let repeats: u64 = arg(3)?.parse()?;
             Ok((0..repeats).map(|_| workload::episode(&scenario, spec, &mut trace, &mut ws)).sum())
+        }
+        "simulate" => {
+            let scenario = compare::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
+            let mut trace = Trace::new();
+            let repeats: u64 = arg(3)?.parse()?;
+            Ok((0..repeats).map(|_| workload::simulate(&scenario, spec, &mut trace)).sum())
         }
         "fields" => {
             let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
