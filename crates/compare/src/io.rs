@@ -53,6 +53,26 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     }
 }
 
+/// Checks that a file can be written at `path` (its folder exists and takes new files),
+/// without creating it.
+pub fn check_output_file(path: &Path) -> anyhow::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(input_in(path, format!("cannot write here: {} is not a folder", dir.display())));
+    }
+    if path.is_dir() {
+        return Err(input_in(path, "is a folder, not a file"));
+    }
+    let probe = dir.join(format!(".write-test-{}", std::process::id()));
+    match fs::File::create(&probe) {
+        Ok(_) => {
+            let _ = fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(input_in(path, format!("cannot write in {}: {e}", dir.display()))),
+    }
+}
+
 /// Expands a glob pattern into sorted paths; a pattern that matches nothing is bad input.
 pub fn expand_glob(base: &Path, pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
     let full = if Path::new(pattern).is_absolute() { PathBuf::from(pattern) } else { base.join(pattern) };

@@ -85,7 +85,7 @@ fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         return Err(input("--threads: must be at least 1"));
     }
-    let sweep = Sweep::load(&args.spec, &limits)?;
+    let sweep = Sweep::load(&args.spec, &limits).map_err(with_limit_hint)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/sweeps").join(&sweep.name));
     let opts = RunOptions {
         out: out.clone(),
@@ -171,6 +171,25 @@ struct RunArgs {
     /// Write the episode's figure into this folder, as SVG.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
+    /// Refuse scenarios with more obstacles than this.
+    #[arg(long, default_value_t = 100_000)]
+    max_obstacles: usize,
+    /// Refuse scenarios with a step limit above this.
+    #[arg(long, default_value_t = 10_000_000)]
+    max_steps_limit: u64,
+}
+
+/// Adds the flag that raises a limit to a message that names it.
+fn with_limit_hint(e: anyhow::Error) -> anyhow::Error {
+    let text = format!("{e:#}");
+    let hint = if text.contains("obstacles exceed the limit") {
+        " (raise it with --max-obstacles)"
+    } else if text.contains("steps") && text.contains("exceeds the limit") {
+        " (raise it with --max-steps-limit)"
+    } else {
+        return e;
+    };
+    input(format!("{text}{hint}"))
 }
 
 fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
@@ -183,13 +202,23 @@ fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
 }
 
 fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let scenario = io::read_scenario(&args.scenario, &Limits::default())?;
+    let limits = Limits { max_obstacles: args.max_obstacles, max_steps: args.max_steps_limit };
+    let scenario = io::read_scenario(&args.scenario, &limits).map_err(with_limit_hint)?;
     let kind = PlannerKind::parse(&args.planner).expect("clap checked the name");
-    let profile =
-        (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
+    let profile = (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
     let spec = PlannerSpec { kind, profile };
     let extra = parse_settings(&args.settings)?;
-    let mut planner = spec.build(&scenario, &extra).map_err(|e| input(format!("{}: {e}", args.scenario.display())))?;
+    spec.check_settings(&extra).map_err(|e| input(format!("--set: {e}")))?;
+    spec.build(&scenario, &world::Settings::new())
+        .map_err(|e| input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), kind.as_str())))?;
+    let mut planner = spec.build(&scenario, &extra).map_err(|e| input(format!("--set: {e}")))?;
+    if args.max_steps == Some(0) {
+        return Err(input("--max-steps: must be at least 1"));
+    }
+    // Every output place is checked before the episode runs, so that a bad one leaves nothing.
+    if let Some(path) = &args.trace {
+        io::check_output_file(path)?;
+    }
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }

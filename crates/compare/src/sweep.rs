@@ -474,6 +474,9 @@ impl Sweep {
                 limits.max_cells
             )));
         }
+        if cells == 0 {
+            return Err(input("the sweep has no cells"));
+        }
         if let Some(m) = spec.max_steps {
             if m == 0 || m > limits.scenario.max_steps {
                 return Err(input(format!("field `max_steps`: must lie in 1..={}", limits.scenario.max_steps)));

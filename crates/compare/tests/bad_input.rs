@@ -1,0 +1,217 @@
+//! The bad-input catalogue: malformed scenario and sweep files, bad flags and unwritable
+//! outputs, each run through the `compare` binary. Every one must give exit code 2, one clear
+//! message naming the file and the field or line, no panic, and no output file.
+//!
+//! The messages are kept in `docs/errors.md`; `UPDATE_ERRORS_DOC=1 cargo test` rewrites it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+const GOOD: &str = r#"{
+  "name": "good",
+  "field": {"left": 0, "bottom": 0, "right": 5, "top": 5},
+  "dt": 0.03125,
+  "max_steps": 100,
+  "robot": {"position": [0, 0], "radius": 0, "mass": 1, "v_max": 4, "a_max": 5, "tau0": 5},
+  "target": {"position": [4, 4]},
+  "obstacles": [{"centre": [1.5, 1.45], "radius": 0.5}]
+}"#;
+
+fn edit(f: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(GOOD).unwrap();
+    f(&mut v);
+    serde_json::to_string_pretty(&v).unwrap()
+}
+
+/// What a case runs and what its message must say.
+struct Case {
+    title: &'static str,
+    file: Option<(&'static str, String)>,
+    /// Arguments; `{file}` is the case's file, `{dir}` the case's folder.
+    args: Vec<String>,
+    expect: &'static [&'static str],
+}
+
+fn scenario_case(title: &'static str, body: String, expect: &'static [&'static str]) -> Case {
+    Case {
+        title,
+        file: Some(("scenario.json", body)),
+        args: ["run", "{file}", "--planner", "wilschut", "--trace", "{dir}/out/trace.csv", "--plot", "{dir}/out/figures"].map(String::from).to_vec(),
+        expect,
+    }
+}
+
+fn sweep_case(title: &'static str, body: String, expect: &'static [&'static str]) -> Case {
+    Case { title, file: Some(("sweep.json", body)), args: ["sweep", "{file}", "--out", "{dir}/out"].map(String::from).to_vec(), expect }
+}
+
+fn cases() -> Vec<Case> {
+    let good_scenario = root().join("bench-scenarios/ch8_1_one_obstacle.json").display().to_string();
+    let file_src = format!(r#"[{{"file": "{good_scenario}"}}]"#);
+    let million: String = {
+        let mut s = String::from(r#"{"name": "crowd", "field": {"left": 0, "bottom": 0, "right": 5, "top": 5}, "dt": 0.03125, "max_steps": 10, "robot": {"position": [0, 0], "radius": 0, "mass": 1, "v_max": 4, "a_max": 5}, "target": {"position": [4, 4]}, "obstacles": ["#);
+        for i in 0..1_000_000 {
+            if i > 0 {
+                s.push(',');
+            }
+            s.push_str(r#"{"centre":[2,3],"radius":0.001}"#);
+        }
+        s.push_str("]}");
+        s
+    };
+    vec![
+        scenario_case("empty file", String::new(), &["scenario.json", "the file is empty"]),
+        scenario_case("only white space", "  \n\t\n".into(), &["scenario.json", "the file is empty"]),
+        scenario_case("not JSON", "hello".into(), &["scenario.json", "not valid JSON", "line 1"]),
+        scenario_case("truncated JSON", GOOD[..120].to_string(), &["scenario.json", "not valid JSON", "line"]),
+        scenario_case("a JSON array", "[1, 2, 3]".into(), &["scenario.json", "expected a JSON object"]),
+        scenario_case("wrong type", edit(|v| v["robot"]["v_max"] = "fast".into()), &["scenario.json", "`robot.v_max`", "invalid type"]),
+        scenario_case("obstacles not a list", edit(|v| v["obstacles"] = 3.into()), &["scenario.json", "`obstacles`", "invalid type"]),
+        scenario_case("unknown field", edit(|v| v["robot"]["colour"] = "red".into()), &["scenario.json", "unknown field `colour`"]),
+        scenario_case("unknown top-level field", edit(|v| v["gravity"] = 9.81.into()), &["scenario.json", "unknown field `gravity`"]),
+        scenario_case("missing field", edit(|v| {
+            v.as_object_mut().unwrap().remove("dt");
+        }), &["scenario.json", "missing field `dt`"]),
+        scenario_case("missing nested field", edit(|v| {
+            v["robot"].as_object_mut().unwrap().remove("v_max");
+        }), &["scenario.json", "`robot`", "missing field `v_max`"]),
+        scenario_case("NaN", GOOD.replace("\"mass\": 1", "\"mass\": NaN"), &["scenario.json", "not valid JSON", "line 6"]),
+        scenario_case("infinite number", GOOD.replace("\"dt\": 0.03125", "\"dt\": 1e999"), &["scenario.json", "line 4"]),
+        scenario_case("negative obstacle radius", edit(|v| v["obstacles"][0]["radius"] = (-0.5).into()), &["scenario.json", "`obstacles[0].radius`", "must be positive"]),
+        scenario_case("zero mass", edit(|v| v["robot"]["mass"] = 0.into()), &["scenario.json", "`robot.mass`", "must be positive"]),
+        scenario_case("zero time step", edit(|v| v["dt"] = 0.into()), &["scenario.json", "`dt`", "must be positive"]),
+        scenario_case("negative speed limit", edit(|v| v["robot"]["v_max"] = (-4).into()), &["scenario.json", "`robot.v_max`", "must be positive"]),
+        scenario_case("zero acceleration limit", edit(|v| v["robot"]["a_max"] = 0.into()), &["scenario.json", "`robot.a_max`", "must be positive"]),
+        scenario_case("zero force limit", edit(|v| v["robot"]["tau0"] = 0.into()), &["scenario.json", "`robot.tau0`", "must be positive"]),
+        scenario_case("negative robot radius", edit(|v| v["robot"]["radius"] = (-0.1).into()), &["scenario.json", "`robot.radius`", "zero or positive"]),
+        scenario_case("dt longer than the episode", edit(|v| v["time_limit"] = 0.01.into()), &["scenario.json", "`time_limit`", "shorter than one step"]),
+        scenario_case("robot starts inside an obstacle", edit(|v| v["robot"]["position"] = serde_json::json!([1.5, 1.4])), &["scenario.json", "`robot.position`", "starts inside obstacles[0]"]),
+        scenario_case("target inside an obstacle", edit(|v| v["target"]["position"] = serde_json::json!([1.6, 1.5])), &["scenario.json", "`target.position`", "inside obstacles[0]"]),
+        scenario_case("start and target overlap", edit(|v| v["target"]["position"] = serde_json::json!([0.05, 0.05])), &["scenario.json", "`target.position`", "completion tolerance"]),
+        scenario_case("field of zero area", edit(|v| v["field"]["top"] = 0.into()), &["scenario.json", "`field.top`", "no area"]),
+        scenario_case("start outside the field", edit(|v| v["robot"]["position"] = serde_json::json!([-1, 0])), &["scenario.json", "`robot.position`", "outside the field"]),
+        scenario_case("inertia not positive definite", edit(|v| v["robot"]["inertia"] = serde_json::json!([[1, 2], [2, 1]])), &["scenario.json", "`robot.inertia`", "positive definite"]),
+        scenario_case("a million obstacles", million, &["scenario.json", "`obstacles`", "1000000 obstacles exceed the limit of 100000", "--max-obstacles"]),
+        scenario_case("a step limit of 10^12", edit(|v| v["max_steps"] = 1_000_000_000_000u64.into()), &["scenario.json", "`max_steps`", "exceeds the limit of 10000000", "--max-steps-limit"]),
+        scenario_case("appendix style, short Robot array", r#"{"Robot": [0, 0, 0], "Obstacles": []}"#.into(), &["scenario.json", "`Robot`", "invalid length 3"]),
+        scenario_case("bad planner setting in the file", edit(|v| v["settings"] = serde_json::json!({"wilschut": {"alpha_v": -1}})), &["scenario.json", "settings.wilschut", "`alpha_v`", "zero or positive"]),
+        Case {
+            title: "unknown --set key",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "mouton", "--set", "speed=3", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
+            expect: &["--set", "unknown setting `speed`"],
+        },
+        Case {
+            title: "bad --set value",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "wilschut", "--set", "profile=printedd", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
+            expect: &["--set", "`profile`", "expected as-printed or corrected"],
+        },
+        Case {
+            title: "scenario file missing",
+            file: None,
+            args: ["run", "{dir}/nowhere.json", "--planner", "mouton", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
+            expect: &["nowhere.json", "cannot read"],
+        },
+        Case {
+            title: "unwritable trace file",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "mouton", "--trace", "{file}/trace.csv"].map(String::from).to_vec(),
+            expect: &["trace.csv", "not a folder"],
+        },
+        sweep_case("empty sweep file", String::new(), &["sweep.json", "the file is empty"]),
+        sweep_case("sweep not JSON", "{ planners: mouton }".into(), &["sweep.json", "not valid JSON", "line 1"]),
+        sweep_case("sweep unknown field", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"], "threads": 4}}"#), &["sweep.json", "unknown field `threads`"]),
+        sweep_case("sweep missing field", format!(r#"{{"scenarios": {file_src}, "planners": ["mouton"]}}"#), &["sweep.json", "missing field `name`"]),
+        sweep_case("sweep with no cells", r#"{"name": "x", "scenarios": [], "planners": ["mouton"]}"#.into(), &["sweep.json", "names no scenario"]),
+        sweep_case("sweep with no planner", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": []}}"#), &["sweep.json", "names no planner"]),
+        sweep_case(
+            "sweep with a billion cells",
+            format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"], "axes": [{{"key": "mouton.ghost_decay", "random": {{"count": 40000, "low": 0.01, "high": 1, "seed": 1}}}}, {{"key": "mouton.ghost_spacing", "random": {{"count": 25000, "low": 0.01, "high": 1, "seed": 2}}}}]}}"#),
+            &["sweep.json", "1000000000 cells", "limit of 20000000", "--max-cells"],
+        ),
+        sweep_case("sweep unknown planner", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["dwa"]}}"#), &["sweep.json", "`planners[0]`", "unknown planner"]),
+        sweep_case("sweep unknown setting", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["wilschut"], "settings": {{"wilschut.alpah_v": 0}}}}"#), &["sweep.json", "`settings`", "unknown setting `alpah_v`"]),
+        sweep_case("sweep naming a missing scenario", r#"{"name": "x", "scenarios": [{"file": "gone.json"}], "planners": ["mouton"]}"#.into(), &["gone.json", "cannot read"]),
+        sweep_case("sweep naming a bad scenario", r#"{"name": "x", "scenarios": [{"file": "sweep.json"}], "planners": ["mouton"]}"#.into(), &["sweep.json", "unknown field"]),
+        sweep_case(
+            "sweep axis making a scenario invalid",
+            format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"], "axes": [{{"key": "scenario.dt", "values": [0.03125, -1]}}]}}"#),
+            &["sweep.json", "`dt`", "must be positive"],
+        ),
+        Case {
+            title: "bad --shard",
+            file: Some(("sweep.json", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"]}}"#))),
+            args: ["sweep", "{file}", "--out", "{dir}/out", "--shard", "3/2"].map(String::from).to_vec(),
+            expect: &["--shard", "1 <= K <= N"],
+        },
+        Case {
+            title: "unwritable output folder",
+            file: Some(("sweep.json", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"]}}"#))),
+            args: ["sweep", "{file}", "--out", "{file}/out"].map(String::from).to_vec(),
+            expect: &["out", "cannot create the output folder"],
+        },
+        Case {
+            title: "merge of an unfinished shard",
+            file: Some(("manifest.json", r#"{"format": 1, "sweep": "x", "digest": "0", "shard": {"index": 1, "count": 2}, "cells": 10, "done": 4, "bytes": 100, "complete": false}"#.into())),
+            args: ["merge", "--out", "{dir}/out", "{dir}"].map(String::from).to_vec(),
+            expect: &["shard 1/2 is not finished", "4 of 10 cells"],
+        },
+    ]
+}
+
+#[test]
+fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
+    let exe = env!("CARGO_BIN_EXE_compare");
+    let tmp = tempfile::tempdir().unwrap();
+    let mut doc = String::from(
+        "# Error messages\n\n\
+         What `compare` answers to bad input: every case of the catalogue in\n\
+         `crates/compare/tests/bad_input.rs`, run through the binary. Each exits with code 2, names the\n\
+         file and the field (or the line), writes no output file, and does not panic. `<dir>` is the\n\
+         case's folder. Regenerate with `UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input`.\n\n\
+         | case | message |\n|---|---|\n",
+    );
+    let all = cases();
+    assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
+    for (i, case) in all.iter().enumerate() {
+        let dir = tmp.path().join(format!("case{i:02}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = match &case.file {
+            Some((name, body)) => {
+                let p = dir.join(name);
+                std::fs::write(&p, body).unwrap();
+                p
+            }
+            None => dir.join("none"),
+        };
+        let args: Vec<String> =
+            case.args.iter().map(|a| a.replace("{file}", &file.display().to_string()).replace("{dir}", &dir.display().to_string())).collect();
+        let out = Command::new(exe).args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+        assert_eq!(out.status.code(), Some(2), "{}: exit code {:?}, stderr: {stderr}", case.title, out.status.code());
+        assert!(!stderr.contains("panicked"), "{}: panicked: {stderr}", case.title);
+        assert!(stderr.starts_with("error: "), "{}: {stderr}", case.title);
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{}: one line, got: {stderr}", case.title);
+        assert!(stdout.is_empty(), "{}: printed {stdout}", case.title);
+        for e in case.expect {
+            assert!(stderr.contains(e), "{}: expected {e:?} in {stderr}", case.title);
+        }
+        assert!(!dir.join("out").exists(), "{}: left an output behind", case.title);
+        let shown = stderr.trim_end().replace(&dir.display().to_string(), "<dir>").replace(&root().display().to_string(), "<repo>");
+        let shown = if shown.len() > 400 { format!("{}…", &shown[..400]) } else { shown };
+        doc.push_str(&format!("| {} | `{}` |\n", case.title, shown.replace('|', "\\|").replace('`', "'")));
+    }
+    let path = root().join("docs/errors.md");
+    if std::env::var_os("UPDATE_ERRORS_DOC").is_some() {
+        std::fs::write(&path, &doc).unwrap();
+    } else {
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(committed == doc, "docs/errors.md is stale: run UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input");
+    }
+}
