@@ -205,7 +205,8 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     let limits = Limits { max_obstacles: args.max_obstacles, max_steps: args.max_steps_limit };
     let scenario = io::read_scenario(&args.scenario, &limits).map_err(with_limit_hint)?;
     let kind = PlannerKind::parse(&args.planner).expect("clap checked the name");
-    let profile = (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
+    let profile =
+        (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
     let spec = PlannerSpec { kind, profile };
     let extra = parse_settings(&args.settings)?;
     spec.check_settings(&extra).map_err(|e| input(format!("--set: {e}")))?;

@@ -40,20 +40,38 @@ fn scenario_case(title: &'static str, body: String, expect: &'static [&'static s
     Case {
         title,
         file: Some(("scenario.json", body)),
-        args: ["run", "{file}", "--planner", "wilschut", "--trace", "{dir}/out/trace.csv", "--plot", "{dir}/out/figures"].map(String::from).to_vec(),
+        args: [
+            "run",
+            "{file}",
+            "--planner",
+            "wilschut",
+            "--trace",
+            "{dir}/out/trace.csv",
+            "--plot",
+            "{dir}/out/figures",
+        ]
+        .map(String::from)
+        .to_vec(),
         expect,
     }
 }
 
 fn sweep_case(title: &'static str, body: String, expect: &'static [&'static str]) -> Case {
-    Case { title, file: Some(("sweep.json", body)), args: ["sweep", "{file}", "--out", "{dir}/out"].map(String::from).to_vec(), expect }
+    Case {
+        title,
+        file: Some(("sweep.json", body)),
+        args: ["sweep", "{file}", "--out", "{dir}/out"].map(String::from).to_vec(),
+        expect,
+    }
 }
 
 fn cases() -> Vec<Case> {
     let good_scenario = root().join("bench-scenarios/ch8_1_one_obstacle.json").display().to_string();
     let file_src = format!(r#"[{{"file": "{good_scenario}"}}]"#);
     let million: String = {
-        let mut s = String::from(r#"{"name": "crowd", "field": {"left": 0, "bottom": 0, "right": 5, "top": 5}, "dt": 0.03125, "max_steps": 10, "robot": {"position": [0, 0], "radius": 0, "mass": 1, "v_max": 4, "a_max": 5}, "target": {"position": [4, 4]}, "obstacles": ["#);
+        let mut s = String::from(
+            r#"{"name": "crowd", "field": {"left": 0, "bottom": 0, "right": 5, "top": 5}, "dt": 0.03125, "max_steps": 10, "robot": {"position": [0, 0], "radius": 0, "mass": 1, "v_max": 4, "a_max": 5}, "target": {"position": [4, 4]}, "obstacles": ["#,
+        );
         for i in 0..1_000_000 {
             if i > 0 {
                 s.push(',');
@@ -189,8 +207,11 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
             }
             None => dir.join("none"),
         };
-        let args: Vec<String> =
-            case.args.iter().map(|a| a.replace("{file}", &file.display().to_string()).replace("{dir}", &dir.display().to_string())).collect();
+        let args: Vec<String> = case
+            .args
+            .iter()
+            .map(|a| a.replace("{file}", &file.display().to_string()).replace("{dir}", &dir.display().to_string()))
+            .collect();
         let out = Command::new(exe).args(&args).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr).to_string();
         let stdout = String::from_utf8_lossy(&out.stdout).to_string();
@@ -203,7 +224,10 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
             assert!(stderr.contains(e), "{}: expected {e:?} in {stderr}", case.title);
         }
         assert!(!dir.join("out").exists(), "{}: left an output behind", case.title);
-        let shown = stderr.trim_end().replace(&dir.display().to_string(), "<dir>").replace(&root().display().to_string(), "<repo>");
+        let shown = stderr
+            .trim_end()
+            .replace(&dir.display().to_string(), "<dir>")
+            .replace(&root().display().to_string(), "<repo>");
         let shown = if shown.len() > 400 { format!("{}…", &shown[..400]) } else { shown };
         doc.push_str(&format!("| {} | `{}` |\n", case.title, shown.replace('|', "\\|").replace('`', "'")));
     }
@@ -212,6 +236,9 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
         std::fs::write(&path, &doc).unwrap();
     } else {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(committed == doc, "docs/errors.md is stale: run UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input");
+        assert!(
+            committed == doc,
+            "docs/errors.md is stale: run UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input"
+        );
     }
 }

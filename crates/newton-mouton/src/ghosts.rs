@@ -4,25 +4,39 @@
 
 use world::{Ghost, Real, Vec2};
 
-/// A fixed-size log of recent positions, one per step.
+/// A fixed-size log of recent positions, reaching a window of steps back. Long windows (a
+/// tiny `dt`) are logged every `stride`-th step, so that the log never holds more than
+/// [`PositionLog::MAX_ENTRIES`] positions.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PositionLog {
     ring: Vec<Vec2>,
     next: usize,
     filled: usize,
+    stride: u64,
+    pushes: u64,
 }
 
 impl PositionLog {
+    pub(crate) const MAX_ENTRIES: u64 = 4096;
+
     /// Room for `window` steps back, allocated once.
-    pub(crate) fn reset(&mut self, window: usize) {
+    pub(crate) fn reset(&mut self, window: u64) {
+        let window = window.max(1);
+        self.stride = window.div_ceil(Self::MAX_ENTRIES);
+        let entries = (window / self.stride) as usize + 1;
         self.ring.clear();
-        self.ring.resize(window + 1, Vec2::zeros());
+        self.ring.resize(entries, Vec2::zeros());
         self.next = 0;
         self.filled = 0;
+        self.pushes = 0;
     }
 
     pub(crate) fn push(&mut self, p: Vec2) {
         if self.ring.is_empty() {
+            return;
+        }
+        self.pushes += 1;
+        if (self.pushes - 1) % self.stride != 0 {
             return;
         }
         self.ring[self.next] = p;
@@ -152,6 +166,15 @@ pub fn virtual_obstacle(
 mod tests {
     use super::*;
     use world::math::vec2;
+
+    #[test]
+    fn a_huge_window_is_logged_with_a_stride_in_bounded_memory() {
+        let mut log = PositionLog::default();
+        log.reset(u64::MAX / 2);
+        assert!(log.ring.len() as u64 <= PositionLog::MAX_ENTRIES + 1);
+        log.push(vec2(1.0, 1.0));
+        assert_eq!(log.oldest(), None);
+    }
 
     #[test]
     fn the_log_reaches_back_one_window() {

@@ -248,7 +248,8 @@ impl Planner for Mouton {
         self.virtuals.resize(n, None);
         self.wall_ghost = WallGhost::default();
         self.stuck_ghosts.reset(self.config.max_ghosts);
-        self.log.reset((self.config.stuck_window / initial.dt).round().max(1.0) as usize);
+        // `as` saturates: a window of 1e300 steps becomes u64::MAX, which the log strides over.
+        self.log.reset((self.config.stuck_window / initial.dt).round().max(1.0) as u64);
         self.ghost_view.clear();
         self.ghost_view.reserve(n + self.config.max_ghosts + 1);
         self.diagnostics = Diagnostics::default();
@@ -316,7 +317,14 @@ impl Planner for Mouton {
         self.refresh_ghost_view(obs);
 
         // The force that gives exactly this velocity change in one step: M·Δv/dt + N.
-        let tau = obs.limits.inertia * (dv / obs.dt) + obs.limits.body_force;
+        let mut tau = obs.limits.inertia * (dv / obs.dt) + obs.limits.body_force;
+        if !(tau.x.is_finite() && tau.y.is_finite()) {
+            // Only in states far outside any real use (coordinates or limits near the range of
+            // f64) does the arithmetic overflow; the robot then holds still rather than hand the
+            // world a NaN.
+            flags.insert(CommandFlags::EQUILIBRIUM);
+            tau = Vec2::zeros();
+        }
         Command { tau, flags }
     }
 

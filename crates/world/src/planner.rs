@@ -36,7 +36,8 @@ impl CommandFlags {
     pub const GHOST: CommandFlags = CommandFlags(4);
     /// A virtual obstacle stands in for a moving one (Mouton).
     pub const VIRTUAL_OBSTACLE: CommandFlags = CommandFlags(8);
-    /// The field gave no direction (exact equilibrium); the planner holds or brakes.
+    /// The planner could not compute a command (an exact equilibrium, or arithmetic overflow
+    /// in an extreme state) and holds still or brakes.
     pub const EQUILIBRIUM: CommandFlags = CommandFlags(16);
 
     #[must_use]

@@ -204,3 +204,12 @@ fn every_golden_scenario_reads() {
     }
     assert_eq!(n, 29);
 }
+
+#[test]
+fn text_with_any_characters_survives_our_writer() {
+    let mut s = Scenario::from_json(GOOD).unwrap();
+    s.description = "ζ = α_v/√(2 α_p M) — «ça va», 日本, \u{1F916}, [1, 2] \"quoted\"".into();
+    let text = s.to_json_pretty();
+    assert!(text.contains("ζ = α_v/√(2 α_p M)"));
+    assert_eq!(Scenario::from_json(&text).unwrap(), s);
+}

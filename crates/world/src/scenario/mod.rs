@@ -351,19 +351,23 @@ impl Scenario {
 fn compact_number_arrays(pretty: &str) -> String {
     let bytes = pretty.as_bytes();
     let mut out = String::with_capacity(pretty.len());
+    // Copies text through in slices, so that multi-byte characters pass unchanged.
+    let mut copied = 0;
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'[' {
             if let Some(end) = number_array_end(bytes, i) {
+                out.push_str(&pretty[copied..i]);
                 let inner: String = pretty[i..=end].split_whitespace().collect::<Vec<_>>().join(" ");
                 out.push_str(&inner.replace("[ ", "[").replace(" ]", "]"));
                 i = end + 1;
+                copied = i;
                 continue;
             }
         }
-        out.push(bytes[i] as char);
         i += 1;
     }
+    out.push_str(&pretty[copied..]);
     out
 }
 
