@@ -2,6 +2,7 @@
 //!
 //! - `compare`: reproduce the report's chapter 8 into `results/chapter8/` and print the table;
 //! - `sweeps`: run the sweep presets into `results/sweeps/`;
+//! - `benchmarks`: BARN and DynaBARN into `results/benchmarks/`;
 //! - `perf [--bless]`: the instruction-count gate;
 //! - `bench`: criterion benchmarks and timed measurements into `results/performance.md`;
 //! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate.
@@ -400,6 +401,13 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `cargo xtask benchmarks`: every BARN and DynaBARN world, every entrant, into
+/// `results/benchmarks/`.
+fn benchmarks() -> anyhow::Result<()> {
+    compare(&["barn", "--out", "results/benchmarks/barn"])?;
+    compare(&["dynabarn", "--out", "results/benchmarks/dynabarn"])
+}
+
 fn ci() -> anyhow::Result<()> {
     let mut c = cargo();
     c.args(["fmt", "--all", "--", "--check"]);
@@ -426,8 +434,9 @@ fn main() -> std::process::ExitCode {
         Some("sweeps") => sweeps(),
         Some("perf") => perf(rest.contains(&"--bless")),
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
+        Some("benchmarks") => benchmarks(),
         _ => {
-            eprintln!("usage: cargo xtask <compare|sweeps|perf [--bless]|bench|ci>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate");
+            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate");
             return std::process::ExitCode::from(2);
         }
     };

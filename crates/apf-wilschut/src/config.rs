@@ -116,6 +116,10 @@ pub struct WilschutConfig {
     /// robot's, and this value only when `rho_r_fixed` is set.
     pub rho_r: Real,
     pub rho_r_fixed: bool,
+    /// Corrected profile: a margin added to every combined radius, m (0 in the report). A
+    /// robot that slides along an obstacle is not repelled (`v_RO` ≈ 0), and the bang-bang
+    /// tracker's chatter can then graze it; a few centimetres keep it clear.
+    pub safety_margin: Real,
     /// Influence range `ρ_0`, m.
     pub rho_0: Real,
     /// The braking capability `a_max` assumed by the potential, m/s²; `None` takes the
@@ -143,6 +147,16 @@ pub struct WilschutConfig {
     /// Corrected profile: `δ` in `F/(|F| + δ)`, so that an exact equilibrium gives a
     /// desired velocity of zero instead of a division by zero.
     pub direction_epsilon: Real,
+    /// Corrected profile, beyond the report (its 8.2.2 and 9 suggest it): Mouton's ghosts
+    /// as a fallback when the escape force fails. When the robot moved less than
+    /// `fallback_distance` in `fallback_window` seconds while repelled, a ghost obstacle goes
+    /// at its position of a window ago.
+    pub fallback_ghosts: bool,
+    pub fallback_window: Real,
+    pub fallback_distance: Real,
+    /// Corrected profile, beyond the report (its 9.1): the desired speed scales with the
+    /// field force, `v* · min(1, |F|/speed_force_scale)`; 0 turns it off.
+    pub speed_force_scale: Real,
 }
 
 impl Default for WilschutConfig {
@@ -157,6 +171,7 @@ impl Default for WilschutConfig {
             eta: 1.0,
             rho_r: 0.5,
             rho_r_fixed: false,
+            safety_margin: 0.0,
             rho_0: 1.0,
             a_max: None,
             escape: EscapeConfig::default(),
@@ -168,6 +183,10 @@ impl Default for WilschutConfig {
             wall_ghost: true,
             escape_flip_as_printed: false,
             direction_epsilon: 1e-9,
+            fallback_ghosts: false,
+            fallback_window: 4.0,
+            fallback_distance: 0.5,
+            speed_force_scale: 0.0,
         }
     }
 }
@@ -217,6 +236,7 @@ const KEYS: &[&str] = &[
     "eta",
     "rho_r",
     "rho_r_fixed",
+    "safety_margin",
     "rho_0",
     "a_max",
     "escape",
@@ -236,6 +256,10 @@ const KEYS: &[&str] = &[
     "decay_factor",
     "wall_ghost",
     "direction_epsilon",
+    "fallback_ghosts",
+    "fallback_window",
+    "fallback_distance",
+    "speed_force_scale",
 ];
 
 impl Configurable for WilschutConfig {
@@ -261,6 +285,7 @@ impl Configurable for WilschutConfig {
             "eta" => self.eta = value.positive(key)?,
             "rho_r" => self.rho_r = value.non_negative(key)?,
             "rho_r_fixed" => self.rho_r_fixed = value.boolean(key)?,
+            "safety_margin" => self.safety_margin = value.non_negative(key)?,
             "rho_0" => self.rho_0 = value.positive(key)?,
             "a_max" => self.a_max = Some(value.positive(key)?),
             "escape" => self.escape.enabled = value.boolean(key)?,
@@ -294,6 +319,10 @@ impl Configurable for WilschutConfig {
             }
             "wall_ghost" => self.wall_ghost = value.boolean(key)?,
             "direction_epsilon" => self.direction_epsilon = value.positive(key)?,
+            "fallback_ghosts" => self.fallback_ghosts = value.boolean(key)?,
+            "fallback_window" => self.fallback_window = value.positive(key)?,
+            "fallback_distance" => self.fallback_distance = value.non_negative(key)?,
+            "speed_force_scale" => self.speed_force_scale = value.non_negative(key)?,
             _ => return Err(SettingError::unknown(key, KEYS)),
         }
         Ok(())

@@ -77,39 +77,50 @@ pub struct Potential<'a> {
     cfg: &'a WilschutConfig,
     obs: &'a Observation<'a>,
     ghost: Option<&'a Ghost>,
+    extra_ghosts: &'a [Ghost],
     a_max: Real,
 }
 
 impl<'a> Potential<'a> {
     /// The potential with the planner's constants `cfg`, the world `obs` (target, obstacles,
-    /// limits) and the wall ghost, if any. The robot's state in `obs` is not used: pass the
-    /// state to each method.
+    /// limits) and the wall ghost, if any. The robot's state in `obs` only decides whether the
+    /// wall ghost acts (from inside the field); pass the state to each method.
     #[must_use]
     pub fn new(cfg: &'a WilschutConfig, obs: &'a Observation<'a>, ghost: Option<&'a Ghost>) -> Self {
-        Potential { cfg, obs, ghost, a_max: cfg.a_max.unwrap_or(obs.limits.a_max) }
+        Potential { cfg, obs, ghost, extra_ghosts: &[], a_max: cfg.a_max.unwrap_or(obs.limits.a_max) }
+    }
+
+    /// The same potential with more ghosts: the fallback ghosts of a robot that got stuck.
+    #[must_use]
+    pub fn with_ghosts(mut self, ghosts: &'a [Ghost]) -> Self {
+        self.extra_ghosts = ghosts;
+        self
     }
 
     fn reach(&self, radius: Real) -> Real {
-        if self.cfg.rho_r_fixed {
-            self.cfg.rho_r
-        } else {
-            radius + self.obs.limits.radius
-        }
+        let combined = if self.cfg.rho_r_fixed { self.cfg.rho_r } else { radius + self.obs.limits.radius };
+        combined + self.cfg.safety_margin
     }
 
     /// Every repelling body: the real obstacles, then the wall ghost when it has a place and a
-    /// non-zero weight. A ghost is an ordinary static obstacle with its own radius and weight.
+    /// non-zero weight, then the fallback ghosts. A ghost is an ordinary static obstacle with
+    /// its own radius and weight.
     fn bodies(&self) -> impl Iterator<Item = (Option<usize>, Body)> + '_ {
         let real = self.obs.obstacles.iter().enumerate().map(|(i, o)| {
             (Some(i), Body { position: o.position, velocity: o.velocity, reach: self.reach(o.radius), weight: 1.0 })
         });
-        let ghost = self.ghost.filter(|g| g.is_placed() && g.weight > 0.0).map(|g| {
+        // From outside the field the velocity ray crosses a wall on its way back in, and a
+        // ghost there would bar the way home: the wall ghost acts only from inside.
+        let inside = self.obs.field.contains(self.obs.robot.position);
+        let wall = self.ghost.filter(|g| inside && g.is_placed() && g.weight > 0.0);
+        let ghosts = wall.into_iter().chain(self.extra_ghosts.iter().filter(|g| g.is_placed() && g.weight > 0.0));
+        let as_body = |g: &Ghost| {
             (
                 None,
                 Body { position: g.position, velocity: Vec2::zeros(), reach: self.reach(g.radius), weight: g.weight },
             )
-        });
-        real.chain(ghost)
+        };
+        real.chain(ghosts.map(as_body))
     }
 
     #[inline]
@@ -304,13 +315,14 @@ pub(crate) fn step(
     cfg: &WilschutConfig,
     obs: &Observation<'_>,
     ghost: Option<&Ghost>,
+    fallback: &[Ghost],
     decay: &mut [DecaySlot],
     escape: &mut EscapeMemory,
     diag: &mut Diagnostics,
 ) -> Vec2 {
     let p = obs.robot.position;
     let v = obs.robot.velocity;
-    let potential = Potential::new(cfg, obs, ghost);
+    let potential = Potential::new(cfg, obs, ghost).with_ghosts(fallback);
     let mut decaying = Vec2::zeros();
     let parts = potential.forces_with(p, v, |slot, active, force, in_zone| {
         if cfg.decay {
@@ -354,11 +366,16 @@ pub(crate) fn step(
     diag.field = field;
 
     let rho_t = (obs.target.position - p).norm();
-    let v_star = if cfg.landing_limit {
+    let mut v_star = if cfg.landing_limit {
         obs.limits.v_max.min((2.0 * obs.limits.a_max * rho_t).sqrt())
     } else {
         obs.limits.v_max
     };
+    if cfg.speed_force_scale > 0.0 {
+        // Report 9.1: a small field force should give a small acceleration; here, a small
+        // desired speed, so that nearly cancelled forces do not drive the robot at full speed.
+        v_star *= (field.norm() / cfg.speed_force_scale).min(1.0);
+    }
     let desired = v_star * field / (field.norm() + cfg.direction_epsilon);
     let error = desired - v;
     tau0 * error / error.norm().max(1e-6)

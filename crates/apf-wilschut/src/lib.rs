@@ -8,10 +8,14 @@ mod printed;
 pub use config::{EscapeConfig, EscapeWeight, Profile, WilschutConfig};
 pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
 
+use world::ghost::{GhostRule, PositionLog, StuckGhosts};
 use world::planner::{Command, CommandFlags};
 use world::{CompletionRule, Configurable, Ghost, Observation, Planner, SettingError, SettingValue, Vec2, WallGhost};
 
 use decay::DecaySlot;
+
+/// Most fallback ghosts alive at once.
+const FALLBACK_GHOSTS: usize = 16;
 
 /// What the planner computed in its last step, for plots and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -36,6 +40,10 @@ pub struct Wilschut {
     decay: Vec<DecaySlot>,
     escape: corrected::EscapeMemory,
     diagnostics: Diagnostics,
+    log: PositionLog,
+    fallback: StuckGhosts,
+    /// The wall ghost and the fallback ghosts, for [`Planner::ghosts`].
+    ghost_view: Vec<Ghost>,
 }
 
 impl Wilschut {
@@ -47,6 +55,9 @@ impl Wilschut {
             decay: Vec::new(),
             escape: corrected::EscapeMemory::default(),
             diagnostics: Diagnostics::default(),
+            log: PositionLog::default(),
+            fallback: StuckGhosts::default(),
+            ghost_view: Vec::new(),
         }
     }
 
@@ -86,6 +97,11 @@ impl Planner for Wilschut {
         self.decay.resize(initial.obstacles.len() + 1, DecaySlot::default());
         self.escape = corrected::EscapeMemory::default();
         self.diagnostics = Diagnostics::default();
+        // `as` saturates; the log strides over a huge window.
+        self.log.reset((self.config.fallback_window / initial.dt).round().max(1.0) as u64);
+        self.fallback.reset(if self.config.fallback_ghosts { FALLBACK_GHOSTS } else { 0 });
+        self.ghost_view.clear();
+        self.ghost_view.reserve(FALLBACK_GHOSTS + 1);
     }
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {
@@ -97,10 +113,38 @@ impl Planner for Wilschut {
         let tau = match self.config.profile {
             Profile::AsPrinted => printed::step(&self.config, obs, ghost, &mut self.decay, &mut self.diagnostics),
             Profile::Corrected => {
-                corrected::step(&self.config, obs, ghost, &mut self.decay, &mut self.escape, &mut self.diagnostics)
+                if self.config.fallback_ghosts {
+                    self.log.push(obs.robot.position);
+                    let repelled = self.diagnostics.repulsive != Vec2::zeros() || self.diagnostics.escape.is_some();
+                    let rule = GhostRule {
+                        stuck_distance: self.config.fallback_distance,
+                        radius: 0.1,
+                        weight: 1.0,
+                        decay: 0.05,
+                        spacing: 0.25,
+                    };
+                    self.fallback.update(obs.robot.position, self.log.oldest(), repelled, &rule);
+                }
+                corrected::step(
+                    &self.config,
+                    obs,
+                    ghost,
+                    &self.fallback.ghosts,
+                    &mut self.decay,
+                    &mut self.escape,
+                    &mut self.diagnostics,
+                )
             }
         };
+        self.ghost_view.clear();
+        if self.config.wall_ghost && self.wall_ghost.ghost.is_placed() {
+            self.ghost_view.push(self.wall_ghost.ghost);
+        }
+        self.ghost_view.extend(self.fallback.ghosts.iter().copied());
         let mut flags = CommandFlags::NONE;
+        if !self.fallback.ghosts.is_empty() {
+            flags.insert(CommandFlags::GHOST);
+        }
         // The printed `F/norm(F)` divides by zero at an exact equilibrium (defect 10); rather
         // than hand the world a NaN, hold still and say so.
         let tau = if tau.x.is_finite() && tau.y.is_finite() {
@@ -126,10 +170,6 @@ impl Planner for Wilschut {
     }
 
     fn ghosts(&self) -> &[Ghost] {
-        if self.config.wall_ghost && self.wall_ghost.ghost.is_placed() {
-            std::slice::from_ref(&self.wall_ghost.ghost)
-        } else {
-            &[]
-        }
+        &self.ghost_view
     }
 }

@@ -130,12 +130,15 @@ pub fn readme(scenarios: &[Scenario]) -> String {
         let obstacles = s
             .obstacles
             .iter()
-            .map(|o| {
-                let world::Motion::ConstantVelocity { velocity } = o.motion;
-                if velocity == [0.0, 0.0] {
+            .map(|o| match &o.motion {
+                world::Motion::ConstantVelocity { velocity } if *velocity == [0.0, 0.0] => {
                     format!("({}, {})", o.centre[0], o.centre[1])
-                } else {
+                }
+                world::Motion::ConstantVelocity { velocity } => {
                     format!("({}, {}) moving ({:.2}, {:.2})", o.centre[0], o.centre[1], velocity[0], velocity[1])
+                }
+                world::Motion::Keyframes { keys, .. } => {
+                    format!("({}, {}) on {} keyframes", o.centre[0], o.centre[1], keys.len())
                 }
             })
             .collect::<Vec<_>>()

@@ -21,6 +21,7 @@
 //! ```
 
 pub mod bench;
+pub mod benchmarks;
 pub mod claims;
 pub mod episode;
 pub mod error;

@@ -30,6 +30,78 @@ enum Command {
     Sweep(SweepArgs),
     /// Join the outputs of the shards of one sweep into the output of a single run.
     Merge(MergeArgs),
+    /// Run the planners on the BARN worlds (static clutter), with the challenge's rules.
+    Barn(BarnArgs),
+    /// Run the planners on the DynaBARN worlds (moving obstacles), with the challenge's rules.
+    Dynabarn(DynabarnArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct BenchmarkOptions {
+    /// Where to write the tables and figures.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// A setting for every entrant, `key=value` (repeatable), `planner.key` or bare.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
+    /// Run only these entrants (`mouton`, `wilschut/as-printed`, `wilschut/corrected`,
+    /// or an entrant's full name such as `wilschut/corrected+barn`).
+    #[arg(long = "planner")]
+    planners: Vec<String>,
+    /// Do not print the overall table.
+    #[arg(long)]
+    quiet: bool,
+    /// Also write every world as a scenario file into this folder (for `compare run`).
+    #[arg(long, value_name = "DIR")]
+    export_scenarios: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+struct BarnArgs {
+    /// The worlds' cylinders, CSV with columns world,x,y,r.
+    #[arg(long)]
+    worlds: Option<PathBuf>,
+    /// The optimal paths, CSV with columns world,path_length_m,optimal_time_s.
+    #[arg(long)]
+    paths: Option<PathBuf>,
+    #[command(flatten)]
+    options: BenchmarkOptions,
+}
+
+#[derive(Debug, clap::Args)]
+struct DynabarnArgs {
+    /// The obstacles' keyframes, CSV with columns world,obstacle,plugin,r,duration_s,t,x,y.
+    #[arg(long)]
+    keyframes: Option<PathBuf>,
+    #[command(flatten)]
+    options: BenchmarkOptions,
+}
+
+fn benchmark(name: &str, worlds: &[compare::benchmarks::World], options: &BenchmarkOptions) -> anyhow::Result<()> {
+    let extra = parse_settings(&options.settings)?;
+    let mut entrants = compare::benchmarks::entrants(name);
+    if !options.planners.is_empty() {
+        entrants.retain(|e| options.planners.iter().any(|p| *p == e.label() || *p == e.spec.label()));
+        if entrants.is_empty() {
+            return Err(input(format!("--planner: no entrant is called {}", options.planners.join(", "))));
+        }
+    }
+    for e in &mut entrants {
+        e.settings.extend(extra.clone());
+    }
+    let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
+    io::prepare_output_dir(&out)?;
+    if let Some(dir) = &options.export_scenarios {
+        io::prepare_output_dir(dir)?;
+        for w in worlds {
+            io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
+        }
+    }
+    let overall = compare::benchmarks::run_and_write(name, worlds, &entrants, &out)?;
+    if !options.quiet {
+        print!("{overall}");
+    }
+    Ok(())
 }
 
 #[derive(Debug, clap::Args)]
@@ -254,6 +326,22 @@ fn main() -> ExitCode {
             Command::Run(a) => run(a),
             Command::Reproduce(a) => reproduce(a),
             Command::Sweep(a) => sweep(a),
+            Command::Barn(a) => {
+                let robot = compare::benchmarks::BenchmarkRobot::default();
+                let circles =
+                    a.worlds.clone().unwrap_or_else(|| compare::benchmarks::default_file("barn/barn_circles.csv"));
+                let paths =
+                    a.paths.clone().unwrap_or_else(|| compare::benchmarks::default_file("barn/barn_optimal_paths.csv"));
+                compare::benchmarks::load_barn(&circles, &paths, &robot).and_then(|w| benchmark("barn", &w, &a.options))
+            }
+            Command::Dynabarn(a) => {
+                let robot = compare::benchmarks::BenchmarkRobot::default();
+                let keys = a
+                    .keyframes
+                    .clone()
+                    .unwrap_or_else(|| compare::benchmarks::default_file("dynabarn/dynabarn_keyframes.csv"));
+                compare::benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options))
+            }
             Command::Merge(a) => compare::sweep::merge(&a.out, &a.shards)
                 .map(|n| eprintln!("merged {n} episodes into {}", a.out.display())),
             Command::Scenarios(a) => compare::bench::write_all(&a.golden, &a.out)

@@ -191,6 +191,14 @@ impl Exporter for Csv {
     }
 }
 
+impl Csv {
+    /// The CSV text of a table; the same as [`Exporter::render`].
+    #[must_use]
+    pub fn render_rows(&self, table: &Table) -> String {
+        self.render(table)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

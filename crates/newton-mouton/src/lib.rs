@@ -13,7 +13,7 @@ pub use velocity::{velocity_change, VelocityCase};
 use world::planner::{Command, CommandFlags};
 use world::{Configurable, Ghost, Mat2, Observation, Planner, Real, SettingError, SettingValue, Vec2, WallGhost};
 
-use ghosts::{GhostRule, PositionLog, StuckGhosts};
+use world::ghost::{GhostRule, PositionLog, StuckGhosts};
 
 /// What the planner decided in its last step, for plots and tests.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -106,6 +106,120 @@ impl WallGhost {
     }
 }
 
+/// A fixed-size log of recent positions, reaching a window of steps back. Long windows (a
+/// tiny `dt`) are logged every `stride`-th step, so that the log never holds more than
+/// [`PositionLog::MAX_ENTRIES`] positions.
+#[derive(Debug, Clone, Default)]
+pub struct PositionLog {
+    ring: Vec<Vec2>,
+    next: usize,
+    filled: usize,
+    stride: u64,
+    pushes: u64,
+}
+
+impl PositionLog {
+    pub const MAX_ENTRIES: u64 = 4096;
+
+    /// Room for `window` steps back, allocated once.
+    pub fn reset(&mut self, window: u64) {
+        let window = window.max(1);
+        self.stride = window.div_ceil(Self::MAX_ENTRIES);
+        let entries = (window / self.stride) as usize + 1;
+        self.ring.clear();
+        self.ring.resize(entries, Vec2::zeros());
+        self.next = 0;
+        self.filled = 0;
+        self.pushes = 0;
+    }
+
+    pub fn push(&mut self, p: Vec2) {
+        if self.ring.is_empty() {
+            return;
+        }
+        self.pushes += 1;
+        if (self.pushes - 1) % self.stride != 0 {
+            return;
+        }
+        self.ring[self.next] = p;
+        self.next = (self.next + 1) % self.ring.len();
+        self.filled = (self.filled + 1).min(self.ring.len());
+    }
+
+    /// The position `window` steps ago, once the log reaches back that far.
+    pub fn oldest(&self) -> Option<Vec2> {
+        (self.filled == self.ring.len() && !self.ring.is_empty()).then(|| self.ring[self.next % self.ring.len()])
+    }
+}
+
+/// The local-minimum ghosts: while the robot is stuck, a ghost goes at its position of one
+/// window ago, unless one already stands near there; the ghosts keep their weight while the
+/// robot stays stuck and decay once it is free.
+///
+/// The report describes "a ghost obstacle ... in its old position"; one ghost that follows
+/// the robot round only rocks it back and forth in a pocket, so ghosts accumulate here (up to
+/// a fixed number) and fill the minimum, which is how they push the robot "onwards and out"
+/// and also how they "create extra local minima ... and slow the robot" (report 3.1).
+#[derive(Debug, Clone, Default)]
+pub struct StuckGhosts {
+    /// Live ghosts only: a ghost whose weight has decayed to zero is dropped.
+    pub ghosts: Vec<Ghost>,
+    capacity: usize,
+}
+
+/// Constants of the ghost rule, from the config.
+#[derive(Debug, Clone, Copy)]
+pub struct GhostRule {
+    pub stuck_distance: Real,
+    pub radius: Real,
+    pub weight: Real,
+    pub decay: Real,
+    pub spacing: Real,
+}
+
+impl StuckGhosts {
+    pub fn reset(&mut self, capacity: usize) {
+        self.ghosts.clear();
+        self.ghosts.reserve(capacity);
+        self.capacity = capacity;
+    }
+
+    /// One step: `back` is the position one window ago (if the log reaches back that far),
+    /// `significant` whether any obstacle has a non-zero penalty. Returns whether the robot
+    /// counts as stuck.
+    pub fn update(&mut self, p: Vec2, back: Option<Vec2>, significant: bool, rule: &GhostRule) -> bool {
+        let stuck = match back {
+            Some(b) => significant && (p - b).norm() < rule.stuck_distance,
+            None => false,
+        };
+        if !stuck {
+            for g in &mut self.ghosts {
+                g.weight = (g.weight - rule.decay).max(0.0);
+            }
+            self.ghosts.retain(|g| g.weight > 0.0);
+            return false;
+        }
+        let b = back.expect("stuck implies a logged position");
+        // A ghost on top of the robot would push nowhere; one next to another adds little.
+        let clear_of_robot = (b - p).norm() > rule.radius + rule.spacing;
+        let crowded = self.ghosts.iter().any(|g| g.weight > 0.0 && (g.position - b).norm() < rule.spacing);
+        if clear_of_robot && !crowded && self.capacity > 0 {
+            let ghost = Ghost { position: b, radius: rule.radius, weight: rule.weight };
+            if self.ghosts.len() < self.capacity {
+                self.ghosts.push(ghost);
+            } else if let Some(weakest) = self.ghosts.iter_mut().min_by(|a, b| a.weight.total_cmp(&b.weight)) {
+                // Full: the weakest (the first of equals, the oldest) makes way.
+                *weakest = ghost;
+            }
+        }
+        true
+    }
+
+    pub fn active(&self) -> bool {
+        self.ghosts.iter().any(|g| g.weight > 0.0)
+    }
+}
+
 /// The appendix's `UnitDirection`: `v / |v|`, zeros for a zero vector.
 fn unit_direction(v: Vec2) -> Vec2 {
     let n = scaled_norm(v);
@@ -181,5 +295,58 @@ mod tests {
         let mut g = WallGhost::default();
         g.update(&at(vec2(4.9, 2.5), Vec2::zeros()), &Field::REPORT);
         assert!(!g.ghost.is_placed());
+    }
+
+    #[test]
+    fn a_huge_window_is_logged_with_a_stride_in_bounded_memory() {
+        let mut log = PositionLog::default();
+        log.reset(u64::MAX / 2);
+        assert!(log.ring.len() as u64 <= PositionLog::MAX_ENTRIES + 1);
+        log.push(vec2(1.0, 1.0));
+        assert_eq!(log.oldest(), None);
+    }
+
+    #[test]
+    fn the_log_reaches_back_one_window() {
+        let mut log = PositionLog::default();
+        log.reset(3);
+        for i in 0..3 {
+            log.push(vec2(i as f64, 0.0));
+            assert_eq!(log.oldest(), None);
+        }
+        log.push(vec2(3.0, 0.0));
+        assert_eq!(log.oldest(), Some(vec2(0.0, 0.0)));
+        log.push(vec2(4.0, 0.0));
+        assert_eq!(log.oldest(), Some(vec2(1.0, 0.0)));
+    }
+
+    const RULE: GhostRule = GhostRule { stuck_distance: 1.0, radius: 0.1, weight: 1.0, decay: 0.05, spacing: 0.25 };
+
+    #[test]
+    fn ghosts_appear_when_stuck_and_decay_when_free() {
+        let mut g = StuckGhosts::default();
+        g.reset(2);
+        assert!(!g.update(vec2(1.0, 1.0), None, true, &RULE));
+        assert!(!g.active());
+        assert!(g.update(vec2(1.0, 1.0), Some(vec2(1.5, 1.1)), true, &RULE));
+        assert_eq!(g.ghosts.len(), 1);
+        assert_eq!(g.ghosts[0].position, vec2(1.5, 1.1));
+        // Near an existing ghost: no second one; far enough: a second.
+        g.update(vec2(1.0, 1.0), Some(vec2(1.55, 1.1)), true, &RULE);
+        assert_eq!(g.ghosts.len(), 1);
+        g.update(vec2(1.0, 1.0), Some(vec2(0.5, 1.0)), true, &RULE);
+        assert_eq!(g.ghosts.len(), 2);
+        // Too close to the robot to push it: none.
+        g.update(vec2(1.0, 1.0), Some(vec2(1.0, 3.0)), true, &RULE);
+        g.update(vec2(1.0, 3.0), Some(vec2(1.05, 3.0)), true, &RULE);
+        assert!(g.ghosts.iter().all(|x| x.position != vec2(1.05, 3.0)));
+        // Not stuck without a significant obstacle: the ghosts decay, and are dropped at zero.
+        let w = g.ghosts[0].weight;
+        assert!(!g.update(vec2(1.0, 1.0), Some(vec2(1.5, 1.1)), false, &RULE));
+        assert!((g.ghosts[0].weight - (w - 0.05)).abs() < 1e-15);
+        for _ in 0..30 {
+            g.update(vec2(1.0, 1.0), None, false, &RULE);
+        }
+        assert!(g.ghosts.is_empty());
     }
 }

@@ -118,6 +118,23 @@ pub struct EpisodeResult {
     pub final_distance: Real,
 }
 
+/// An upper bound of how far an obstacle moves in one step (continuous motion).
+fn step_sweep_bound(o: &crate::obstacle::ObstacleSpec, dt: Real) -> Real {
+    match &o.motion {
+        crate::obstacle::Motion::ConstantVelocity { velocity } => Vec2::from(*velocity).norm() * dt * (1.0 + 1e-9),
+        // The hodograph of a Hermite segment with finite-difference tangents stays within five
+        // times the largest keyframe-to-keyframe speed.
+        crate::obstacle::Motion::Keyframes { keys, .. } => {
+            let speed = keys
+                .windows(2)
+                .filter(|w| w[1][0] > w[0][0])
+                .map(|w| ((w[1][1] - w[0][1]).hypot(w[1][2] - w[0][2])) / (w[1][0] - w[0][0]))
+                .fold(0.0, Real::max);
+            5.0 * speed * dt + 1e-12
+        }
+    }
+}
+
 /// A running episode.
 ///
 /// Most users call [`Simulator::run`]; stepping by hand gives access to the world state
@@ -161,11 +178,7 @@ impl<'s> Simulator<'s> {
             robot: scenario.robot.start_state(),
             target: scenario.target.initial_state(),
             obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
-            obstacle_sweep: scenario
-                .obstacles
-                .iter()
-                .map(|o| o.initial_state().velocity.norm() * scenario.dt * (1.0 + 1e-9))
-                .collect(),
+            obstacle_sweep: scenario.obstacles.iter().map(|o| step_sweep_bound(o, scenario.dt)).collect(),
             step: 0,
             finished: None,
             reached: false,
@@ -299,13 +312,13 @@ impl<'s> Simulator<'s> {
         for ((state, spec), sweep) in self.obstacles.iter_mut().zip(&self.scenario.obstacles).zip(&self.obstacle_sweep)
         {
             let c0 = state.position;
-            spec.advance(state, dt);
-            let moved = state.position - c0;
+            let continuous = spec.advance(state, dt, (self.step + 1) as Real * dt);
+            let moved = if continuous { state.position - c0 } else { Vec2::zeros() };
             let combined = state.radius + reach;
             let start = (c0 - p0).norm_squared();
             // Lower bound of the distance over the step: |a| − |Δc| − robot_sweep.
             let slack = step_min + combined + robot_sweep + sweep;
-            if slack > 0.0 && start < slack * slack {
+            if continuous && slack > 0.0 && start < slack * slack {
                 let motion = RelativeMotion::new(p0, v0, acc, c0, moved / dt, dt);
                 if motion.chord_lower_bound() - combined < step_min {
                     step_min = step_min.min(motion.min_distance() - combined);

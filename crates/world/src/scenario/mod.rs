@@ -310,9 +310,7 @@ impl Scenario {
         for (i, o) in self.obstacles.iter().enumerate() {
             finite2(&format!("obstacles[{i}].centre"), o.centre)?;
             positive(&format!("obstacles[{i}].radius"), o.radius)?;
-            if !o.motion_is_finite() {
-                return Err(E::invalid(format!("obstacles[{i}].motion"), "must hold finite numbers"));
-            }
+            o.check_motion().map_err(|why| E::invalid(format!("obstacles[{i}].motion"), why))?;
         }
 
         if !f.contains(start) {

@@ -1,0 +1,108 @@
+//! The BARN and DynaBARN loaders, the challenge's score, and the committed results.
+
+use std::path::{Path, PathBuf};
+
+use compare::benchmarks::{self, BenchmarkRobot};
+use world::{Motion, Vec2};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn barn() -> Vec<benchmarks::World> {
+    let dir = root().join("reference/benchmarks/barn");
+    benchmarks::load_barn(
+        &dir.join("barn_circles.csv"),
+        &dir.join("barn_optimal_paths.csv"),
+        &BenchmarkRobot::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn barn_worlds_load_with_the_challenge_task() {
+    let worlds = barn();
+    assert_eq!(worlds.len(), 250);
+    for w in &worlds {
+        let s = &w.scenario;
+        assert_eq!(s.robot.position, [-2.25, 3.0]);
+        assert_eq!(s.target.position, [-2.25, 13.0]);
+        assert_eq!(s.completion_tolerance, 1.0);
+        assert_eq!(s.step_limit(), 3200);
+        assert_eq!(s.robot.radius, 0.27);
+        assert_eq!(s.robot.v_max, 0.5);
+        assert!((181..=365).contains(&s.obstacles.len()), "world {}: {}", w.id, s.obstacles.len());
+        assert!(s.obstacles.iter().all(|o| o.radius == 0.075));
+        assert!(w.t_opt > 4.0 && w.t_opt < 15.0);
+    }
+    // The held-out test worlds (0, 6, 12, ...) are not in the files.
+    assert!(worlds.iter().all(|w| w.id % 6 != 0));
+}
+
+#[test]
+fn dynabarn_worlds_move_along_their_keyframes() {
+    let path = root().join("reference/benchmarks/dynabarn/dynabarn_keyframes.csv");
+    let worlds = benchmarks::load_dynabarn(&path, &BenchmarkRobot::default()).unwrap();
+    assert_eq!(worlds.len(), 40);
+    let w = &worlds[0];
+    assert_eq!(w.id, 1);
+    assert_eq!(w.scenario.robot.position, [11.0, 0.0]);
+    let moving: Vec<_> = w.scenario.obstacles.iter().filter(|o| matches!(o.motion, Motion::Keyframes { .. })).collect();
+    assert!((5..=24).contains(&moving.len()));
+    // World 1, obstacle 0 (easylibobs_66): at t = 0 it is at its first keyframe, (7.98, -10).
+    assert!((Vec2::from(moving[0].centre) - Vec2::new(7.98, -10.0)).norm() < 1e-12);
+    // Its velocity is the spline's derivative.
+    let Motion::Keyframes { period, keys } = &moving[0].motion else { unreachable!() };
+    assert_eq!(*period, 40.95);
+    let (p0, v) = world::obstacle::keyframe_state(keys, *period, 10.0);
+    let (p1, _) = world::obstacle::keyframe_state(keys, *period, 10.0 + 1e-6);
+    assert!(((p1 - p0) / 1e-6 - v).norm() < 1e-4);
+    // The walls are there: cylinders along x = -10.
+    assert!(w.scenario.obstacles.iter().filter(|o| o.centre[0] < -10.0).count() > 30);
+}
+
+#[test]
+fn the_score_follows_the_challenge() {
+    assert_eq!(benchmarks::score(false, 5.0, 6.0), 0.0);
+    // Faster than twice the optimal time scores 0.5; slower than eight times, 0.125.
+    assert_eq!(benchmarks::score(true, 5.0, 6.0), 0.5);
+    assert_eq!(benchmarks::score(true, 30.0, 6.0), 6.0 / 30.0);
+    assert_eq!(benchmarks::score(true, 100.0, 6.0), 0.125);
+}
+
+#[test]
+fn bad_benchmark_files_name_the_file_and_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let circles = tmp.path().join("c.csv");
+    let paths = tmp.path().join("p.csv");
+    std::fs::write(&paths, "world,path_length_m,optimal_time_s\n1,12,6\n").unwrap();
+    std::fs::write(&circles, "world,x,y\n1,0,0\n").unwrap();
+    let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
+    assert!(compare::error::is_input_error(&e) && format!("{e:#}").contains("expected the columns"), "{e:#}");
+    std::fs::write(&circles, "world,x,y,r\n1,-2,7,0.075\n1,-2,abc,0.075\n").unwrap();
+    let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
+    assert!(format!("{e:#}").contains("line 3") && format!("{e:#}").contains("`y`"), "{e:#}");
+    std::fs::write(&circles, "world,x,y,r\n2,-2,7,0.075\n").unwrap();
+    let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
+    assert!(format!("{e:#}").contains("no optimal time for world 2"), "{e:#}");
+    // A cylinder on the start.
+    std::fs::write(&circles, "world,x,y,r\n1,-2.25,3.0,0.075\n").unwrap();
+    let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
+    assert!(format!("{e:#}").contains("world 1") && format!("{e:#}").contains("starts inside"), "{e:#}");
+}
+
+#[test]
+fn the_committed_barn_results_are_current_for_the_first_worlds() {
+    // The whole table takes seconds in release; the first 12 worlds show any drift.
+    let worlds: Vec<_> = barn().into_iter().take(12).collect();
+    let entrants = benchmarks::entrants("barn");
+    let runs = benchmarks::run_all(&worlds, &entrants).unwrap();
+    let now = compare::table::Csv.render_rows(&benchmarks::world_table("barn", &runs));
+    let committed = std::fs::read_to_string(root().join("results/benchmarks/barn/worlds.csv")).unwrap();
+    for line in now.lines().skip(1) {
+        assert!(
+            committed.lines().any(|l| l == line),
+            "results/benchmarks/barn/worlds.csv is stale (cargo xtask benchmarks): {line}"
+        );
+    }
+}
