@@ -42,16 +42,21 @@ fn compare(args: &[&str]) -> anyhow::Result<()> {
 /// Puts `results/chapter8/chapter8.md` and the claims count into the README, between its
 /// markers, so that the README shows the numbers the code produces now.
 fn update_readme() -> anyhow::Result<()> {
-    let readme_path = root().join("README.md");
-    let readme = std::fs::read_to_string(&readme_path)?;
     let table = std::fs::read_to_string(root().join("results/chapter8/chapter8.md"))?;
     let claims = std::fs::read_to_string(root().join("results/chapter8/claims.md"))?;
     let count = claims.lines().find(|l| l.contains("judgements pass")).unwrap_or("").trim().to_string();
-    let (begin, end) = ("<!-- chapter8:begin -->", "<!-- chapter8:end -->");
-    let (Some(a), Some(b)) = (readme.find(begin), readme.find(end)) else {
+    splice_readme("chapter8", &format!("{table}\n{count} (`results/chapter8/claims.md`)\n"))
+}
+
+/// Replaces the README's text between `<!-- {marker}:begin -->` and `<!-- {marker}:end -->`.
+fn splice_readme(marker: &str, text: &str) -> anyhow::Result<()> {
+    let readme_path = root().join("README.md");
+    let readme = std::fs::read_to_string(&readme_path)?;
+    let (begin, end) = (format!("<!-- {marker}:begin -->"), format!("<!-- {marker}:end -->"));
+    let (Some(a), Some(b)) = (readme.find(&begin), readme.find(&end)) else {
         bail!("README.md has no {begin} ... {end} markers");
     };
-    let updated = format!("{}{begin}\n{table}\n{count} (`results/chapter8/claims.md`)\n{}", &readme[..a], &readme[b..]);
+    let updated = format!("{}{begin}\n{text}{}", &readme[..a], &readme[b..]);
     if updated != readme {
         std::fs::write(&readme_path, updated)?;
     }
@@ -404,8 +409,15 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
 /// `cargo xtask benchmarks`: every BARN and DynaBARN world, every entrant, into
 /// `results/benchmarks/`.
 fn benchmarks() -> anyhow::Result<()> {
-    compare(&["barn", "--out", "results/benchmarks/barn"])?;
-    compare(&["dynabarn", "--out", "results/benchmarks/dynabarn"])
+    for name in ["barn", "dynabarn"] {
+        let out = format!("results/benchmarks/{name}");
+        compare(&[name, "--out", &out])?;
+        let overall = std::fs::read_to_string(root().join(&out).join("overall.md"))?;
+        // The file's own heading would break the README's outline; the README has its own.
+        let table: String = overall.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
+        splice_readme(name, &table)?;
+    }
+    Ok(())
 }
 
 fn ci() -> anyhow::Result<()> {
