@@ -157,6 +157,16 @@ pub struct WilschutConfig {
     /// Corrected profile, beyond the report (its 9.1): the desired speed scales with the
     /// field force, `v* · min(1, |F|/speed_force_scale)`; 0 turns it off.
     pub speed_force_scale: Real,
+    /// Corrected profile, beyond the report (its 9.1): attractive weights that adapt online.
+    /// While the robot closes less than `adaptive_progress · v_max · adaptive_window` on the
+    /// target in `adaptive_window` seconds, `α_p` grows by `e^(adaptive_rate·dt)` a step, up
+    /// to `adaptive_max` times its configured value (`α_v` by the square root, so `ζ` holds);
+    /// while it progresses, the weights relax back at the same rate.
+    pub adaptive_weights: bool,
+    pub adaptive_window: Real,
+    pub adaptive_progress: Real,
+    pub adaptive_rate: Real,
+    pub adaptive_max: Real,
 }
 
 impl Default for WilschutConfig {
@@ -187,6 +197,11 @@ impl Default for WilschutConfig {
             fallback_window: 4.0,
             fallback_distance: 0.5,
             speed_force_scale: 0.0,
+            adaptive_weights: false,
+            adaptive_window: 2.0,
+            adaptive_progress: 0.25,
+            adaptive_rate: 0.5,
+            adaptive_max: 4.0,
         }
     }
 }
@@ -260,6 +275,11 @@ const KEYS: &[&str] = &[
     "fallback_window",
     "fallback_distance",
     "speed_force_scale",
+    "adaptive_weights",
+    "adaptive_window",
+    "adaptive_progress",
+    "adaptive_rate",
+    "adaptive_max",
 ];
 
 impl Configurable for WilschutConfig {
@@ -323,6 +343,17 @@ impl Configurable for WilschutConfig {
             "fallback_window" => self.fallback_window = value.positive(key)?,
             "fallback_distance" => self.fallback_distance = value.non_negative(key)?,
             "speed_force_scale" => self.speed_force_scale = value.non_negative(key)?,
+            "adaptive_weights" => self.adaptive_weights = value.boolean(key)?,
+            "adaptive_window" => self.adaptive_window = value.positive(key)?,
+            "adaptive_progress" => self.adaptive_progress = value.non_negative(key)?,
+            "adaptive_rate" => self.adaptive_rate = value.non_negative(key)?,
+            "adaptive_max" => {
+                let x = value.number(key)?;
+                if !(x >= 1.0 && x.is_finite()) {
+                    return Err(SettingError::invalid(key, format!("must be at least 1, got {x}")));
+                }
+                self.adaptive_max = x;
+            }
             _ => return Err(SettingError::unknown(key, KEYS)),
         }
         Ok(())

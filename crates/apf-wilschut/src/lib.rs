@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod adaptive;
 mod config;
 mod corrected;
 mod decay;
@@ -10,7 +11,9 @@ pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable}
 
 use world::ghost::{GhostRule, PositionLog, StuckGhosts};
 use world::planner::{Command, CommandFlags};
-use world::{CompletionRule, Configurable, Ghost, Observation, Planner, SettingError, SettingValue, Vec2, WallGhost};
+use world::{
+    CompletionRule, Configurable, Ghost, Observation, Planner, Real, SettingError, SettingValue, Vec2, WallGhost,
+};
 
 use decay::DecaySlot;
 
@@ -30,6 +33,8 @@ pub struct Diagnostics {
     pub escape: Option<Vec2>,
     /// A collision was judged unavoidable (corrected profile) and the robot brakes.
     pub emergency_brake: bool,
+    /// The factor on `α_p` of the adaptive weights (1 when they are off).
+    pub attraction_scale: Real,
 }
 
 /// Wilschut's planner, in either [`Profile`].
@@ -42,6 +47,7 @@ pub struct Wilschut {
     diagnostics: Diagnostics,
     log: PositionLog,
     fallback: StuckGhosts,
+    adaptive: adaptive::AdaptiveWeights,
     /// The wall ghost and the fallback ghosts, for [`Planner::ghosts`].
     ghost_view: Vec<Ghost>,
 }
@@ -57,6 +63,7 @@ impl Wilschut {
             diagnostics: Diagnostics::default(),
             log: PositionLog::default(),
             fallback: StuckGhosts::default(),
+            adaptive: adaptive::AdaptiveWeights::default(),
             ghost_view: Vec::new(),
         }
     }
@@ -100,6 +107,7 @@ impl Planner for Wilschut {
         // `as` saturates; the log strides over a huge window.
         self.log.reset((self.config.fallback_window / initial.dt).round().max(1.0) as u64);
         self.fallback.reset(if self.config.fallback_ghosts { FALLBACK_GHOSTS } else { 0 });
+        self.adaptive.reset(self.config.adaptive_window, initial.dt);
         self.ghost_view.clear();
         self.ghost_view.reserve(FALLBACK_GHOSTS + 1);
     }
@@ -110,6 +118,7 @@ impl Planner for Wilschut {
             self.wall_ghost.update(&obs.robot, obs.field);
         }
         let ghost = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
+        self.diagnostics.attraction_scale = 1.0;
         let tau = match self.config.profile {
             Profile::AsPrinted => printed::step(&self.config, obs, ghost, &mut self.decay, &mut self.diagnostics),
             Profile::Corrected => {
@@ -125,15 +134,32 @@ impl Planner for Wilschut {
                     };
                     self.fallback.update(obs.robot.position, self.log.oldest(), repelled, &rule);
                 }
-                corrected::step(
-                    &self.config,
-                    obs,
-                    ghost,
-                    &self.fallback.ghosts,
-                    &mut self.decay,
-                    &mut self.escape,
-                    &mut self.diagnostics,
-                )
+                if self.config.adaptive_weights {
+                    let scale = self.adaptive.update(&self.config, obs);
+                    self.diagnostics.attraction_scale = scale;
+                    // Out of line, so that the default path below reads its constants
+                    // straight from the configuration.
+                    adaptive::step_scaled(
+                        &self.config,
+                        scale,
+                        obs,
+                        ghost,
+                        &self.fallback.ghosts,
+                        &mut self.decay,
+                        &mut self.escape,
+                        &mut self.diagnostics,
+                    )
+                } else {
+                    corrected::step(
+                        &self.config,
+                        obs,
+                        ghost,
+                        &self.fallback.ghosts,
+                        &mut self.decay,
+                        &mut self.escape,
+                        &mut self.diagnostics,
+                    )
+                }
             }
         };
         self.ghost_view.clear();

@@ -219,3 +219,62 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         assert!(c.tau.x.is_finite() && c.tau.y.is_finite(), "{profile}: {:?}", c.tau);
     }
 }
+
+#[test]
+fn adaptive_weights_leave_a_free_approach_alone() {
+    // No obstacle: the robot closes on the target as fast as it can, and on the final
+    // approach it slows down by design; neither is a stall, so the trace is unchanged.
+    let mut s = Scenario::report("free", vec![]);
+    s.max_steps = 320;
+    let mut c = WilschutConfig::corrected();
+    let (r0, t0) = run(&s, c.clone());
+    c.adaptive_weights = true;
+    let (r1, t1) = run(&s, c);
+    assert_eq!(r0.outcome, Outcome::Reached);
+    assert_eq!((r1.outcome, r1.steps), (r0.outcome, r0.steps));
+    assert_eq!(t0.records, t1.records);
+}
+
+#[test]
+fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
+    use world::{Field, Observation, Planner, RobotParams, RobotState, TargetState};
+    let limits = RobotParams::report();
+    let field = Field::REPORT;
+    let mut c = WilschutConfig::corrected();
+    c.adaptive_weights = true;
+    let dt = 1.0 / 32.0;
+    let obs = |step: u64| Observation {
+        step,
+        time: step as f64 * dt,
+        dt,
+        // Held still, 4 m from the target: a stall.
+        robot: RobotState { position: Vec2::new(0.0, 0.0), velocity: Vec2::zeros() },
+        limits: &limits,
+        target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
+        obstacles: &[],
+        field: &field,
+    };
+    let mut w = Wilschut::new(c.clone());
+    w.reset(&obs(0));
+    let mut scales = Vec::new();
+    for step in 0..400 {
+        w.command(&obs(step));
+        scales.push(w.diagnostics().attraction_scale);
+    }
+    // Until the window (2 s = 64 steps) has filled there is nothing to judge by.
+    assert!(scales[..64].iter().all(|&s| s == 1.0));
+    // Then e^(0.5/s · t) from there, to the cap of 4 (reached 2.77 s later).
+    let after_one_second = scales[64 + 31];
+    assert!((after_one_second - 0.5f64.exp()).abs() < 1e-9, "{after_one_second}");
+    assert!(scales.windows(2).all(|p| p[1] >= p[0]));
+    assert_eq!(*scales.last().unwrap(), c.adaptive_max);
+    // With the robot at rest the attraction is α_p·m·ρ_t^(m-1) along the line: 4× the
+    // configured one at the cap.
+    let plain = {
+        let mut p = Wilschut::new(WilschutConfig::corrected());
+        p.reset(&obs(0));
+        p.command(&obs(0));
+        p.diagnostics().attractive
+    };
+    assert!((w.diagnostics().attractive - plain * 4.0).norm() < 1e-9 * plain.norm());
+}

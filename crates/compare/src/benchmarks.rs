@@ -238,6 +238,10 @@ fn tuned(spec: PlannerSpec, variant: &str, pairs: &[(&str, SettingValue)]) -> En
 /// - Mouton: sharper penalty factors (`κ = 20`, proximity 0.5 m: among hundreds of cylinders
 ///   the far ones' barriers swamp the Newton direction) and a stuck test for a 0.5 m/s robot
 ///   (0.5 m in 4 s instead of 1 m in 1 s, which it could never move).
+///
+/// `+adaptive` (report 9.1's variable weights): the attraction grows while the robot stalls
+/// (rate 0.2/s, up to 4×), with a 3 cm safety margin, because a stronger pull alone trades
+/// timeouts for collisions (BARN: 4.8% collisions without the margin, 0 with it).
 #[must_use]
 pub fn entrants(benchmark: &str) -> Vec<Entrant> {
     let n = SettingValue::Number;
@@ -262,6 +266,13 @@ pub fn entrants(benchmark: &str) -> Vec<Entrant> {
         let mut speed = base.to_vec();
         speed.push(("wilschut.speed_force_scale", n(20.0)));
         out.push(tuned(PlannerSpec::CORRECTED, "tuned+force-speed", &speed));
+        let mut adaptive = base.to_vec();
+        adaptive.extend([
+            ("wilschut.adaptive_weights", b(true)),
+            ("wilschut.adaptive_rate", n(0.2)),
+            ("wilschut.safety_margin", n(0.03)),
+        ]);
+        out.push(tuned(PlannerSpec::CORRECTED, "tuned+adaptive", &adaptive));
     } else {
         let base = [
             ("wilschut.k", n(0.0)),
@@ -279,6 +290,13 @@ pub fn entrants(benchmark: &str) -> Vec<Entrant> {
         let mut speed = base.to_vec();
         speed.push(("wilschut.speed_force_scale", n(20.0)));
         out.push(tuned(PlannerSpec::CORRECTED, "tuned+force-speed", &speed));
+        let mut adaptive = base.to_vec();
+        adaptive.extend([
+            ("wilschut.adaptive_weights", b(true)),
+            ("wilschut.adaptive_rate", n(0.2)),
+            ("wilschut.safety_margin", n(0.03)),
+        ]);
+        out.push(tuned(PlannerSpec::CORRECTED, "tuned+adaptive", &adaptive));
     }
     out
 }

@@ -138,6 +138,9 @@ fn select_settings(all: &Settings, kind: PlannerKind) -> Vec<(String, world::Set
 }
 
 /// Either planner.
+// Built once per episode and stepped in place, never moved in a loop: boxing the larger
+// variant would only add an allocation per episode.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum AnyPlanner {
     Mouton(Mouton),

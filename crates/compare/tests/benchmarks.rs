@@ -106,3 +106,43 @@ fn the_committed_barn_results_are_current_for_the_first_worlds() {
         );
     }
 }
+
+/// Runs `wilschut/corrected` with a BARN entrant's settings on one world; returns the outcome
+/// and the largest attraction scale of the adaptive weights.
+fn corrected_on(world: &benchmarks::World, variant: &str) -> (world::Outcome, f64) {
+    use world::{Configurable, Simulator};
+    let entrant = benchmarks::entrants("barn")
+        .into_iter()
+        .find(|e| e.spec == compare::planners::PlannerSpec::CORRECTED && e.variant == variant)
+        .unwrap();
+    let mut cfg = apf_wilschut::WilschutConfig::corrected();
+    for (k, v) in &entrant.settings {
+        cfg.set(k.strip_prefix("wilschut.").unwrap(), v).unwrap();
+    }
+    let mut planner = apf_wilschut::Wilschut::new(cfg);
+    let mut sim = Simulator::new(&world.scenario, &mut planner, world::SimConfig::default());
+    let mut largest: f64 = 0.0;
+    let outcome = loop {
+        if let Some(o) = sim.finished() {
+            break o;
+        }
+        sim.step(&mut planner);
+        largest = largest.max(planner.diagnostics().attraction_scale);
+    };
+    (outcome, largest)
+}
+
+#[test]
+fn adaptive_weights_pull_the_robot_out_where_the_tuned_planner_stalls() {
+    use world::Outcome;
+    let worlds = barn();
+    for id in [19, 80] {
+        let w = worlds.iter().find(|w| w.id == id).unwrap();
+        let (plain, plain_scale) = corrected_on(w, "tuned");
+        assert_eq!((plain, plain_scale), (Outcome::TimedOut, 1.0), "world {id}, tuned");
+        let (adaptive, scale) = corrected_on(w, "tuned+adaptive");
+        assert_eq!(adaptive, Outcome::Reached, "world {id}, tuned+adaptive");
+        // It was the weights that did it: the attraction rose, and stayed within its cap.
+        assert!(scale > 1.5 && scale <= 4.0, "world {id}: largest scale {scale}");
+    }
+}

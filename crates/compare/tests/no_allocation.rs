@@ -66,9 +66,13 @@ fn planner_steps_do_not_allocate() {
     );
     for s in [&scenario, &pocket] {
         for spec in PlannerSpec::ALL {
-            for hessian in [false, true] {
+            // Every option that keeps state between steps, on and off.
+            for on in [false, true] {
                 let settings: Settings = [
-                    ("wilschut.hessian".to_string(), SettingValue::Bool(hessian)),
+                    ("wilschut.hessian".to_string(), SettingValue::Bool(on)),
+                    ("wilschut.fallback_ghosts".to_string(), SettingValue::Bool(on)),
+                    ("wilschut.adaptive_weights".to_string(), SettingValue::Bool(on)),
+                    ("wilschut.speed_force_scale".to_string(), SettingValue::Number(if on { 5.0 } else { 0.0 })),
                     ("wilschut.decay".to_string(), SettingValue::Bool(true)),
                     ("wilschut.landing_limit".to_string(), SettingValue::Bool(true)),
                 ]
@@ -86,7 +90,7 @@ fn planner_steps_do_not_allocate() {
                 assert!(r.steps > 50, "{spec} on {}: only {} steps", s.name, r.steps);
                 assert_eq!(
                     planner.1, 0,
-                    "{spec} hessian={hessian} on {}: {} allocations in {} steps",
+                    "{spec} options on={on} on {}: {} allocations in {} steps",
                     s.name, planner.1, r.steps
                 );
             }
