@@ -68,6 +68,9 @@ fn sweep_case(title: &'static str, body: String, expect: &'static [&'static str]
 fn cases() -> Vec<Case> {
     let good_scenario = root().join("bench-scenarios/ch8_1_one_obstacle.json").display().to_string();
     let file_src = format!(r#"[{{"file": "{good_scenario}"}}]"#);
+    // For files rejected while parsing, before any scenario is read: a path of fixed length
+    // keeps the error's column, and so docs/errors.md, the same in every checkout.
+    let unread_src = r#"[{"file": "never-read.json"}]"#;
     let million: String = {
         let mut s = String::from(
             r#"{"name": "crowd", "field": {"left": 0, "bottom": 0, "right": 5, "top": 5}, "dt": 0.03125, "max_steps": 10, "robot": {"position": [0, 0], "radius": 0, "mass": 1, "v_max": 4, "a_max": 5}, "target": {"position": [4, 4]}, "obstacles": ["#,
@@ -143,8 +146,8 @@ fn cases() -> Vec<Case> {
         },
         sweep_case("empty sweep file", String::new(), &["sweep.json", "the file is empty"]),
         sweep_case("sweep not JSON", "{ planners: mouton }".into(), &["sweep.json", "not valid JSON", "line 1"]),
-        sweep_case("sweep unknown field", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": ["mouton"], "threads": 4}}"#), &["sweep.json", "unknown field `threads`"]),
-        sweep_case("sweep missing field", format!(r#"{{"scenarios": {file_src}, "planners": ["mouton"]}}"#), &["sweep.json", "missing field `name`"]),
+        sweep_case("sweep unknown field", format!(r#"{{"name": "x", "scenarios": {unread_src}, "planners": ["mouton"], "threads": 4}}"#), &["sweep.json", "unknown field `threads`"]),
+        sweep_case("sweep missing field", format!(r#"{{"scenarios": {unread_src}, "planners": ["mouton"]}}"#), &["sweep.json", "missing field `name`"]),
         sweep_case("sweep with no cells", r#"{"name": "x", "scenarios": [], "planners": ["mouton"]}"#.into(), &["sweep.json", "names no scenario"]),
         sweep_case("sweep with no planner", format!(r#"{{"name": "x", "scenarios": {file_src}, "planners": []}}"#), &["sweep.json", "names no planner"]),
         sweep_case(
