@@ -167,6 +167,16 @@ pub struct WilschutConfig {
     pub adaptive_progress: Real,
     pub adaptive_rate: Real,
     pub adaptive_max: Real,
+    /// Corrected profile, beyond the report: repulsion from the strip each moving obstacle
+    /// will sweep in the next `path_horizon` seconds (see the crate docs, "swept paths").
+    /// `path_eta` is its weight on the track's centre line, `path_width` how far beyond the
+    /// combined radius the strip reaches, m; obstacles slower than `path_min_speed`, m/s,
+    /// sweep none.
+    pub path_repulsion: bool,
+    pub path_eta: Real,
+    pub path_horizon: Real,
+    pub path_width: Real,
+    pub path_min_speed: Real,
 }
 
 impl Default for WilschutConfig {
@@ -202,6 +212,11 @@ impl Default for WilschutConfig {
             adaptive_progress: 0.25,
             adaptive_rate: 0.5,
             adaptive_max: 4.0,
+            path_repulsion: false,
+            path_eta: 16.0,
+            path_horizon: 4.0,
+            path_width: 1.0,
+            path_min_speed: 0.1,
         }
     }
 }
@@ -280,6 +295,11 @@ const KEYS: &[&str] = &[
     "adaptive_progress",
     "adaptive_rate",
     "adaptive_max",
+    "path_repulsion",
+    "path_eta",
+    "path_horizon",
+    "path_width",
+    "path_min_speed",
 ];
 
 impl Configurable for WilschutConfig {
@@ -354,6 +374,11 @@ impl Configurable for WilschutConfig {
                 }
                 self.adaptive_max = x;
             }
+            "path_repulsion" => self.path_repulsion = value.boolean(key)?,
+            "path_eta" => self.path_eta = value.non_negative(key)?,
+            "path_horizon" => self.path_horizon = value.positive(key)?,
+            "path_width" => self.path_width = value.non_negative(key)?,
+            "path_min_speed" => self.path_min_speed = value.non_negative(key)?,
             _ => return Err(SettingError::unknown(key, KEYS)),
         }
         Ok(())

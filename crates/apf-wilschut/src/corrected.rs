@@ -17,6 +17,7 @@ use world::{Ghost, Observation, Real, Vec2};
 
 use crate::config::{EscapeWeight, WilschutConfig};
 use crate::decay::DecaySlot;
+use crate::path::{PathShape, SweptPath};
 use crate::Diagnostics;
 
 /// The four parts of the field force at one state.
@@ -30,6 +31,8 @@ pub struct ForceParts {
     pub rep_p: Vec2,
     /// `Σ −∇_v U_rep,i`.
     pub rep_v: Vec2,
+    /// `Σ −∇_p U_path,i`, the swept-path repulsion (zero unless `path_repulsion` is on).
+    pub path: Vec2,
     /// The obstacle (index among real obstacles, or `None` for the wall ghost) inside whose
     /// braking distance the robot is, `D ≤ 0` while approaching: Ge & Cui's "collision
     /// unavoidable". The one with the smallest `D` is kept.
@@ -53,6 +56,12 @@ struct Body {
     /// Combined radius `ρ_R` for this body.
     reach: Real,
     weight: Real,
+}
+
+impl Body {
+    fn swept_path(&self) -> SweptPath {
+        SweptPath { position: self.position, velocity: self.velocity, reach: self.reach }
+    }
 }
 
 /// Per-body terms of the repulsion at one state.
@@ -159,6 +168,9 @@ impl<'a> Potential<'a> {
                 u += body.weight * c.eta * g * (1.0 / t.d - 1.0 / c.rho_0);
             }
         }
+        if let Some(shape) = PathShape::of(c) {
+            u += g * self.bodies().map(|(_, body)| shape.evaluate(&body.swept_path(), p).0).sum::<Real>();
+        }
         Some(u)
     }
 
@@ -207,6 +219,15 @@ impl<'a> Potential<'a> {
                 force = f_a + f_b + f_c + f_v;
             }
             each(slot, active && t.d > 0.0, force, t.rho_s - body.reach <= c.rho_0);
+        }
+        // A loop of its own, so that the option costs nothing when it is off.
+        if let Some(shape) = PathShape::of(c) {
+            for (_, body) in self.bodies() {
+                // Scaled by `ρ_t^k` like the repulsion, so that it keeps its weight against
+                // the attraction far from the target and vanishes at it.
+                let (value, force) = shape.evaluate(&body.swept_path(), p);
+                parts.path += g * force + value * g_k1 * n_rt;
+            }
         }
         parts
     }
@@ -335,7 +356,7 @@ pub(crate) fn step(
     diag.emergency_brake = false;
     diag.escape = None;
     diag.attractive = parts.att_p + parts.att_v;
-    diag.repulsive = parts.rep_p + parts.rep_v + decaying;
+    diag.repulsive = parts.rep_p + parts.rep_v + decaying + parts.path;
 
     // Ge & Cui: inside the braking distance the potential is undefined; brake at full force
     // against the relative velocity.
@@ -352,7 +373,8 @@ pub(crate) fn step(
         let eig = positive_definite_shift(potential.repulsive_hessian(p, v), cfg.hessian_margin);
         let rhs = Vector4::new(parts.rep_p.x, parts.rep_p.y, parts.rep_v.x, parts.rep_v.y);
         let step = eig.eigenvectors * (eig.eigenvectors.transpose() * rhs).component_div(&eig.eigenvalues);
-        Vec2::new(step[0] + step[2], step[1] + step[3]) + decaying
+        // The Hessian is that of Ge & Cui's repulsion; the other terms pass unscaled.
+        Vec2::new(step[0] + step[2], step[1] + step[3]) + decaying + parts.path
     } else {
         diag.repulsive
     };

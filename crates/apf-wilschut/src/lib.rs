@@ -4,6 +4,7 @@ mod adaptive;
 mod config;
 mod corrected;
 mod decay;
+mod path;
 mod printed;
 
 pub use config::{EscapeConfig, EscapeWeight, Profile, WilschutConfig};

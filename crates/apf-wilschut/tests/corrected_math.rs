@@ -70,6 +70,10 @@ fn random_config(rng: &mut Lcg) -> WilschutConfig {
     c.alpha_v = rng.range(0.0, 8.0);
     c.eta = rng.range(0.2, 3.0);
     c.rho_0 = rng.range(0.5, 2.0);
+    c.path_repulsion = rng.next() < 0.5;
+    c.path_eta = rng.range(0.5, 4.0);
+    c.path_horizon = rng.range(0.5, 4.0);
+    c.path_width = rng.range(0.0, 1.5);
     c
 }
 
@@ -114,7 +118,7 @@ fn same_activity(pot: &Potential<'_>, p: Vec2, v: Vec2, h: f64) -> bool {
 #[test]
 fn every_force_is_the_negative_gradient_of_the_potential() {
     let mut rng = Lcg(7);
-    let (mut checked, mut with_repulsion) = (0, 0);
+    let (mut checked, mut with_repulsion, mut with_path) = (0, 0, 0);
     for _ in 0..4000 {
         let scene = Scene::random(&mut rng);
         let cfg = random_config(&mut rng);
@@ -134,7 +138,7 @@ fn every_force_is_the_negative_gradient_of_the_potential() {
         let Some(g) = numeric_gradient(|p, v| pot.value(p, v), p, v, h) else {
             continue;
         };
-        let fp = parts.att_p + parts.rep_p;
+        let fp = parts.att_p + parts.rep_p + parts.path;
         let fv = parts.att_v + parts.rep_v;
         let scale = 1.0 + fp.norm() + fv.norm();
         let err_p = (fp + vec2(g[0], g[1])).norm() / scale;
@@ -145,9 +149,13 @@ fn every_force_is_the_negative_gradient_of_the_potential() {
         if parts.rep_p != Vec2::zeros() {
             with_repulsion += 1;
         }
+        if parts.path != Vec2::zeros() {
+            with_path += 1;
+        }
     }
     assert!(checked > 2000, "only {checked} states checked");
     assert!(with_repulsion > 500, "only {with_repulsion} states with repulsion");
+    assert!(with_path > 200, "only {with_path} states with swept-path repulsion");
 }
 
 #[test]

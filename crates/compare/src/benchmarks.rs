@@ -239,6 +239,10 @@ fn tuned(spec: PlannerSpec, variant: &str, pairs: &[(&str, SettingValue)]) -> En
 ///   the far ones' barriers swamp the Newton direction) and a stuck test for a 0.5 m/s robot
 ///   (0.5 m in 4 s instead of 1 m in 1 s, which it could never move).
 ///
+/// `+swept-path` (DynaBARN only; BARN's obstacles do not move): the repulsion from the strip
+/// each moving obstacle will sweep in the next 4 s, with its defaults (see `apf-wilschut`'s
+/// "Swept paths").
+///
 /// `+adaptive` (report 9.1's variable weights): the attraction grows while the robot stalls
 /// (rate 0.2/s, up to 4×), with a 3 cm safety margin, because a stronger pull alone trades
 /// timeouts for collisions (BARN: 4.8% collisions without the margin, 0 with it).
@@ -273,6 +277,9 @@ pub fn entrants(benchmark: &str) -> Vec<Entrant> {
             ("wilschut.safety_margin", n(0.03)),
         ]);
         out.push(tuned(PlannerSpec::CORRECTED, "tuned+adaptive", &adaptive));
+        let mut swept = base.to_vec();
+        swept.push(("wilschut.path_repulsion", b(true)));
+        out.push(tuned(PlannerSpec::CORRECTED, "tuned+swept-path", &swept));
     } else {
         let base = [
             ("wilschut.k", n(0.0)),

@@ -107,11 +107,11 @@ fn the_committed_barn_results_are_current_for_the_first_worlds() {
     }
 }
 
-/// Runs `wilschut/corrected` with a BARN entrant's settings on one world; returns the outcome
-/// and the largest attraction scale of the adaptive weights.
-fn corrected_on(world: &benchmarks::World, variant: &str) -> (world::Outcome, f64) {
+/// Runs `wilschut/corrected` with an entrant's settings of `benchmark` on one world; returns
+/// the outcome and the largest attraction scale of the adaptive weights.
+fn corrected_on(benchmark: &str, world: &benchmarks::World, variant: &str) -> (world::Outcome, f64) {
     use world::{Configurable, Simulator};
-    let entrant = benchmarks::entrants("barn")
+    let entrant = benchmarks::entrants(benchmark)
         .into_iter()
         .find(|e| e.spec == compare::planners::PlannerSpec::CORRECTED && e.variant == variant)
         .unwrap();
@@ -138,11 +138,24 @@ fn adaptive_weights_pull_the_robot_out_where_the_tuned_planner_stalls() {
     let worlds = barn();
     for id in [19, 80] {
         let w = worlds.iter().find(|w| w.id == id).unwrap();
-        let (plain, plain_scale) = corrected_on(w, "tuned");
+        let (plain, plain_scale) = corrected_on("barn", w, "tuned");
         assert_eq!((plain, plain_scale), (Outcome::TimedOut, 1.0), "world {id}, tuned");
-        let (adaptive, scale) = corrected_on(w, "tuned+adaptive");
+        let (adaptive, scale) = corrected_on("barn", w, "tuned+adaptive");
         assert_eq!(adaptive, Outcome::Reached, "world {id}, tuned+adaptive");
         // It was the weights that did it: the attraction rose, and stayed within its cap.
         assert!(scale > 1.5 && scale <= 4.0, "world {id}: largest scale {scale}");
+    }
+}
+
+#[test]
+fn swept_path_repulsion_steps_aside_where_the_tuned_planner_is_run_down() {
+    use world::Outcome;
+    let path = root().join("reference/benchmarks/dynabarn/dynabarn_keyframes.csv");
+    let worlds = benchmarks::load_dynabarn(&path, &BenchmarkRobot::default()).unwrap();
+    // Two of the harder worlds (20 and up), where obstacles reach 1.95 m/s.
+    for id in [20, 38] {
+        let w = worlds.iter().find(|w| w.id == id).unwrap();
+        assert_eq!(corrected_on("dynabarn", w, "tuned").0, Outcome::Collided, "world {id}, tuned");
+        assert_eq!(corrected_on("dynabarn", w, "tuned+swept-path").0, Outcome::Reached, "world {id}, tuned+swept-path");
     }
 }

@@ -72,6 +72,7 @@ fn planner_steps_do_not_allocate() {
                     ("wilschut.hessian".to_string(), SettingValue::Bool(on)),
                     ("wilschut.fallback_ghosts".to_string(), SettingValue::Bool(on)),
                     ("wilschut.adaptive_weights".to_string(), SettingValue::Bool(on)),
+                    ("wilschut.path_repulsion".to_string(), SettingValue::Bool(on)),
                     ("wilschut.speed_force_scale".to_string(), SettingValue::Number(if on { 5.0 } else { 0.0 })),
                     ("wilschut.decay".to_string(), SettingValue::Bool(true)),
                     ("wilschut.landing_limit".to_string(), SettingValue::Bool(true)),

@@ -82,6 +82,13 @@ pub fn perp_cw(v: Vec2) -> Vec2 {
     vec2(v.y, -v.x)
 }
 
+/// The vector rotated a quarter turn counter-clockwise: `[−y, x]`, the left of a motion.
+#[inline]
+#[must_use]
+pub fn perp_ccw(v: Vec2) -> Vec2 {
+    vec2(-v.y, v.x)
+}
+
 /// `true` when both components are finite.
 #[inline]
 #[must_use]
