@@ -169,7 +169,11 @@ impl<'a> Potential<'a> {
             }
         }
         if let Some(shape) = PathShape::of(c) {
-            u += g * self.bodies().map(|(_, body)| shape.evaluate(&body.swept_path(), p).0).sum::<Real>();
+            u += g * self
+                .bodies()
+                .filter_map(|(_, body)| shape.evaluate(&body.swept_path(), p))
+                .map(|e| e.0)
+                .sum::<Real>();
         }
         Some(u)
     }
@@ -225,8 +229,9 @@ impl<'a> Potential<'a> {
             for (_, body) in self.bodies() {
                 // Scaled by `ρ_t^k` like the repulsion, so that it keeps its weight against
                 // the attraction far from the target and vanishes at it.
-                let (value, force) = shape.evaluate(&body.swept_path(), p);
-                parts.path += g * force + value * g_k1 * n_rt;
+                if let Some((value, force)) = shape.evaluate(&body.swept_path(), p) {
+                    parts.path += g * force + value * g_k1 * n_rt;
+                }
             }
         }
         parts

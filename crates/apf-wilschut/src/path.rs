@@ -60,12 +60,13 @@ impl PathShape {
         })
     }
 
-    /// `(U_path, −∇_p U_path)` of one obstacle at robot position `p`.
+    /// `(U_path, −∇_p U_path)` of one obstacle at robot position `p`; `None` outside its
+    /// strip, where both are zero.
     #[inline]
-    pub(crate) fn evaluate(&self, path: &SweptPath, p: Vec2) -> (Real, Vec2) {
+    pub(crate) fn evaluate(&self, path: &SweptPath, p: Vec2) -> Option<(Real, Vec2)> {
         let speed = path.velocity.norm();
         if speed < self.min_speed || speed == 0.0 {
-            return (0.0, Vec2::zeros());
+            return None;
         }
         let along = path.velocity / speed;
         let beside = perp_ccw(along);
@@ -77,7 +78,7 @@ impl PathShape {
         let width = path.reach + self.width;
         let offset = ell.abs();
         if offset >= width || tau <= -back || tau >= length {
-            return (0.0, Vec2::zeros());
+            return None;
         }
         let (omega, d_omega) = if tau < 0.0 {
             let (s, ds) = smoothstep((tau + back) / back);
@@ -92,7 +93,7 @@ impl PathShape {
         let d_phi = -2.0 * gap / width * side;
         let value = self.eta * omega * phi;
         let gradient = self.eta * (d_omega * phi * along + omega * d_phi * beside);
-        (value, -gradient)
+        Some((value, -gradient))
     }
 }
 
@@ -111,21 +112,21 @@ mod tests {
     fn the_push_is_sideways_ahead_of_the_obstacle_and_nil_outside_its_strip() {
         let path = heading_east();
         // 2 m ahead (τ/L = 1/3), 0.3 m to the left of the track.
-        let (u, f) = SHAPE.evaluate(&path, vec2(2.0, 0.3));
+        let (u, f) = SHAPE.evaluate(&path, vec2(2.0, 0.3)).unwrap();
         let omega = 1.0 - (1.0f64 / 9.0) * (3.0 - 2.0 / 3.0);
         let gap = 1.0 - 0.3 / 1.5;
         assert!((u - 2.0 * omega * gap * gap).abs() < 1e-12);
         assert!(f.y > 0.0, "pushed further left: {f:?}");
         assert!(f.x > 0.0 && f.x < f.y, "the along-track part is smaller: {f:?}");
         // Mirror image on the right.
-        let (_, g) = SHAPE.evaluate(&path, vec2(2.0, -0.3));
+        let (_, g) = SHAPE.evaluate(&path, vec2(2.0, -0.3)).unwrap();
         assert!((g.y + f.y).abs() < 1e-12 && (g.x - f.x).abs() < 1e-12);
         // Beyond the horizon, behind the obstacle, outside the strip, or a slow obstacle.
         for p in [vec2(6.01, 0.0), vec2(-0.51, 0.0), vec2(2.0, 1.51)] {
-            assert_eq!(SHAPE.evaluate(&path, p), (0.0, Vec2::zeros()), "at {p:?}");
+            assert_eq!(SHAPE.evaluate(&path, p), None, "at {p:?}");
         }
         let slow = SweptPath { velocity: vec2(0.05, 0.0), ..path };
-        assert_eq!(SHAPE.evaluate(&slow, vec2(0.5, 0.0)), (0.0, Vec2::zeros()));
+        assert_eq!(SHAPE.evaluate(&slow, vec2(0.5, 0.0)), None);
     }
 
     #[test]
@@ -135,8 +136,8 @@ mod tests {
         let mut checked = 0;
         for i in 0..400 {
             let p = vec2(-3.0 + 0.013 * f64::from(i), -2.5 + 0.011 * f64::from(i * 7 % 400));
-            let (_, f) = SHAPE.evaluate(&path, p);
-            let u = |q: Vec2| SHAPE.evaluate(&path, q).0;
+            let (_, f) = SHAPE.evaluate(&path, p).unwrap_or_default();
+            let u = |q: Vec2| SHAPE.evaluate(&path, q).map_or(0.0, |e| e.0);
             let g = vec2(
                 (u(p + vec2(h, 0.0)) - u(p - vec2(h, 0.0))) / (2.0 * h),
                 (u(p + vec2(0.0, h)) - u(p - vec2(0.0, h))) / (2.0 * h),

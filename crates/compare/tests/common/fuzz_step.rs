@@ -65,8 +65,19 @@ pub fn check_planner_step(data: &[u8]) {
     };
     let profiles = [apf_wilschut::Profile::AsPrinted, apf_wilschut::Profile::Corrected];
     for profile in profiles {
+        // The second configuration also turns on every option beyond the report.
         for hessian in [false, true] {
-            let mut w = apf_wilschut::Wilschut::new(apf_wilschut::WilschutConfig { profile, hessian, decay: true, ..Default::default() });
+            let cfg = apf_wilschut::WilschutConfig {
+                profile,
+                hessian,
+                decay: true,
+                fallback_ghosts: hessian,
+                adaptive_weights: hessian,
+                speed_force_scale: if hessian { 5.0 } else { 0.0 },
+                path_repulsion: hessian,
+                ..Default::default()
+            };
+            let mut w = apf_wilschut::Wilschut::new(cfg);
             w.reset(&obs);
             for _ in 0..2 {
                 let c = w.command(&obs);
