@@ -26,7 +26,8 @@ const FALLBACK_GHOSTS: usize = 16;
 pub struct Diagnostics {
     /// `F_att = F_att,p + F_att,v`.
     pub attractive: Vec2,
-    /// `F_rep`, summed over obstacles and the wall ghost, position and velocity parts.
+    /// `F_rep`, summed over obstacles and the wall ghost, position and velocity parts, with
+    /// the decaying repulsion and the swept-path repulsion when they are on.
     pub repulsive: Vec2,
     /// The field direction's force `F` (after the Hessian and the escape force).
     pub field: Vec2,
