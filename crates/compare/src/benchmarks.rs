@@ -258,52 +258,40 @@ pub fn entrants(benchmark: &str) -> Vec<Entrant> {
         ("mouton.stuck_distance", n(0.5)),
     ];
     out.push(tuned(PlannerSpec::MOUTON, "tuned", &mouton));
-    if benchmark == "dynabarn" {
-        let base = [("wilschut.rho_0", n(2.0)), ("wilschut.decay", b(true)), ("wilschut.decay_factor", n(0.97))];
-        let mut printed = base.to_vec();
-        printed.push(("wilschut.rho_r", n(0.77)));
-        out.push(tuned(PlannerSpec::AS_PRINTED, "tuned", &printed));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned", &base));
-        let mut fallback = base.to_vec();
-        fallback.push(("wilschut.fallback_ghosts", b(true)));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+fallback", &fallback));
-        let mut speed = base.to_vec();
-        speed.push(("wilschut.speed_force_scale", n(20.0)));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+force-speed", &speed));
-        let mut adaptive = base.to_vec();
-        adaptive.extend([
-            ("wilschut.adaptive_weights", b(true)),
-            ("wilschut.adaptive_rate", n(0.2)),
-            ("wilschut.safety_margin", n(0.03)),
-        ]);
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+adaptive", &adaptive));
-        let mut swept = base.to_vec();
-        swept.push(("wilschut.path_repulsion", b(true)));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+swept-path", &swept));
+    let dynamic = benchmark == "dynabarn";
+    let (base, rho_r) = if dynamic {
+        (vec![("wilschut.rho_0", n(2.0)), ("wilschut.decay", b(true)), ("wilschut.decay_factor", n(0.97))], 0.77)
     } else {
-        let base = [
+        let base = vec![
             ("wilschut.k", n(0.0)),
             ("wilschut.eta", n(0.5)),
             ("wilschut.decay", b(true)),
             ("wilschut.decay_factor", n(0.99)),
         ];
-        let mut printed = base.to_vec();
-        printed.push(("wilschut.rho_r", n(0.345)));
-        out.push(tuned(PlannerSpec::AS_PRINTED, "tuned", &printed));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned", &base));
-        let mut fallback = base.to_vec();
-        fallback.push(("wilschut.fallback_ghosts", b(true)));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+fallback", &fallback));
-        let mut speed = base.to_vec();
-        speed.push(("wilschut.speed_force_scale", n(20.0)));
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+force-speed", &speed));
-        let mut adaptive = base.to_vec();
-        adaptive.extend([
-            ("wilschut.adaptive_weights", b(true)),
-            ("wilschut.adaptive_rate", n(0.2)),
-            ("wilschut.safety_margin", n(0.03)),
-        ]);
-        out.push(tuned(PlannerSpec::CORRECTED, "tuned+adaptive", &adaptive));
+        (base, 0.345)
+    };
+    let mut printed = base.clone();
+    printed.push(("wilschut.rho_r", n(rho_r)));
+    out.push(tuned(PlannerSpec::AS_PRINTED, "tuned", &printed));
+    out.push(tuned(PlannerSpec::CORRECTED, "tuned", &base));
+    let mut beyond: Vec<(&str, Vec<(&str, SettingValue)>)> = vec![
+        ("tuned+fallback", vec![("wilschut.fallback_ghosts", b(true))]),
+        ("tuned+force-speed", vec![("wilschut.speed_force_scale", n(20.0))]),
+        (
+            "tuned+adaptive",
+            vec![
+                ("wilschut.adaptive_weights", b(true)),
+                ("wilschut.adaptive_rate", n(0.2)),
+                ("wilschut.safety_margin", n(0.03)),
+            ],
+        ),
+    ];
+    if dynamic {
+        beyond.push(("tuned+swept-path", vec![("wilschut.path_repulsion", b(true))]));
+    }
+    for (variant, extra) in beyond {
+        let settings: Vec<_> = base.iter().cloned().chain(extra).collect();
+        out.push(tuned(PlannerSpec::CORRECTED, variant, &settings));
     }
     out
 }
