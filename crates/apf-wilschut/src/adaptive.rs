@@ -12,8 +12,8 @@
 //! Within one step the weights are constants, so the field is still the exact negative
 //! gradient of that step's potential.
 
-use world::ghost::PositionLog;
-use world::{Ghost, Observation, Real, Vec2};
+use ghosts::{Ghost, PositionLog};
+use world::{Observation, Real, Vec2};
 
 use crate::corrected::{self, EscapeMemory};
 use crate::decay::DecaySlot;
@@ -45,10 +45,11 @@ impl AdaptiveWeights {
         let before = (target - then).norm();
         // What the robot could have closed is bounded by what was left, so that slowing down
         // on the final approach is not a stall.
-        let expected = cfg.adaptive_progress * (obs.limits.v_max * cfg.adaptive_window).min(before);
+        let a = cfg.adaptive.unwrap_or_default();
+        let expected = a.progress * (obs.limits.v_max * a.window).min(before);
         let stalled = before - distance < expected && distance > cfg.escape.min_target_distance;
-        let rate = if stalled { cfg.adaptive_rate } else { -cfg.adaptive_rate };
-        self.scale = (self.scale * (rate * obs.dt).exp()).clamp(1.0, cfg.adaptive_max);
+        let rate = if stalled { a.rate } else { -a.rate };
+        self.scale = (self.scale * (rate * obs.dt).exp()).clamp(1.0, a.max);
         self.scale
     }
 }

@@ -1,13 +1,22 @@
-//! The planner's constants, with the report's defaults.
+//! The planner's constants, with the report's defaults, as one typed configuration.
+//!
+//! It reads from JSON with unknown fields rejected and every field defaulted, so that a
+//! scenario's `settings`, `--set key=value` and sweep axes are all overlays on
+//! [`WilschutConfig::default`]. The options beyond the report are nested and off unless
+//! given: `"adaptive": true` turns one on with its defaults, `"adaptive": {"rate": 0.2}` with
+//! one constant changed. [`WilschutConfig::validate`] names any field out of range.
 
-use world::settings::{Configurable, SettingError, SettingValue};
+use serde::{Deserialize, Serialize};
+use world::config::{self, toggle, ConfigError};
 use world::Real;
 
 /// Which arithmetic the planner follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Profile {
     /// The appendix A.6 M-files, operation for operation, defects included. Matches the
     /// report's own code (run in Octave) step by step.
+    #[serde(alias = "printed", alias = "as_printed")]
     AsPrinted,
     /// Exact negative gradients of the potential, and every defect of the printed code fixed.
     #[default]
@@ -40,7 +49,8 @@ impl std::fmt::Display for Profile {
 }
 
 /// How the escape force is sized.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum EscapeWeight {
     /// The corrected design: `gain · |F_rep|`.
     #[default]
@@ -51,7 +61,8 @@ pub enum EscapeWeight {
 }
 
 /// The escape force's conditions and size.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct EscapeConfig {
     pub enabled: bool,
     /// Corrected profile: which weight law.
@@ -75,6 +86,9 @@ pub struct EscapeConfig {
     /// Corrected profile: once switched on, the escape force is held for at least this many
     /// steps with the side it chose, s.
     pub hold_time: Real,
+    /// Escape-side test as printed: the `end` before `npFrep = -npFrep;` left where the
+    /// extraction put it, so the side is always flipped (golden `sens_*` scenarios).
+    pub flip_as_printed: bool,
 }
 
 impl Default for EscapeConfig {
@@ -89,13 +103,110 @@ impl Default for EscapeConfig {
             boundary_margin: 0.3,
             gain: 1.5,
             hold_time: 0.5,
+            flip_as_printed: false,
         }
+    }
+}
+
+impl EscapeConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        config::positive("force_ratio", self.force_ratio)?;
+        config::positive("opposition_angle", self.opposition_angle)?;
+        config::non_negative("min_target_distance", self.min_target_distance)?;
+        config::positive("weight_base", self.weight_base)?;
+        config::non_negative("boundary_margin", self.boundary_margin)?;
+        config::non_negative("gain", self.gain)?;
+        config::non_negative("hold_time", self.hold_time)
+    }
+}
+
+/// Decaying repulsion after passing an obstacle (report section 2.8).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Decay {
+    /// Per-step factor `λ`, in `[0, 1)`.
+    pub factor: Real,
+}
+
+impl Default for Decay {
+    fn default() -> Self {
+        Decay { factor: 0.9 }
+    }
+}
+
+/// Beyond the report (its 8.2.2 and 9 suggest it): Mouton's ghosts as a fallback when the
+/// escape force fails. When the robot moved less than `distance` in `window` seconds while
+/// repelled, a ghost obstacle goes at its position of a window ago.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Fallback {
+    pub window: Real,
+    pub distance: Real,
+}
+
+impl Default for Fallback {
+    fn default() -> Self {
+        Fallback { window: 4.0, distance: 0.5 }
+    }
+}
+
+/// Beyond the report (its 9.1): the desired speed scales with the field force,
+/// `v* · min(1, |F|/scale)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForceSpeed {
+    /// The force at which the full speed is wanted, N.
+    pub scale: Real,
+}
+
+impl Default for ForceSpeed {
+    fn default() -> Self {
+        ForceSpeed { scale: 20.0 }
+    }
+}
+
+/// Beyond the report (its 9.1): attractive weights that adapt online. While the robot closes
+/// less than `progress · v_max · window` on the target in `window` seconds, `α_p` grows by
+/// `e^(rate·dt)` a step, up to `max` times its configured value (`α_v` by the square root, so
+/// `ζ` holds); while it progresses, the weights relax back at the same rate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Adaptive {
+    pub window: Real,
+    pub progress: Real,
+    pub rate: Real,
+    pub max: Real,
+}
+
+impl Default for Adaptive {
+    fn default() -> Self {
+        Adaptive { window: 2.0, progress: 0.25, rate: 0.5, max: 4.0 }
+    }
+}
+
+/// Beyond the report: repulsion from the strip each moving obstacle will sweep in the next
+/// `horizon` seconds (see the crate docs, "swept paths"). `eta` is its weight on the track's
+/// centre line, `width` how far beyond the combined radius the strip reaches, m; obstacles
+/// slower than `min_speed`, m/s, sweep none.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweptPath {
+    pub eta: Real,
+    pub horizon: Real,
+    pub width: Real,
+    pub min_speed: Real,
+}
+
+impl Default for SweptPath {
+    fn default() -> Self {
+        SweptPath { eta: 16.0, horizon: 4.0, width: 1.0, min_speed: 0.1 }
     }
 }
 
 /// Every constant of Wilschut's planner. `Default` gives the report's `Algorithm()` values
 /// (critically damped, `ζ = 1`) with the corrected profile.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct WilschutConfig {
     pub profile: Profile,
     /// Exponent of the attractive position term, `m` (2: parabolic well).
@@ -109,6 +220,11 @@ pub struct WilschutConfig {
     pub alpha_p: Real,
     /// Attractive velocity weight `α_v`; with `m = n = 2` and mass `M`, `ζ = α_v/√(2 α_p M)`.
     pub alpha_v: Real,
+    /// The damping ratio `ζ` (report eq. 62). When given, `α_v = ζ √(2 α_p M)` with the
+    /// robot's mass `M`, computed when an episode starts, and `alpha_v` is not read: the
+    /// result does not depend on the order in which settings were given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zeta: Option<Real>,
     /// Repulsive weight `η`.
     pub eta: Real,
     /// Combined radius `ρ_R` (robot + obstacle), m. The as-printed profile uses it for every
@@ -135,48 +251,26 @@ pub struct WilschutConfig {
     /// Margin `ε` of the Papalambros & Wilde shift: the corrected Hessian's smallest
     /// eigenvalue. 0.1 in the reconstruction of `Hessian_Local`.
     pub hessian_margin: Real,
-    /// Decaying repulsion after passing an obstacle (section 2.8).
-    pub decay: bool,
-    /// Per-step factor `λ` of the decaying repulsion.
-    pub decay_factor: Real,
+    /// Decaying repulsion after passing an obstacle (section 2.8); off unless given.
+    #[serde(deserialize_with = "toggle::deserialize")]
+    pub decay: Option<Decay>,
     /// Mouton's wall ghost (section 2.6).
     pub wall_ghost: bool,
-    /// Escape-side test as printed: the `end` before `npFrep = -npFrep;` left where the
-    /// extraction put it, so the side is always flipped (golden `sens_*` scenarios).
-    pub escape_flip_as_printed: bool,
     /// Corrected profile: `δ` in `F/(|F| + δ)`, so that an exact equilibrium gives a
     /// desired velocity of zero instead of a division by zero.
     pub direction_epsilon: Real,
-    /// Corrected profile, beyond the report (its 8.2.2 and 9 suggest it): Mouton's ghosts
-    /// as a fallback when the escape force fails. When the robot moved less than
-    /// `fallback_distance` in `fallback_window` seconds while repelled, a ghost obstacle goes
-    /// at its position of a window ago.
-    pub fallback_ghosts: bool,
-    pub fallback_window: Real,
-    pub fallback_distance: Real,
-    /// Corrected profile, beyond the report (its 9.1): the desired speed scales with the
-    /// field force, `v* · min(1, |F|/speed_force_scale)`; 0 turns it off.
-    pub speed_force_scale: Real,
-    /// Corrected profile, beyond the report (its 9.1): attractive weights that adapt online.
-    /// While the robot closes less than `adaptive_progress · v_max · adaptive_window` on the
-    /// target in `adaptive_window` seconds, `α_p` grows by `e^(adaptive_rate·dt)` a step, up
-    /// to `adaptive_max` times its configured value (`α_v` by the square root, so `ζ` holds);
-    /// while it progresses, the weights relax back at the same rate.
-    pub adaptive_weights: bool,
-    pub adaptive_window: Real,
-    pub adaptive_progress: Real,
-    pub adaptive_rate: Real,
-    pub adaptive_max: Real,
-    /// Corrected profile, beyond the report: repulsion from the strip each moving obstacle
-    /// will sweep in the next `path_horizon` seconds (see the crate docs, "swept paths").
-    /// `path_eta` is its weight on the track's centre line, `path_width` how far beyond the
-    /// combined radius the strip reaches, m; obstacles slower than `path_min_speed`, m/s,
-    /// sweep none.
-    pub path_repulsion: bool,
-    pub path_eta: Real,
-    pub path_horizon: Real,
-    pub path_width: Real,
-    pub path_min_speed: Real,
+    /// Corrected profile, beyond the report: ghost obstacles when the escape force fails.
+    #[serde(deserialize_with = "toggle::deserialize")]
+    pub fallback: Option<Fallback>,
+    /// Corrected profile, beyond the report: the desired speed scaled by the force.
+    #[serde(deserialize_with = "toggle::deserialize")]
+    pub force_speed: Option<ForceSpeed>,
+    /// Corrected profile, beyond the report: attractive weights that adapt online.
+    #[serde(deserialize_with = "toggle::deserialize")]
+    pub adaptive: Option<Adaptive>,
+    /// Corrected profile, beyond the report: repulsion from moving obstacles' swept paths.
+    #[serde(deserialize_with = "toggle::deserialize")]
+    pub swept_path: Option<SweptPath>,
 }
 
 impl Default for WilschutConfig {
@@ -188,6 +282,7 @@ impl Default for WilschutConfig {
             k: 2.0,
             alpha_p: 10.0,
             alpha_v: 20f64.sqrt(),
+            zeta: None,
             eta: 1.0,
             rho_r: 0.5,
             rho_r_fixed: false,
@@ -198,25 +293,13 @@ impl Default for WilschutConfig {
             landing_limit: false,
             hessian: false,
             hessian_margin: 0.1,
-            decay: false,
-            decay_factor: 0.9,
+            decay: None,
             wall_ghost: true,
-            escape_flip_as_printed: false,
             direction_epsilon: 1e-9,
-            fallback_ghosts: false,
-            fallback_window: 4.0,
-            fallback_distance: 0.5,
-            speed_force_scale: 0.0,
-            adaptive_weights: false,
-            adaptive_window: 2.0,
-            adaptive_progress: 0.25,
-            adaptive_rate: 0.5,
-            adaptive_max: 4.0,
-            path_repulsion: false,
-            path_eta: 16.0,
-            path_horizon: 4.0,
-            path_width: 1.0,
-            path_min_speed: 0.1,
+            fallback: None,
+            force_speed: None,
+            adaptive: None,
+            swept_path: None,
         }
     }
 }
@@ -238,6 +321,7 @@ impl WilschutConfig {
     #[must_use]
     pub fn chapter8(mut self) -> Self {
         self.alpha_v = 0.0;
+        self.zeta = None;
         self.landing_limit = false;
         self
     }
@@ -251,136 +335,99 @@ impl WilschutConfig {
     /// The damping ratio `ζ = α_v/√(2 α_p M)` for `m = n = 2`.
     #[must_use]
     pub fn damping_ratio(&self, mass: Real) -> Real {
-        self.alpha_v / (2.0 * self.alpha_p * mass).sqrt()
+        self.zeta.unwrap_or_else(|| self.alpha_v / (2.0 * self.alpha_p * mass).sqrt())
+    }
+
+    /// The configuration an episode runs with, for a robot of mass `mass`: `α_v` derived from
+    /// `ζ` when `ζ` is given.
+    #[must_use]
+    pub fn for_mass(&self, mass: Real) -> Self {
+        let mut c = self.clone();
+        if let Some(z) = c.zeta {
+            c.alpha_v = c.alpha_v_for_damping(z, mass);
+        }
+        c
+    }
+
+    /// Checks every constant; the error names the first field out of range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        for (name, x) in [("m", self.m), ("n", self.n), ("alpha_p", self.alpha_p), ("eta", self.eta), ("rho_0", self.rho_0)]
+        {
+            config::positive(name, x)?;
+        }
+        for (name, x) in [("k", self.k), ("alpha_v", self.alpha_v), ("rho_r", self.rho_r)] {
+            config::non_negative(name, x)?;
+        }
+        config::non_negative("safety_margin", self.safety_margin)?;
+        config::positive("hessian_margin", self.hessian_margin)?;
+        config::positive("direction_epsilon", self.direction_epsilon)?;
+        if let Some(z) = self.zeta {
+            config::non_negative("zeta", z)?;
+        }
+        if let Some(a) = self.a_max {
+            config::positive("a_max", a)?;
+        }
+        self.escape.validate().map_err(|e| e.within("escape"))?;
+        if let Some(d) = &self.decay {
+            config::below("factor", d.factor, 0.0, 1.0).map_err(|e| e.within("decay"))?;
+        }
+        if let Some(f) = &self.fallback {
+            config::positive("fallback.window", f.window)?;
+            config::non_negative("fallback.distance", f.distance)?;
+        }
+        if let Some(f) = &self.force_speed {
+            config::positive("force_speed.scale", f.scale)?;
+        }
+        if let Some(a) = &self.adaptive {
+            config::positive("adaptive.window", a.window)?;
+            config::non_negative("adaptive.progress", a.progress)?;
+            config::non_negative("adaptive.rate", a.rate)?;
+            config::within("adaptive.max", a.max, 1.0, Real::MAX)?;
+        }
+        if let Some(p) = &self.swept_path {
+            config::non_negative("swept_path.eta", p.eta)?;
+            config::positive("swept_path.horizon", p.horizon)?;
+            config::non_negative("swept_path.width", p.width)?;
+            config::non_negative("swept_path.min_speed", p.min_speed)?;
+        }
+        Ok(())
     }
 }
 
-const KEYS: &[&str] = &[
-    "profile",
-    "m",
-    "n",
-    "k",
-    "alpha_p",
-    "alpha_v",
-    "zeta",
-    "eta",
-    "rho_r",
-    "rho_r_fixed",
-    "safety_margin",
-    "rho_0",
-    "a_max",
-    "escape",
-    "escape_force_ratio",
-    "escape_opposition_angle",
-    "escape_min_target_distance",
-    "escape_weight",
-    "escape_weight_base",
-    "escape_boundary_margin",
-    "escape_gain",
-    "escape_hold_time",
-    "escape_flip_as_printed",
-    "landing_limit",
-    "hessian",
-    "hessian_margin",
-    "decay",
-    "decay_factor",
-    "wall_ghost",
-    "direction_epsilon",
-    "fallback_ghosts",
-    "fallback_window",
-    "fallback_distance",
-    "speed_force_scale",
-    "adaptive_weights",
-    "adaptive_window",
-    "adaptive_progress",
-    "adaptive_rate",
-    "adaptive_max",
-    "path_repulsion",
-    "path_eta",
-    "path_horizon",
-    "path_width",
-    "path_min_speed",
-];
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-impl Configurable for WilschutConfig {
-    fn keys(&self) -> &'static [&'static str] {
-        KEYS
+    #[test]
+    fn json_round_trip_and_toggles() {
+        let c = WilschutConfig::default();
+        let text = serde_json::to_string(&c).unwrap();
+        assert_eq!(serde_json::from_str::<WilschutConfig>(&text).unwrap(), c);
+        let on: WilschutConfig = serde_json::from_str(r#"{"adaptive": true, "decay": {"factor": 0.5}}"#).unwrap();
+        assert_eq!(on.adaptive, Some(Adaptive::default()));
+        assert_eq!(on.decay, Some(Decay { factor: 0.5 }));
+        let off: WilschutConfig = serde_json::from_str(r#"{"adaptive": false, "decay": null}"#).unwrap();
+        assert_eq!((off.adaptive, off.decay), (None, None));
+        let e = serde_json::from_str::<WilschutConfig>(r#"{"adaptive": {"rat": 1}}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown field `rat`"), "{e}");
+        let p: WilschutConfig = serde_json::from_str(r#"{"profile": "as-printed"}"#).unwrap();
+        assert_eq!(p.profile, Profile::AsPrinted);
     }
 
-    fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
-        match key {
-            "profile" => {
-                let t = value.text(key)?;
-                self.profile = Profile::parse(t).ok_or_else(|| {
-                    SettingError::invalid(key, format!("expected as-printed or corrected, got {t:?}"))
-                })?;
-            }
-            "m" => self.m = value.positive(key)?,
-            "n" => self.n = value.positive(key)?,
-            "k" => self.k = value.non_negative(key)?,
-            "alpha_p" => self.alpha_p = value.positive(key)?,
-            "alpha_v" => self.alpha_v = value.non_negative(key)?,
-            // The report's robot has unit mass; ζ is converted with it.
-            "zeta" => self.alpha_v = self.alpha_v_for_damping(value.non_negative(key)?, 1.0),
-            "eta" => self.eta = value.positive(key)?,
-            "rho_r" => self.rho_r = value.non_negative(key)?,
-            "rho_r_fixed" => self.rho_r_fixed = value.boolean(key)?,
-            "safety_margin" => self.safety_margin = value.non_negative(key)?,
-            "rho_0" => self.rho_0 = value.positive(key)?,
-            "a_max" => self.a_max = Some(value.positive(key)?),
-            "escape" => self.escape.enabled = value.boolean(key)?,
-            "escape_force_ratio" => self.escape.force_ratio = value.positive(key)?,
-            "escape_opposition_angle" => self.escape.opposition_angle = value.positive(key)?,
-            "escape_min_target_distance" => self.escape.min_target_distance = value.non_negative(key)?,
-            "escape_weight" => {
-                self.escape.weight = match value.text(key)? {
-                    "relative" => EscapeWeight::Relative,
-                    "printed" => EscapeWeight::Printed,
-                    other => {
-                        return Err(SettingError::invalid(key, format!("expected relative or printed, got {other:?}")))
-                    }
-                }
-            }
-            "escape_weight_base" => self.escape.weight_base = value.positive(key)?,
-            "escape_boundary_margin" => self.escape.boundary_margin = value.non_negative(key)?,
-            "escape_gain" => self.escape.gain = value.non_negative(key)?,
-            "escape_hold_time" => self.escape.hold_time = value.non_negative(key)?,
-            "escape_flip_as_printed" => self.escape_flip_as_printed = value.boolean(key)?,
-            "landing_limit" => self.landing_limit = value.boolean(key)?,
-            "hessian" => self.hessian = value.boolean(key)?,
-            "hessian_margin" => self.hessian_margin = value.positive(key)?,
-            "decay" => self.decay = value.boolean(key)?,
-            "decay_factor" => {
-                let x = value.number(key)?;
-                if !(0.0..1.0).contains(&x) {
-                    return Err(SettingError::invalid(key, format!("must lie in [0, 1), got {x}")));
-                }
-                self.decay_factor = x;
-            }
-            "wall_ghost" => self.wall_ghost = value.boolean(key)?,
-            "direction_epsilon" => self.direction_epsilon = value.positive(key)?,
-            "fallback_ghosts" => self.fallback_ghosts = value.boolean(key)?,
-            "fallback_window" => self.fallback_window = value.positive(key)?,
-            "fallback_distance" => self.fallback_distance = value.non_negative(key)?,
-            "speed_force_scale" => self.speed_force_scale = value.non_negative(key)?,
-            "adaptive_weights" => self.adaptive_weights = value.boolean(key)?,
-            "adaptive_window" => self.adaptive_window = value.positive(key)?,
-            "adaptive_progress" => self.adaptive_progress = value.non_negative(key)?,
-            "adaptive_rate" => self.adaptive_rate = value.non_negative(key)?,
-            "adaptive_max" => {
-                let x = value.number(key)?;
-                if !(x >= 1.0 && x.is_finite()) {
-                    return Err(SettingError::invalid(key, format!("must be at least 1, got {x}")));
-                }
-                self.adaptive_max = x;
-            }
-            "path_repulsion" => self.path_repulsion = value.boolean(key)?,
-            "path_eta" => self.path_eta = value.non_negative(key)?,
-            "path_horizon" => self.path_horizon = value.positive(key)?,
-            "path_width" => self.path_width = value.non_negative(key)?,
-            "path_min_speed" => self.path_min_speed = value.non_negative(key)?,
-            _ => return Err(SettingError::unknown(key, KEYS)),
-        }
-        Ok(())
+    #[test]
+    fn validate_names_the_nested_field() {
+        let c = WilschutConfig { decay: Some(Decay { factor: 1.0 }), ..WilschutConfig::default() };
+        assert_eq!(c.validate().unwrap_err().to_string(), "field `decay.factor`: must lie in [0, 1), got 1");
+        let mut c = WilschutConfig::default();
+        c.escape.gain = -1.0;
+        assert_eq!(c.validate().unwrap_err().field, "escape.gain");
+        assert!(WilschutConfig::default().validate().is_ok());
+    }
+
+    #[test]
+    fn zeta_sets_alpha_v_whatever_the_order() {
+        let c = WilschutConfig { zeta: Some(0.5), alpha_v: 0.0, ..WilschutConfig::default() };
+        assert_eq!(c.for_mass(1.0).alpha_v, 0.5 * 20f64.sqrt());
+        assert_eq!(c.damping_ratio(1.0), 0.5);
     }
 }

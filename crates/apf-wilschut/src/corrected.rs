@@ -13,7 +13,8 @@
 
 use nalgebra::{Matrix2, Matrix4, SymmetricEigen, Vector4};
 use world::math::perp_cw;
-use world::{Ghost, Observation, Real, Vec2};
+use ghosts::Ghost;
+use world::{Observation, Real, Vec2};
 
 use crate::config::{EscapeWeight, WilschutConfig};
 use crate::decay::DecaySlot;
@@ -31,7 +32,7 @@ pub struct ForceParts {
     pub rep_p: Vec2,
     /// `Σ −∇_v U_rep,i`.
     pub rep_v: Vec2,
-    /// `Σ −∇_p U_path,i`, the swept-path repulsion (zero unless `path_repulsion` is on).
+    /// `Σ −∇_p U_path,i`, the swept-path repulsion (zero unless `swept_path` is on).
     pub path: Vec2,
     /// The obstacle (index among real obstacles, or `None` for the wall ghost) inside whose
     /// braking distance the robot is, `D ≤ 0` while approaching: Ge & Cui's "collision
@@ -351,9 +352,9 @@ pub(crate) fn step(
     let potential = Potential::new(cfg, obs, ghost).with_ghosts(fallback);
     let mut decaying = Vec2::zeros();
     let parts = potential.forces_with(p, v, |slot, active, force, in_zone| {
-        if cfg.decay {
+        if let Some(d) = &cfg.decay {
             if let Some(s) = decay.get_mut(slot) {
-                decaying += s.update(active, force, in_zone, cfg.decay_factor);
+                decaying += s.update(active, force, in_zone, d.factor);
             }
         }
     });
@@ -398,10 +399,10 @@ pub(crate) fn step(
     } else {
         obs.limits.v_max
     };
-    if cfg.speed_force_scale > 0.0 {
+    if let Some(f) = &cfg.force_speed {
         // Report 9.1: a small field force should give a small acceleration; here, a small
         // desired speed, so that nearly cancelled forces do not drive the robot at full speed.
-        v_star *= (field.norm() / cfg.speed_force_scale).min(1.0);
+        v_star *= (field.norm() / f.scale).min(1.0);
     }
     let desired = v_star * field / (field.norm() + cfg.direction_epsilon);
     let error = desired - v;

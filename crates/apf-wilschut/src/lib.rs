@@ -7,16 +7,35 @@ mod decay;
 mod path;
 mod printed;
 
-pub use config::{EscapeConfig, EscapeWeight, Profile, WilschutConfig};
+pub use config::{Adaptive, Decay, EscapeConfig, EscapeWeight, Fallback, ForceSpeed, Profile, SweptPath, WilschutConfig};
 pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
 
-use world::ghost::{GhostRule, PositionLog, StuckGhosts};
+use ghosts::{Ghost, GhostRule, PositionLog, StuckGhosts, WallGhost};
 use world::planner::{Command, CommandFlags};
-use world::{
-    CompletionRule, Configurable, Ghost, Observation, Planner, Real, SettingError, SettingValue, Vec2, WallGhost,
-};
+use world::{CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges, Real, Vec2};
 
 use decay::DecaySlot;
+
+/// The flags of this planner's steps in a trace (the same bits as the report-era traces).
+pub mod flags {
+    use world::CommandFlags;
+    /// An escape force was added.
+    pub const ESCAPE: CommandFlags = CommandFlags(1);
+    /// A collision was judged unavoidable and the planner brakes at full force (Ge & Cui).
+    pub const EMERGENCY_BRAKE: CommandFlags = CommandFlags(2);
+    /// A fallback ghost obstacle is active.
+    pub const GHOST: CommandFlags = CommandFlags(4);
+    /// The planner could not compute a command (an exact equilibrium, or arithmetic overflow
+    /// in an extreme state) and holds still.
+    pub const EQUILIBRIUM: CommandFlags = CommandFlags(16);
+}
+
+const FLAG_NAMES: &[FlagName] = &[
+    (flags::ESCAPE, "escape"),
+    (flags::EMERGENCY_BRAKE, "emergency-brake"),
+    (flags::GHOST, "ghost"),
+    (flags::EQUILIBRIUM, "equilibrium"),
+];
 
 /// Most fallback ghosts alive at once.
 const FALLBACK_GHOSTS: usize = 16;
@@ -50,8 +69,6 @@ pub struct Wilschut {
     log: PositionLog,
     fallback: StuckGhosts,
     adaptive: adaptive::AdaptiveWeights,
-    /// The wall ghost and the fallback ghosts, for [`Planner::ghosts`].
-    ghost_view: Vec<Ghost>,
 }
 
 impl Wilschut {
@@ -66,7 +83,6 @@ impl Wilschut {
             log: PositionLog::default(),
             fallback: StuckGhosts::default(),
             adaptive: adaptive::AdaptiveWeights::default(),
-            ghost_view: Vec::new(),
         }
     }
 
@@ -75,9 +91,14 @@ impl Wilschut {
         &self.config
     }
 
-    /// Sets one option by name (the keys of [`WilschutConfig`]'s [`Configurable`] impl).
-    pub fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
-        self.config.set(key, value)
+    /// The completion test the printed loop makes (`while Error > 0.1`, before the move) in
+    /// the as-printed profile, and the simulator's default otherwise.
+    #[must_use]
+    pub fn completion_rule(config: &WilschutConfig) -> CompletionRule {
+        match config.profile {
+            Profile::AsPrinted => CompletionRule::BeforeStep,
+            Profile::Corrected => CompletionRule::AfterStep,
+        }
     }
 
     #[must_use]
@@ -99,7 +120,15 @@ impl Default for Wilschut {
 }
 
 impl Planner for Wilschut {
+    fn name(&self) -> &str {
+        match self.config.profile {
+            Profile::AsPrinted => "wilschut/as-printed",
+            Profile::Corrected => "wilschut/corrected",
+        }
+    }
+
     fn reset(&mut self, initial: &Observation<'_>) {
+        self.config = self.config.for_mass(initial.limits.mass);
         self.wall_ghost = WallGhost::default();
         self.decay.clear();
         // One slot per obstacle and one for the wall ghost; sized once per episode.
@@ -107,11 +136,10 @@ impl Planner for Wilschut {
         self.escape = corrected::EscapeMemory::default();
         self.diagnostics = Diagnostics::default();
         // `as` saturates; the log strides over a huge window.
-        self.log.reset((self.config.fallback_window / initial.dt).round().max(1.0) as u64);
-        self.fallback.reset(if self.config.fallback_ghosts { FALLBACK_GHOSTS } else { 0 });
-        self.adaptive.reset(self.config.adaptive_window, initial.dt);
-        self.ghost_view.clear();
-        self.ghost_view.reserve(FALLBACK_GHOSTS + 1);
+        let fallback = self.config.fallback.unwrap_or_default();
+        self.log.reset((fallback.window / initial.dt).round().max(1.0) as u64);
+        self.fallback.reset(if self.config.fallback.is_some() { FALLBACK_GHOSTS } else { 0 });
+        self.adaptive.reset(self.config.adaptive.unwrap_or_default().window, initial.dt);
     }
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {
@@ -124,11 +152,11 @@ impl Planner for Wilschut {
         let tau = match self.config.profile {
             Profile::AsPrinted => printed::step(&self.config, obs, ghost, &mut self.decay, &mut self.diagnostics),
             Profile::Corrected => {
-                if self.config.fallback_ghosts {
+                if let Some(fallback) = self.config.fallback {
                     self.log.push(obs.robot.position);
                     let repelled = self.diagnostics.repulsive != Vec2::zeros() || self.diagnostics.escape.is_some();
                     let rule = GhostRule {
-                        stuck_distance: self.config.fallback_distance,
+                        stuck_distance: fallback.distance,
                         radius: 0.1,
                         weight: 1.0,
                         decay: 0.05,
@@ -136,7 +164,7 @@ impl Planner for Wilschut {
                     };
                     self.fallback.update(obs.robot.position, self.log.oldest(), repelled, &rule);
                 }
-                if self.config.adaptive_weights {
+                if self.config.adaptive.is_some() {
                     let scale = self.adaptive.update(&self.config, obs);
                     self.diagnostics.attraction_scale = scale;
                     // Out of line, so that the default path below reads its constants
@@ -164,40 +192,43 @@ impl Planner for Wilschut {
                 }
             }
         };
-        self.ghost_view.clear();
-        if self.config.wall_ghost && self.wall_ghost.ghost.is_placed() {
-            self.ghost_view.push(self.wall_ghost.ghost);
-        }
-        self.ghost_view.extend(self.fallback.ghosts.iter().copied());
         let mut flags = CommandFlags::NONE;
         if !self.fallback.ghosts.is_empty() {
-            flags.insert(CommandFlags::GHOST);
+            flags.insert(flags::GHOST);
         }
         // The printed `F/norm(F)` divides by zero at an exact equilibrium (defect 10); rather
         // than hand the world a NaN, hold still and say so.
         let tau = if tau.x.is_finite() && tau.y.is_finite() {
             tau
         } else {
-            flags.insert(CommandFlags::EQUILIBRIUM);
+            flags.insert(flags::EQUILIBRIUM);
             Vec2::zeros()
         };
         if self.diagnostics.escape.is_some() {
-            flags.insert(CommandFlags::ESCAPE);
+            flags.insert(flags::ESCAPE);
         }
         if self.diagnostics.emergency_brake {
-            flags.insert(CommandFlags::EMERGENCY_BRAKE);
+            flags.insert(flags::EMERGENCY_BRAKE);
         }
         Command { tau, flags }
     }
 
-    fn completion_rule(&self) -> CompletionRule {
-        match self.config.profile {
-            Profile::AsPrinted => CompletionRule::BeforeStep,
-            Profile::Corrected => CompletionRule::AfterStep,
+    /// The combined radius and influence range: as printed (or with `rho_r_fixed`), the
+    /// fixed `ρ_R`; otherwise each obstacle's own reach.
+    fn ranges(&self) -> Ranges {
+        let c = &self.config;
+        let fixed_reach = (c.profile == Profile::AsPrinted || c.rho_r_fixed).then_some(c.rho_r);
+        Ranges { fixed_reach, influence: c.rho_0 }
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        let wall = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
+        for g in wall.into_iter().chain(&self.fallback.ghosts).filter(|g| g.is_placed()) {
+            visit(Marker { kind: MarkerKind::Ghost, position: g.position, radius: g.radius });
         }
     }
 
-    fn ghosts(&self) -> &[Ghost] {
-        &self.ghost_view
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
     }
 }

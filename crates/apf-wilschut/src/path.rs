@@ -13,13 +13,13 @@
 //! ℓ = (p − p_i)·û_i⊥             how far beside its track
 //! ω(τ) = S((τ + b)/b)  on −b < τ < 0,   1 − S(τ/L)  on 0 ≤ τ < L,   0 elsewhere
 //! φ(ℓ) = (1 − |ℓ|/W)²  for |ℓ| < W,     0 elsewhere
-//! S(x) = x²(3 − 2x),   L = |v_i| · path_horizon,   b = ρ_R,i,   W = ρ_R,i + path_width
+//! S(x) = x²(3 − 2x),   L = |v_i| · horizon,   b = ρ_R,i,   W = ρ_R,i + width
 //! ```
 //!
 //! `ω` and `φ` are C¹, so the force `−∇_p U_path` is continuous except on the track's centre
 //! line, where `φ` has its peak and the push picks the left side of the motion (any fixed
 //! choice would do; this one is deterministic). The term depends on the robot's position
-//! only, so its velocity gradient is zero. Obstacles slower than `path_min_speed` (and
+//! only, so its velocity gradient is zero. Obstacles slower than `min_speed` (and
 //! ghosts, which do not move) sweep no path.
 
 use crate::config::WilschutConfig;
@@ -52,12 +52,7 @@ impl PathShape {
     /// The term's constants, when the option is on.
     #[inline]
     pub(crate) fn of(cfg: &WilschutConfig) -> Option<PathShape> {
-        cfg.path_repulsion.then_some(PathShape {
-            eta: cfg.path_eta,
-            horizon: cfg.path_horizon,
-            width: cfg.path_width,
-            min_speed: cfg.path_min_speed,
-        })
+        cfg.swept_path.map(|p| PathShape { eta: p.eta, horizon: p.horizon, width: p.width, min_speed: p.min_speed })
     }
 
     /// `(U_path, −∇_p U_path)` of one obstacle at robot position `p`; `None` outside its

@@ -10,7 +10,8 @@
 //! Functions are named after the M-files they follow.
 
 use world::math::{scaled_norm as norm, vec2};
-use world::{Ghost, Observation, Real, Vec2};
+use ghosts::Ghost;
+use world::{Observation, Real, Vec2};
 
 use crate::config::WilschutConfig;
 use crate::decay::DecaySlot;
@@ -208,14 +209,14 @@ pub(crate) fn step(
             s4 += f4;
             column_force = f1 + f2 + f3 + f4;
         }
-        if cfg.decay {
+        if let Some(d) = &cfg.decay {
             if let Some(slot) = decay.get_mut(i) {
-                s_decay += slot.update(active, column_force, clear <= rho0, cfg.decay_factor);
+                s_decay += slot.update(active, column_force, clear <= rho0, d.factor);
             }
         }
     }
     let mut frepp = s1 + s2 + s3;
-    if cfg.decay {
+    if cfg.decay.is_some() {
         frepp += s_decay;
     }
     let frepv = s4;
@@ -265,7 +266,7 @@ pub(crate) fn step(
             let n_frep = unit_direction(rep_force);
             let mut np_frep = vec2(n_frep.y, -n_frep.x);
             let angle = acos_real(ddot(v, np_frep) / (norm(v) * norm(np_frep)));
-            if cfg.escape_flip_as_printed || angle > 0.5 * std::f64::consts::PI {
+            if cfg.escape.flip_as_printed || angle > 0.5 * std::f64::consts::PI {
                 np_frep = -np_frep;
             }
             // Hard-coded for the 5 m field (defect 6).

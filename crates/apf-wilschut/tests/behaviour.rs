@@ -9,7 +9,8 @@ fn cfg(profile: Profile) -> WilschutConfig {
 
 fn run(s: &Scenario, c: WilschutConfig) -> (world::EpisodeResult, Trace) {
     let mut trace = Trace::new();
-    let r = Simulator::run(s, &mut Wilschut::new(c), SimConfig::default(), &mut trace);
+    let sim = SimConfig { completion: Wilschut::completion_rule(&c), ..SimConfig::default() };
+    let r = Simulator::run(s, &mut Wilschut::new(c), sim, &mut trace);
     (r, trace)
 }
 
@@ -228,7 +229,7 @@ fn adaptive_weights_leave_a_free_approach_alone() {
     s.max_steps = 320;
     let mut c = WilschutConfig::corrected();
     let (r0, t0) = run(&s, c.clone());
-    c.adaptive_weights = true;
+    c.adaptive = Some(apf_wilschut::Adaptive::default());
     let (r1, t1) = run(&s, c);
     assert_eq!(r0.outcome, Outcome::Reached);
     assert_eq!((r1.outcome, r1.steps), (r0.outcome, r0.steps));
@@ -241,7 +242,7 @@ fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
     let limits = RobotParams::report();
     let field = Field::REPORT;
     let mut c = WilschutConfig::corrected();
-    c.adaptive_weights = true;
+    c.adaptive = Some(apf_wilschut::Adaptive::default());
     let dt = 1.0 / 32.0;
     let obs = |step: u64| Observation {
         step,
@@ -267,7 +268,7 @@ fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
     let after_one_second = scales[64 + 31];
     assert!((after_one_second - 0.5f64.exp()).abs() < 1e-9, "{after_one_second}");
     assert!(scales.windows(2).all(|p| p[1] >= p[0]));
-    assert_eq!(*scales.last().unwrap(), c.adaptive_max);
+    assert_eq!(*scales.last().unwrap(), c.adaptive.unwrap().max);
     // With the robot at rest the attraction is α_p·m·ρ_t^(m-1) along the line: 4× the
     // configured one at the cap.
     let plain = {

@@ -3,7 +3,8 @@
 use apf_wilschut::{Potential, WilschutConfig};
 use nalgebra::Matrix4;
 use world::math::vec2;
-use world::{Field, Ghost, Observation, ObstacleState, RobotParams, RobotState, TargetState, Vec2};
+use ghosts::Ghost;
+use world::{Field, Observation, ObstacleState, RobotParams, RobotState, TargetState, Vec2};
 
 /// A small deterministic generator, so that failures reproduce.
 struct Lcg(u64);
@@ -70,10 +71,14 @@ fn random_config(rng: &mut Lcg) -> WilschutConfig {
     c.alpha_v = rng.range(0.0, 8.0);
     c.eta = rng.range(0.2, 3.0);
     c.rho_0 = rng.range(0.5, 2.0);
-    c.path_repulsion = rng.next() < 0.5;
-    c.path_eta = rng.range(0.5, 4.0);
-    c.path_horizon = rng.range(0.5, 4.0);
-    c.path_width = rng.range(0.0, 1.5);
+    let on = rng.next() < 0.5;
+    let path = apf_wilschut::SweptPath {
+        eta: rng.range(0.5, 4.0),
+        horizon: rng.range(0.5, 4.0),
+        width: rng.range(0.0, 1.5),
+        ..apf_wilschut::SweptPath::default()
+    };
+    c.swept_path = on.then_some(path);
     c
 }
 

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use apf_wilschut::{Profile, Wilschut, WilschutConfig};
-use world::{Configurable, Scenario, SimConfig, Simulator, Trace};
+use world::{CompletionRule, Scenario, SimConfig, Simulator, Trace};
 
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/golden")
@@ -33,8 +33,9 @@ struct SummaryRow {
 }
 
 fn planner_for(s: &Scenario) -> Wilschut {
-    let mut cfg = WilschutConfig::as_printed();
-    cfg.apply(&s.settings["wilschut"]).unwrap();
+    // The scenario's settings over the printed profile, as the harness lays them.
+    let mut cfg: WilschutConfig = serde_json::from_value(s.settings["wilschut"].clone()).unwrap();
+    cfg.profile = Profile::AsPrinted;
     assert_eq!(cfg.profile, Profile::AsPrinted);
     Wilschut::new(cfg)
 }
@@ -42,7 +43,7 @@ fn planner_for(s: &Scenario) -> Wilschut {
 fn run(s: &Scenario, max_steps: u64) -> (world::EpisodeResult, Trace) {
     let mut planner = planner_for(s);
     let mut trace = Trace::new();
-    let cfg = SimConfig { stop_on_collision: false, completion: None, max_steps: Some(max_steps) };
+    let cfg = SimConfig { stop_on_collision: false, completion: CompletionRule::BeforeStep, max_steps: Some(max_steps) };
     let r = Simulator::run(s, &mut planner, cfg, &mut trace);
     (r, trace)
 }

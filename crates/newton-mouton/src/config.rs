@@ -1,23 +1,32 @@
 //! The baseline's constants. Mouton's report was never published; every constant marked
 //! "reconstructed" is a choice made here, with the reasoning in its doc comment.
+//!
+//! The configuration reads from JSON with unknown fields rejected and every field defaulted;
+//! [`MoutonConfig::validate`] names any field out of range.
 
-use world::settings::{Configurable, SettingError, SettingValue};
+use serde::{Deserialize, Serialize};
+use world::config::{self, ConfigError};
 use world::Real;
 
 /// How the velocity cap near significant obstacles depends on the distance to the nearest.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// In JSON: `"stopping-distance"`, `"off"`, or `{"linear": {"full_speed_distance": 1.0}}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum VelocityCap {
     /// `v_cap = min(v_max, √(2 a_max d))`: the speed from which the robot can still stop
     /// before the obstacle's surface (reconstructed; the default).
+    #[serde(alias = "stopping")]
     StoppingDistance,
     /// `v_cap = v_max · min(1, d / d_s)`.
+    #[serde(rename = "linear")]
     Linear { full_speed_distance: Real },
     /// No cap.
     Off,
 }
 
 /// Every constant of the baseline.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct MoutonConfig {
     /// Exponent `q` of the target weight `w_t = 1/ρ_t^q` (eq. 18-19). Reconstructed: `q = 1`
     /// makes the target gradient's length constant (2), which is the stated motivation: not
@@ -98,92 +107,56 @@ impl Default for MoutonConfig {
     }
 }
 
-const KEYS: &[&str] = &[
-    "target_weight_exponent",
-    "critical_angle",
-    "collision_cone",
-    "proximity_range",
-    "penalty_sharpness",
-    "penalty_decay",
-    "hessian_margin",
-    "velocity_cap",
-    "velocity_cap_distance",
-    "ghosts",
-    "stuck_window",
-    "stuck_distance",
-    "ghost_radius",
-    "ghost_weight",
-    "ghost_decay",
-    "ghost_spacing",
-    "max_ghosts",
-    "wall_ghost",
-    "virtual_obstacles",
-    "virtual_fraction",
-    "virtual_shift",
-];
+impl MoutonConfig {
+    /// Checks every constant; the error names the first field out of range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        config::non_negative("target_weight_exponent", self.target_weight_exponent)?;
+        config::positive("critical_angle", self.critical_angle)?;
+        if self.critical_angle >= std::f64::consts::FRAC_PI_2 {
+            return Err(ConfigError::new("critical_angle", format!("must be below π/2, got {}", self.critical_angle)));
+        }
+        config::non_negative("proximity_range", self.proximity_range)?;
+        config::non_negative("penalty_sharpness", self.penalty_sharpness)?;
+        config::positive("penalty_decay", self.penalty_decay)?;
+        config::positive("hessian_margin", self.hessian_margin)?;
+        if let VelocityCap::Linear { full_speed_distance } = self.velocity_cap {
+            config::positive("velocity_cap.linear.full_speed_distance", full_speed_distance)?;
+        }
+        config::positive("stuck_window", self.stuck_window)?;
+        config::non_negative("stuck_distance", self.stuck_distance)?;
+        config::positive("ghost_radius", self.ghost_radius)?;
+        config::positive("ghost_weight", self.ghost_weight)?;
+        config::positive("ghost_decay", self.ghost_decay)?;
+        config::non_negative("ghost_spacing", self.ghost_spacing)?;
+        if self.max_ghosts > 1024 {
+            return Err(ConfigError::new("max_ghosts", format!("must be at most 1024, got {}", self.max_ghosts)));
+        }
+        config::within("virtual_fraction", self.virtual_fraction, Real::MIN_POSITIVE, 1.0)?;
+        config::non_negative("virtual_shift", self.virtual_shift)
+    }
+}
 
-impl Configurable for MoutonConfig {
-    fn keys(&self) -> &'static [&'static str] {
-        KEYS
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_reads_every_velocity_cap_and_rejects_unknown_fields() {
+        let c: MoutonConfig = serde_json::from_str(r#"{"velocity_cap": {"linear": {"full_speed_distance": 2}}}"#).unwrap();
+        assert_eq!(c.velocity_cap, VelocityCap::Linear { full_speed_distance: 2.0 });
+        let c: MoutonConfig = serde_json::from_str(r#"{"velocity_cap": "off"}"#).unwrap();
+        assert_eq!(c.velocity_cap, VelocityCap::Off);
+        let text = serde_json::to_string(&MoutonConfig::default()).unwrap();
+        assert_eq!(serde_json::from_str::<MoutonConfig>(&text).unwrap(), MoutonConfig::default());
+        assert!(serde_json::from_str::<MoutonConfig>(r#"{"ghost": true}"#).is_err());
     }
 
-    fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
-        match key {
-            "target_weight_exponent" => self.target_weight_exponent = value.non_negative(key)?,
-            "critical_angle" => {
-                let a = value.positive(key)?;
-                if a >= std::f64::consts::FRAC_PI_2 {
-                    return Err(SettingError::invalid(key, format!("must be below π/2, got {a}")));
-                }
-                self.critical_angle = a;
-            }
-            "collision_cone" => self.collision_cone = value.boolean(key)?,
-            "proximity_range" => self.proximity_range = value.non_negative(key)?,
-            "penalty_sharpness" => self.penalty_sharpness = value.non_negative(key)?,
-            "penalty_decay" => self.penalty_decay = value.positive(key)?,
-            "hessian_margin" => self.hessian_margin = value.positive(key)?,
-            "velocity_cap" => {
-                self.velocity_cap = match value.text(key)? {
-                    "stopping" | "stopping-distance" => VelocityCap::StoppingDistance,
-                    "linear" => VelocityCap::Linear { full_speed_distance: 1.0 },
-                    "off" => VelocityCap::Off,
-                    other => {
-                        return Err(SettingError::invalid(
-                            key,
-                            format!("expected stopping, linear or off, got {other:?}"),
-                        ))
-                    }
-                }
-            }
-            "velocity_cap_distance" => {
-                self.velocity_cap = VelocityCap::Linear { full_speed_distance: value.positive(key)? };
-            }
-            "ghosts" => self.ghosts = value.boolean(key)?,
-            "stuck_window" => self.stuck_window = value.positive(key)?,
-            "stuck_distance" => self.stuck_distance = value.non_negative(key)?,
-            "ghost_radius" => self.ghost_radius = value.positive(key)?,
-            "ghost_weight" => self.ghost_weight = value.positive(key)?,
-            "ghost_decay" => self.ghost_decay = value.positive(key)?,
-            "ghost_spacing" => self.ghost_spacing = value.non_negative(key)?,
-            "max_ghosts" => {
-                let x = value.non_negative(key)?;
-                if x.fract() != 0.0 || x > 1024.0 {
-                    return Err(SettingError::invalid(key, format!("must be a whole number up to 1024, got {x}")));
-                }
-                self.max_ghosts = x as usize;
-            }
-            "wall_ghost" => self.wall_ghost = value.boolean(key)?,
-            "virtual_obstacles" => self.virtual_obstacles = value.boolean(key)?,
-            "virtual_fraction" => {
-                let x = value.positive(key)?;
-                if x > 1.0 {
-                    return Err(SettingError::invalid(key, format!("must lie in (0, 1], got {x}")));
-                }
-                self.virtual_fraction = x;
-            }
-            "virtual_shift" => self.virtual_shift = value.non_negative(key)?,
-            _ => return Err(SettingError::unknown(key, KEYS)),
-        }
-        Ok(())
+    #[test]
+    fn validate_names_the_field() {
+        let c = MoutonConfig { critical_angle: 2.0, ..MoutonConfig::default() };
+        assert_eq!(c.validate().unwrap_err().field, "critical_angle");
+        let c = MoutonConfig { virtual_fraction: 1.5, ..MoutonConfig::default() };
+        assert!(c.validate().unwrap_err().to_string().contains("virtual_fraction"));
+        assert!(MoutonConfig::default().validate().is_ok());
     }
 }

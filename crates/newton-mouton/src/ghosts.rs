@@ -1,6 +1,6 @@
 //! Mouton's virtual obstacles for moving obstacles (report 3.3), reconstructed from the
 //! report's prose (`equations.md` 3.9). His ghosts for local minima (report 3.1) are in
-//! [`world::ghost`], shared with Wilschut's planner, which can use them as a fallback.
+//! the `ghosts` crate, shared with Wilschut's planner, which can use them as a fallback.
 
 use world::{Real, Vec2};
 

@@ -10,10 +10,24 @@ pub use field::{is_positive_definite, newton_direction, positive_definite_correc
 pub use ghosts::virtual_obstacle;
 pub use velocity::{velocity_change, VelocityCase};
 
+use ::ghosts::{Ghost, GhostRule, PositionLog, StuckGhosts, WallGhost};
 use world::planner::{Command, CommandFlags};
-use world::{Configurable, Ghost, Mat2, Observation, Planner, Real, SettingError, SettingValue, Vec2, WallGhost};
+use world::{FlagName, Mat2, Marker, MarkerKind, Observation, Planner, Ranges, Real, Vec2};
 
-use world::ghost::{GhostRule, PositionLog, StuckGhosts};
+/// The flags of this planner's steps in a trace.
+pub mod flags {
+    use world::CommandFlags;
+    /// A local-minimum ghost obstacle is active.
+    pub const GHOST: CommandFlags = CommandFlags(4);
+    /// A virtual obstacle stands in for a moving one.
+    pub const VIRTUAL_OBSTACLE: CommandFlags = CommandFlags(8);
+    /// No Newton direction (an exact equilibrium, or arithmetic overflow in an extreme
+    /// state): the robot brakes or holds still.
+    pub const EQUILIBRIUM: CommandFlags = CommandFlags(16);
+}
+
+const FLAG_NAMES: &[FlagName] =
+    &[(flags::GHOST, "ghost"), (flags::VIRTUAL_OBSTACLE, "virtual-obstacle"), (flags::EQUILIBRIUM, "equilibrium")];
 
 /// What the planner decided in its last step, for plots and tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,8 +58,8 @@ pub struct Mouton {
     wall_ghost: WallGhost,
     stuck_ghosts: StuckGhosts,
     log: PositionLog,
-    /// Every ghost and virtual obstacle, refreshed each step, for [`Planner::ghosts`].
-    ghost_view: Vec<Ghost>,
+    /// Every ghost and virtual obstacle, refreshed each step, for [`Planner::markers`].
+    ghost_view: Vec<Marker>,
     diagnostics: Diagnostics,
     /// `cos θ_c`, computed once per episode.
     critical_cos: Real,
@@ -71,13 +85,6 @@ impl Mouton {
     #[must_use]
     pub fn config(&self) -> &MoutonConfig {
         &self.config
-    }
-
-    /// Sets one option by name (the keys of [`MoutonConfig`]'s [`Configurable`] impl).
-    pub fn set(&mut self, key: &str, value: &SettingValue) -> Result<(), SettingError> {
-        self.config.set(key, value)?;
-        self.critical_cos = self.config.critical_angle.cos();
-        Ok(())
     }
 
     #[must_use]
@@ -218,12 +225,12 @@ impl Mouton {
         self.ghost_view.clear();
         for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
             if let Some(c) = virt {
-                self.ghost_view.push(Ghost { position: *c, radius: o.radius, weight: 1.0 });
+                self.ghost_view.push(Marker { kind: MarkerKind::VirtualObstacle, position: *c, radius: o.radius });
             }
         }
         for g in self.stuck_ghosts.ghosts.iter().chain(std::iter::once(&self.wall_ghost.ghost)) {
             if g.is_placed() && g.weight > 0.0 {
-                self.ghost_view.push(*g);
+                self.ghost_view.push(Marker { kind: MarkerKind::Ghost, position: g.position, radius: g.radius });
             }
         }
     }
@@ -240,6 +247,10 @@ impl Default for Mouton {
 }
 
 impl Planner for Mouton {
+    fn name(&self) -> &str {
+        "mouton"
+    }
+
     fn reset(&mut self, initial: &Observation<'_>) {
         let n = initial.obstacles.len();
         self.penalties.clear();
@@ -277,7 +288,7 @@ impl Planner for Mouton {
                 None
             };
             if let Some(c) = virt {
-                flags.insert(CommandFlags::VIRTUAL_OBSTACLE);
+                flags.insert(flags::VIRTUAL_OBSTACLE);
                 nearest_virtual = nearest_virtual.min((*c - p).norm() - reach);
             }
         }
@@ -294,7 +305,7 @@ impl Planner for Mouton {
             };
             self.stuck_ghosts.update(p, self.log.oldest(), total_penalty > 0.0, &rule);
             if self.stuck_ghosts.active() {
-                flags.insert(CommandFlags::GHOST);
+                flags.insert(flags::GHOST);
             }
         }
 
@@ -307,7 +318,7 @@ impl Planner for Mouton {
             }
             None => {
                 // No direction (an exact equilibrium): brake.
-                flags.insert(CommandFlags::EQUILIBRIUM);
+                flags.insert(flags::EQUILIBRIUM);
                 let speed = v.norm();
                 let dv = if speed > 0.0 { -(dv_max.min(speed)) * v / speed } else { Vec2::zeros() };
                 (dv, VelocityCase::Decelerate, Vec2::zeros())
@@ -322,13 +333,22 @@ impl Planner for Mouton {
             // Only in states far outside any real use (coordinates or limits near the range of
             // f64) does the arithmetic overflow; the robot then holds still rather than hand the
             // world a NaN.
-            flags.insert(CommandFlags::EQUILIBRIUM);
+            flags.insert(flags::EQUILIBRIUM);
             tau = Vec2::zeros();
         }
         Command { tau, flags }
     }
 
-    fn ghosts(&self) -> &[Ghost] {
-        &self.ghost_view
+    /// Mouton draws its proximity range around each obstacle's own reach.
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.proximity_range }
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        self.ghost_view.iter().copied().for_each(visit);
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
     }
 }

@@ -72,7 +72,7 @@ fn it_escapes_the_pockets_through_ghosts_slowly() {
     for (s, wilschut_steps) in [(pocket_two(), 82u64), (pocket_three(), 90)] {
         let (r, trace) = run(&s);
         assert_eq!(r.outcome, Outcome::Reached, "{}", s.name);
-        let ghost_steps = trace.records.iter().filter(|x| x.flags.contains(world::CommandFlags::GHOST)).count();
+        let ghost_steps = trace.records.iter().filter(|x| x.flags.contains(newton_mouton::flags::GHOST)).count();
         assert!(ghost_steps > 32, "{}: ghosts in only {ghost_steps} steps", s.name);
         assert!(r.steps > 2 * wilschut_steps, "{}: {} steps", s.name, r.steps);
     }
@@ -90,7 +90,7 @@ fn it_escapes_the_pockets_through_ghosts_slowly() {
 #[test]
 fn a_ghost_appears_after_one_second_of_being_stuck() {
     let (_, trace) = run(&pocket_two());
-    let first_ghost = trace.records.iter().position(|r| r.flags.contains(world::CommandFlags::GHOST)).unwrap();
+    let first_ghost = trace.records.iter().position(|r| r.flags.contains(newton_mouton::flags::GHOST)).unwrap();
     // The robot needs 1 s of log; the first ghost comes after at least 32 steps.
     assert!(first_ghost >= 32, "ghost at step {first_ghost}");
     // Before it, the robot had entered the pocket and stopped making progress.

@@ -31,23 +31,21 @@
 //! ```
 
 pub mod collision;
+pub mod config;
 pub mod field;
-pub mod ghost;
 pub mod math;
 pub mod metrics;
 pub mod obstacle;
 pub mod planner;
 pub mod robot;
 pub mod scenario;
-pub mod settings;
 pub mod sim;
 
 pub use field::Field;
-pub use ghost::{Ghost, WallGhost};
+pub use config::ConfigError;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
-pub use planner::{Command, CommandFlags, CompletionRule, Observation, Planner};
+pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges};
 pub use robot::{RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
-pub use settings::{Configurable, SettingError, SettingValue, Settings};
 pub use sim::{EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};

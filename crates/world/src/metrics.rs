@@ -16,7 +16,6 @@ use realfft::num_complex::Complex;
 use realfft::{RealFftPlanner, RealToComplex};
 
 use crate::math::Real;
-use crate::planner::CommandFlags;
 use crate::robot::RobotParams;
 use crate::sim::{EpisodeResult, Outcome, Trace};
 
@@ -44,10 +43,6 @@ pub struct Metrics {
     pub mean_abs_acceleration: Real,
     pub rms_jerk: Real,
     pub acceleration_reversals: u32,
-    /// Steps in which the planner added an escape force.
-    pub escape_steps: u32,
-    /// Steps in which the planner braked because a collision looked unavoidable.
-    pub emergency_brake_steps: u32,
 }
 
 /// Knobs of the smoothness measures, with the published defaults.
@@ -216,7 +211,6 @@ impl MetricsWorkspace {
                 last_counted = Some(k);
             }
         }
-        let count = |flag: CommandFlags| recs.iter().filter(|r| r.flags.contains(flag)).count() as u32;
         Metrics {
             outcome: result.outcome,
             reached: result.reached,
@@ -234,8 +228,6 @@ impl MetricsWorkspace {
             mean_abs_acceleration,
             rms_jerk,
             acceleration_reversals,
-            escape_steps: count(CommandFlags::ESCAPE),
-            emergency_brake_steps: count(CommandFlags::EMERGENCY_BRAKE),
         }
     }
 }

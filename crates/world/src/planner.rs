@@ -1,7 +1,6 @@
 //! The boundary between the world and a planner.
 
 use crate::field::Field;
-use crate::ghost::Ghost;
 use crate::math::{Real, Vec2};
 use crate::obstacle::{ObstacleState, TargetState};
 use crate::robot::{RobotParams, RobotState};
@@ -22,23 +21,13 @@ pub struct Observation<'a> {
     pub field: &'a Field,
 }
 
-/// What happened inside the planner this step, for the trace. A bit set.
+/// What happened inside the planner this step, for the trace: a bit set whose bits each
+/// planner defines and names itself ([`Planner::flag_names`]). The world gives them no meaning.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub struct CommandFlags(pub u8);
 
 impl CommandFlags {
     pub const NONE: CommandFlags = CommandFlags(0);
-    /// An escape force (Wilschut) was added.
-    pub const ESCAPE: CommandFlags = CommandFlags(1);
-    /// A collision was judged unavoidable and the planner brakes at full force (Ge & Cui).
-    pub const EMERGENCY_BRAKE: CommandFlags = CommandFlags(2);
-    /// A ghost obstacle other than the wall ghost is active (Mouton).
-    pub const GHOST: CommandFlags = CommandFlags(4);
-    /// A virtual obstacle stands in for a moving one (Mouton).
-    pub const VIRTUAL_OBSTACLE: CommandFlags = CommandFlags(8);
-    /// The planner could not compute a command (an exact equilibrium, or arithmetic overflow
-    /// in an extreme state) and holds still or brakes.
-    pub const EQUILIBRIUM: CommandFlags = CommandFlags(16);
 
     #[must_use]
     pub fn contains(self, other: CommandFlags) -> bool {
@@ -57,6 +46,9 @@ impl std::ops::BitOr for CommandFlags {
     }
 }
 
+/// One flag a planner sets, and its name in traces and tables (`"escape"`, `"ghost"`).
+pub type FlagName = (CommandFlags, &'static str);
+
 /// A planner's output for one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
@@ -72,7 +64,7 @@ impl Command {
     }
 }
 
-/// When the simulator tests for completion.
+/// When the simulator tests for completion (a [`crate::SimConfig`] field).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CompletionRule {
     /// After each move: the episode is reached as soon as the robot is within tolerance.
@@ -83,41 +75,80 @@ pub enum CompletionRule {
     BeforeStep,
 }
 
+/// What a planner draws around each obstacle in figures: the combined radius it avoids
+/// (`None`: each obstacle's own plus the robot's) and the influence range beyond it, m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ranges {
+    pub fixed_reach: Option<Real>,
+    pub influence: Real,
+}
+
+/// What kind of thing a planner placed in the world for itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MarkerKind {
+    /// A ghost obstacle (a local-minimum or wall ghost).
+    Ghost,
+    /// A virtual obstacle standing in for a moving one.
+    VirtualObstacle,
+}
+
+/// A circle a planner holds in its own model of the world, for figures and replays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker {
+    pub kind: MarkerKind,
+    pub position: Vec2,
+    pub radius: Real,
+}
+
 /// A reactive planner. It keeps whatever state it needs (ghosts, penalty factors, logs)
 /// between steps; [`Planner::reset`] starts a new episode.
 ///
 /// Implementations should not allocate in [`Planner::command`] once the first step has sized
-/// their buffers, and should cost O(obstacles) per step.
+/// their buffers, and should cost O(obstacles) per step. Everything beyond `reset` and
+/// `command` has a default, so a planner of a few lines is complete.
 pub trait Planner {
+    /// The planner's name in tables, with its profile where it has one
+    /// (`wilschut/corrected`).
+    fn name(&self) -> &str;
+
     /// Clears episode state and sizes buffers for the episode that starts at `initial`.
     fn reset(&mut self, initial: &Observation<'_>);
 
     /// The control force for this step.
     fn command(&mut self, obs: &Observation<'_>) -> Command;
 
-    /// The completion rule this planner was written for.
-    fn completion_rule(&self) -> CompletionRule {
-        CompletionRule::AfterStep
+    /// What to draw around obstacles.
+    fn ranges(&self) -> Ranges {
+        Ranges::default()
     }
 
-    /// The ghost obstacles the planner currently holds, for plots and traces.
-    fn ghosts(&self) -> &[Ghost] {
+    /// Calls `visit` for every ghost or virtual obstacle the planner holds now.
+    fn markers(&self, _visit: &mut dyn FnMut(Marker)) {}
+
+    /// The flags this planner sets, with their names.
+    fn flag_names(&self) -> &'static [FlagName] {
         &[]
     }
 }
 
 impl<P: Planner + ?Sized> Planner for Box<P> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
     fn reset(&mut self, initial: &Observation<'_>) {
         (**self).reset(initial);
     }
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         (**self).command(obs)
     }
-    fn completion_rule(&self) -> CompletionRule {
-        (**self).completion_rule()
+    fn ranges(&self) -> Ranges {
+        (**self).ranges()
     }
-    fn ghosts(&self) -> &[Ghost] {
-        (**self).ghosts()
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        (**self).markers(visit);
+    }
+    fn flag_names(&self) -> &'static [FlagName] {
+        (**self).flag_names()
     }
 }
 
@@ -127,6 +158,10 @@ impl<P: Planner + ?Sized> Planner for Box<P> {
 pub struct StraightLine;
 
 impl Planner for StraightLine {
+    fn name(&self) -> &str {
+        "straight-line"
+    }
+
     fn reset(&mut self, _initial: &Observation<'_>) {}
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {

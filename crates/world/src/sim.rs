@@ -47,15 +47,15 @@ pub struct SimConfig {
     /// End the episode at the first contact (the default, and the BARN rule). Off, the robot
     /// drives on through obstacles, as the report's code does, and the contact is recorded.
     pub stop_on_collision: bool,
-    /// Overrides the planner's [`CompletionRule`].
-    pub completion: Option<CompletionRule>,
+    /// When completion is tested; the report's own loop tests before the move.
+    pub completion: CompletionRule,
     /// Overrides the scenario's step limit.
     pub max_steps: Option<u64>,
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig { stop_on_collision: true, completion: None, max_steps: None }
+        SimConfig { stop_on_collision: true, completion: CompletionRule::AfterStep, max_steps: None }
     }
 }
 
@@ -172,7 +172,7 @@ impl<'s> Simulator<'s> {
             scenario,
             params,
             inverse_inertia,
-            rule: CompletionRule::AfterStep,
+            rule: config.completion,
             config,
             limit: config.max_steps.unwrap_or_else(|| scenario.step_limit()),
             robot: scenario.robot.start_state(),
@@ -188,7 +188,6 @@ impl<'s> Simulator<'s> {
             invalid_commands: 0,
         };
         planner.reset(&sim.observation());
-        sim.rule = config.completion.unwrap_or_else(|| planner.completion_rule());
         sim.min_clearance = sim.clearance();
         if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
             sim.reached = true;

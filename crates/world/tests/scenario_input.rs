@@ -178,8 +178,8 @@ fn the_appendix_format_is_read_and_converted() {
     assert_eq!(s.dt, 0.03125);
     assert_eq!(s.obstacles[0], ObstacleSpec::moving(7.1, 7.0, -2.8284271247461903, -2.8284271247461903, 0.5));
     let w = &s.settings["wilschut"];
-    assert_eq!(w["alpha_v"], world::SettingValue::Number(4.47213595499958));
-    assert_eq!(w["escape_weight_base"], world::SettingValue::Number(20.0));
+    assert_eq!(w["alpha_v"], serde_json::json!(4.47213595499958));
+    assert_eq!(w["escape"]["weight_base"], serde_json::json!(20.0));
     assert_eq!(s.robot.params().tau0, 5.0);
     // Appendix files are checked like ours.
     let e = Scenario::from_json(&text.replace("[7.1, 7.0,", "[0.1, 0.1,")).unwrap_err();

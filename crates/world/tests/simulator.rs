@@ -8,6 +8,9 @@ use world::{ObstacleSpec, Scenario, Vec2};
 /// Commands the same force at every step.
 struct Constant(Vec2);
 impl Planner for Constant {
+    fn name(&self) -> &str {
+        "constant"
+    }
     fn reset(&mut self, _: &Observation<'_>) {}
     fn command(&mut self, _: &Observation<'_>) -> Command {
         Command::force(self.0)
@@ -139,7 +142,7 @@ fn the_straight_line_planner_reaches_an_open_target_and_the_rules_differ_by_one_
     assert_eq!(after.outcome, Outcome::Reached);
     assert!(trace.records.last().unwrap().distance_to_target <= 0.1);
     assert!(trace.records[trace.records.len() - 2].distance_to_target > 0.1);
-    let cfg = SimConfig { completion: Some(world::CompletionRule::BeforeStep), ..SimConfig::default() };
+    let cfg = SimConfig { completion: world::CompletionRule::BeforeStep, ..SimConfig::default() };
     let before = Simulator::run(&s, &mut StraightLine, cfg, &mut trace);
     assert_eq!(before.steps, after.steps + 1);
 }

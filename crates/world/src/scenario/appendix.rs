@@ -26,7 +26,7 @@ use crate::field::Field;
 use crate::math::Real;
 use crate::obstacle::{ObstacleSpec, TargetSpec};
 use crate::robot::RobotSpec;
-use crate::settings::{SettingValue, Settings};
+use serde_json::{json, Map, Value};
 
 /// Keys that only the appendix format has.
 const MARKERS: [&str; 5] = ["Reality", "Constants", "Obstacles", "Robot", "Target"];
@@ -103,21 +103,25 @@ impl AppendixScenario {
             return Err(ScenarioError::invalid("Reality[1]", "the step counter must start at 0"));
         }
         let [x, y, vx, vy, _a, _dist, _nx, _ny, v_max, a_max, mass] = self.Robot;
-        let mut wilschut = Settings::new();
+        let mut wilschut = Map::new();
         for (key, value) in CONSTANT_KEYS.iter().zip(self.Constants) {
-            wilschut.insert((*key).to_string(), SettingValue::Number(value));
+            wilschut.insert((*key).to_string(), json!(value));
         }
+        let mut escape = Map::new();
         if let Some(b) = self.EscapeBase {
-            wilschut.insert("escape_weight_base".into(), SettingValue::Number(b));
+            escape.insert("weight_base".into(), json!(b));
         }
         if let Some(f) = self.EscapeFlipAsPrinted {
-            wilschut.insert("escape_flip_as_printed".into(), SettingValue::Bool(f));
+            escape.insert("flip_as_printed".into(), json!(f));
+        }
+        if !escape.is_empty() {
+            wilschut.insert("escape".into(), Value::Object(escape));
         }
         if let Some(h) = self.UseHessian {
-            wilschut.insert("hessian".into(), SettingValue::Bool(h));
+            wilschut.insert("hessian".into(), json!(h));
         }
         let mut settings = std::collections::BTreeMap::new();
-        settings.insert("wilschut".to_string(), wilschut);
+        settings.insert("wilschut".to_string(), Value::Object(wilschut));
         let [l, b, r, u] = self.Field;
         Ok(Scenario {
             name: if self.name.is_empty() { "appendix".into() } else { self.name },

@@ -18,7 +18,6 @@ use crate::field::Field;
 use crate::math::{Real, Vec2};
 use crate::obstacle::{ObstacleSpec, TargetSpec};
 use crate::robot::RobotSpec;
-use crate::settings::Settings;
 
 /// The completion tolerance the report uses (chapter 8: "within 0.1 m").
 pub const DEFAULT_COMPLETION_TOLERANCE: Real = 0.1;
@@ -51,9 +50,10 @@ pub struct Scenario {
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
     /// Planner settings that belong to this set-up (for instance `alpha_v = 0` in chapter 8),
-    /// by planner name. Command-line settings are applied after these.
+    /// by planner id: each a JSON overlay on that planner's configuration, checked when the
+    /// planner is built. Command-line settings are applied after these.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub settings: BTreeMap<String, Settings>,
+    pub settings: BTreeMap<String, serde_json::Value>,
 }
 
 fn default_tolerance() -> Real {

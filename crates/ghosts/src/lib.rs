@@ -1,12 +1,12 @@
 //! Ghost obstacles: virtual obstacles a planner places itself (report sections 3.1, 3.2, 2.6).
 //!
 //! The wall ghost is L. Mouton's `FieldGhosts`/`WallGhost` (appendix A.6, p. 63), used by both
-//! planners in the report's code. It is here, in `world`, so that both planner crates share one
+//! planners in the report's code. It is here, in a crate of its own, so that both planner crates share one
 //! copy, written to follow the printed code operation for operation.
 
-use crate::field::Field;
-use crate::math::{scaled_norm, Real, Vec2};
-use crate::robot::RobotState;
+use world::field::Field;
+use world::math::{scaled_norm, Real, Vec2};
+use world::robot::RobotState;
 
 /// A virtual obstacle: position, radius and weight (the report's `GhostObstacles` row
 /// `[x y r w]`). A ghost with weight `0` has no effect in a planner that honours weights.
@@ -233,7 +233,7 @@ fn unit_direction(v: Vec2) -> Vec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::vec2;
+    use world::math::vec2;
 
     fn at(p: Vec2, v: Vec2) -> RobotState {
         RobotState { position: p, velocity: v }
