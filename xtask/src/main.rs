@@ -81,13 +81,13 @@ fn sweeps() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The instruction-count gate: every workload of `compare::perfcount` under callgrind,
+/// The instruction-count gate: every workload of `perf::perfcount` under callgrind,
 /// against `results/perf-baseline.json`. Fails when a workload grows by more than 5% or its
 /// checksum changes; `--bless` records the current counts as the baseline.
 fn perf(bless: bool) -> anyhow::Result<()> {
-    use compare::perfcount::{self, Measurement};
+    use perf::perfcount::{self, Measurement};
     let mut c = cargo();
-    c.args(["build", "--quiet", "--release", "-p", "compare", "--bin", "perf-workload"]);
+    c.args(["build", "--quiet", "--release", "-p", "perf", "--bin", "perf-workload"]);
     run(c)?;
     let exe = root().join("target/release/perf-workload");
     let benches = perfcount::benches(&root().join("bench-scenarios"));
@@ -199,11 +199,11 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     if !skip_criterion {
         let mut c = cargo();
-        c.args(["bench", "-p", "compare", "--bench", "planners"]);
+        c.args(["bench", "-p", "perf", "--bench", "planners"]);
         run(c)?;
     }
     let mut c = cargo();
-    c.args(["build", "--quiet", "--release", "-p", "compare", "--bins"]);
+    c.args(["build", "--quiet", "--release", "-p", "compare", "-p", "perf", "--bins"]);
     run(c)?;
     let compare_bin = root().join("target/release/compare").to_string_lossy().to_string();
     let workload_bin = root().join("target/release/perf-workload").to_string_lossy().to_string();
@@ -248,9 +248,9 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
 
     // Step targets.
     let verdict = |ok: bool| if ok { "met" } else { "**missed**" };
-    writeln!(md, "## One planner step (criterion median)\n\nA robot in mid-course among `n` obstacles, many inside the influence range and approached\n(`compare::workload::crowded_scenario`).\n")?;
+    writeln!(md, "## One planner step (criterion median)\n\nA robot in mid-course among `n` obstacles, many inside the influence range and approached\n(`perf::workload::crowded_scenario`).\n")?;
     writeln!(md, "| planner | 1 | 10 | 100 | 300 | target | |\n|---|---:|---:|---:|---:|---|---|")?;
-    let baseline: Vec<compare::perfcount::Measurement> = serde_json::from_str(
+    let baseline: Vec<perf::perfcount::Measurement> = serde_json::from_str(
         &std::fs::read_to_string(root().join("results/perf-baseline.json")).unwrap_or_else(|_| "[]".into()),
     )
     .unwrap_or_default();

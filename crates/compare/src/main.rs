@@ -1,15 +1,24 @@
-//! The `compare` command line.
+//! The `compare` command line: a thin layer over the studies, the harness and the reports.
+
+mod limits;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use compare::error::{exit_code, input};
-use compare::planners::{PlannerKind, PlannerSpec};
-use compare::table::{Cell, Exporter, Markdown, Table};
-use compare::{episode, io, plot};
-use world::{Limits, SettingValue, Settings, SimConfig};
+use harness::error::{exit_code, input};
+use harness::registry::{Blueprint, PlannerId, PlannerLabel};
+use harness::settings::Settings;
+use harness::{episode, io};
+use reports::columns::{metric_cells, trace_csv, METRIC_COLUMNS};
+use reports::plot;
+use reports::table::{Cell, Exporter, Markdown, Table};
+use studies::benchmarks::{self, entrants, BenchmarkRobot};
+use studies::chapter8::{self, claims};
+use world::SimConfig;
+
+use limits::LimitArgs;
 
 #[derive(Debug, Parser)]
 #[command(name = "compare", version, about = "Run, sweep and compare the potential-field planners of Wilschut (2011).")]
@@ -22,6 +31,8 @@ struct Cli {
 enum Command {
     /// Run one episode and print its metrics.
     Run(RunArgs),
+    /// List the registered planners, or print one's configuration with its settings applied.
+    Planners(PlannersArgs),
     /// Regenerate the bundled scenarios (bench-scenarios/) from the report's arrays.
     Scenarios(ScenariosArgs),
     /// Reproduce the report's chapter 7 and 8 experiments: table, claims and figures.
@@ -36,16 +47,49 @@ enum Command {
     Dynabarn(DynabarnArgs),
 }
 
+/// Reads a planner label, listing the known ones when it is not.
+fn planner_label(text: &str) -> Result<PlannerLabel, String> {
+    PlannerLabel::parse(text)
+}
+
+#[derive(Debug, clap::Args)]
+struct PlannersArgs {
+    /// Print this planner's configuration (JSON) with the settings applied.
+    #[arg(value_parser = planner_label)]
+    planner: Option<PlannerLabel>,
+    /// A setting, `key=value` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
+}
+
+fn planners(args: &PlannersArgs) -> anyhow::Result<()> {
+    let Some(label) = args.planner else {
+        for id in PlannerId::ALL {
+            let profiles = id.profiles();
+            let shown = if profiles.is_empty() { String::new() } else { format!(" (profiles: {})", profiles.join(", ")) };
+            println!("{id}{shown}");
+        }
+        return Ok(());
+    };
+    let settings = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
+    let blueprint = label.resolve(settings.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
+    println!("{}", serde_json::to_string_pretty(&blueprint.config())?);
+    Ok(())
+}
+
 #[derive(Debug, clap::Args)]
 struct BenchmarkOptions {
     /// Where to write the tables and figures.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// The entrants file (default: bench-scenarios/studies/<benchmark>_entrants.json).
+    #[arg(long)]
+    entrants: Option<PathBuf>,
     /// A setting for every entrant, `key=value` (repeatable), `planner.key` or bare.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     settings: Vec<String>,
-    /// Run only these entrants (`mouton`, `wilschut/as-printed`, `wilschut/corrected`,
-    /// or an entrant's full name such as `wilschut/corrected+barn`).
+    /// Run only these entrants (an entrant's label such as `wilschut/corrected+tuned`, or a
+    /// planner label, which also runs a registered planner that no entrant names).
     #[arg(long = "planner")]
     planners: Vec<String>,
     /// Do not print the overall table.
@@ -77,17 +121,13 @@ struct DynabarnArgs {
     options: BenchmarkOptions,
 }
 
-fn benchmark(name: &str, worlds: &[compare::benchmarks::World], options: &BenchmarkOptions) -> anyhow::Result<()> {
-    let extra = parse_settings(&options.settings)?;
-    let mut entrants = compare::benchmarks::entrants(name);
-    if !options.planners.is_empty() {
-        entrants.retain(|e| options.planners.iter().any(|p| *p == e.label() || *p == e.spec.label()));
-        if entrants.is_empty() {
-            return Err(input(format!("--planner: no entrant is called {}", options.planners.join(", "))));
-        }
-    }
-    for e in &mut entrants {
-        e.settings.extend(extra.clone());
+fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions) -> anyhow::Result<()> {
+    let extra = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
+    let file = options.entrants.clone().unwrap_or_else(|| entrants::default_file(name));
+    let mut chosen = entrants::select(entrants::load(&file)?, &options.planners)?;
+    for e in &mut chosen {
+        e.settings.extend(&extra);
+        e.blueprint().map_err(|err| input(format!("--set: {err:#}")))?;
     }
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
     io::prepare_output_dir(&out)?;
@@ -97,7 +137,7 @@ fn benchmark(name: &str, worlds: &[compare::benchmarks::World], options: &Benchm
             io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
         }
     }
-    let overall = compare::benchmarks::run_and_write(name, worlds, &entrants, &out)?;
+    let overall = benchmarks::run_and_write(name, worlds, &chosen, &out, !options.quiet)?;
     if !options.quiet {
         print!("{overall}");
     }
@@ -126,12 +166,8 @@ struct SweepArgs {
     /// Refuse sweeps with more cells than this.
     #[arg(long, default_value_t = 20_000_000)]
     max_cells: u64,
-    /// Refuse scenarios with more obstacles than this.
-    #[arg(long, default_value_t = 100_000)]
-    max_obstacles: usize,
-    /// Refuse scenarios with a step limit above this.
-    #[arg(long, default_value_t = 10_000_000)]
-    max_steps_limit: u64,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Do not print the summary.
     #[arg(long)]
     quiet: bool,
@@ -148,34 +184,22 @@ struct MergeArgs {
 }
 
 fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
-    use compare::sweep::{RunOptions, Shard, Sweep, SweepLimits};
-    let limits = SweepLimits {
-        scenario: Limits { max_obstacles: args.max_obstacles, max_steps: args.max_steps_limit },
-        max_cells: args.max_cells,
-    };
+    use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
+    let limits = SweepLimits { scenario: args.limits.limits(), max_cells: args.max_cells };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
     if args.threads == Some(0) {
         return Err(input("--threads: must be at least 1"));
     }
-    let sweep = Sweep::load(&args.spec, &limits).map_err(with_limit_hint)?;
+    let sweep = Sweep::load(&args.spec, &limits).map_err(limits::with_hint)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/sweeps").join(&sweep.name));
-    let opts = RunOptions {
-        out: out.clone(),
-        shard,
-        threads: args.threads,
-        resume: args.resume,
-        batch: args.batch,
-        progress: true,
-    };
-    let outcome = compare::sweep::run(&sweep, &opts)?;
+    let opts =
+        RunOptions { out: out.clone(), shard, threads: args.threads, resume: args.resume, batch: args.batch, progress: true };
+    let outcome = studies::sweep::run(&sweep, &opts)?;
     if !args.quiet {
         print!("{}", outcome.summary);
-        eprintln!(
-            "{} episodes in {}{}",
-            outcome.cells,
-            out.display(),
-            if outcome.resumed_from > 0 { format!(" (resumed after {})", outcome.resumed_from) } else { String::new() }
-        );
+        let resumed =
+            if outcome.resumed_from > 0 { format!(" (resumed after {})", outcome.resumed_from) } else { String::new() };
+        eprintln!("{} episodes in {}{resumed}", outcome.cells, out.display());
     }
     Ok(())
 }
@@ -185,6 +209,9 @@ struct ReproduceArgs {
     /// The bundled scenarios.
     #[arg(long, default_value = "bench-scenarios")]
     scenarios: PathBuf,
+    /// The study file (default: <scenarios>/studies/chapter8.json).
+    #[arg(long)]
+    study: Option<PathBuf>,
     /// Where to write table.md, table.csv, claims.md and figures/.
     #[arg(long, default_value = "results/chapter8")]
     out: PathBuf,
@@ -194,15 +221,18 @@ struct ReproduceArgs {
 }
 
 fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
+    let file = args.study.clone().unwrap_or_else(|| chapter8::default_file(&args.scenarios));
+    let study = chapter8::Study::load(&file, &args.scenarios)?;
     io::prepare_output_dir(&args.out)?;
-    let rows = compare::reproduce::run_all(&args.scenarios)?;
-    let md = compare::reproduce::write(&rows, &args.out, &args.scenarios)?;
+    let options = harness::executor::Options {
+        progress: (!args.quiet).then(|| "chapter 8".to_string()),
+        ..harness::executor::Options::default()
+    };
+    let rows = study.run(&options)?;
+    let md = chapter8::write(&rows, &args.out, &args.scenarios)?;
     if !args.quiet {
         print!("{md}");
-        let claims = compare::claims::evaluate(&rows);
-        let total: usize = claims.iter().map(|c| c.judgements.len()).sum();
-        let passed =
-            claims.iter().flat_map(|c| &c.judgements).filter(|j| j.verdict == compare::claims::Verdict::Pass).count();
+        let (passed, total) = claims::tally(&claims::evaluate(&rows));
         println!("\n{passed} of {total} claim judgements pass; see {}", args.out.join("claims.md").display());
     }
     Ok(())
@@ -222,13 +252,14 @@ struct ScenariosArgs {
 struct RunArgs {
     /// A scenario file, in the project's format or the appendix style of reference/golden.
     scenario: PathBuf,
-    /// Which planner.
-    #[arg(long, value_parser = ["mouton", "wilschut"])]
-    planner: String,
-    /// Wilschut's profile.
-    #[arg(long, value_parser = ["as-printed", "corrected"], default_value = "corrected")]
-    profile: String,
-    /// A planner setting, `key=value` (repeatable); see the planner crates' docs for keys.
+    /// Which planner: an id, or an id and profile (`wilschut/as-printed`); see `compare planners`.
+    #[arg(long, value_parser = planner_label)]
+    planner: PlannerLabel,
+    /// The profile, for planners that have them (the same as `--planner ID/PROFILE`).
+    #[arg(long)]
+    profile: Option<String>,
+    /// A planner setting, `key=value` (repeatable): a dotted path into the planner's
+    /// configuration (`escape.gain=0.2`; `compare planners ID` prints them all).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     settings: Vec<String>,
     /// Override the scenario's step limit.
@@ -243,48 +274,30 @@ struct RunArgs {
     /// Write the episode's figure into this folder, as SVG.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
-    /// Refuse scenarios with more obstacles than this.
-    #[arg(long, default_value_t = 100_000)]
-    max_obstacles: usize,
-    /// Refuse scenarios with a step limit above this.
-    #[arg(long, default_value_t = 10_000_000)]
-    max_steps_limit: u64,
+    #[command(flatten)]
+    limits: LimitArgs,
 }
 
-/// Adds the flag that raises a limit to a message that names it.
-fn with_limit_hint(e: anyhow::Error) -> anyhow::Error {
-    let text = format!("{e:#}");
-    let hint = if text.contains("obstacles exceed the limit") {
-        " (raise it with --max-obstacles)"
-    } else if text.contains("steps") && text.contains("exceeds the limit") {
-        " (raise it with --max-steps-limit)"
-    } else {
-        return e;
+/// The planner of `compare run`: the scenario's settings, then `--set`, each checked alone
+/// first so that the error names where the bad setting came from.
+fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(PlannerLabel, Blueprint)> {
+    let label = match &args.profile {
+        Some(p) => PlannerLabel::parse(&format!("{}/{p}", args.planner.id)).map_err(|e| input(format!("--profile: {e}")))?,
+        None => args.planner,
     };
-    input(format!("{text}{hint}"))
-}
-
-fn parse_settings(pairs: &[String]) -> anyhow::Result<Settings> {
-    let mut out = Settings::new();
-    for p in pairs {
-        let (k, v) = p.split_once('=').ok_or_else(|| input(format!("--set {p:?}: expected KEY=VALUE")))?;
-        out.insert(k.trim().to_string(), SettingValue::parse(v));
-    }
-    Ok(out)
+    let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
+    label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
+    let own = scenario.settings.get(label.id.as_str());
+    label.resolve(own).map_err(|e| {
+        input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), label.id))
+    })?;
+    let blueprint = label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("--set: {e}")))?;
+    Ok((label, blueprint))
 }
 
 fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let limits = Limits { max_obstacles: args.max_obstacles, max_steps: args.max_steps_limit };
-    let scenario = io::read_scenario(&args.scenario, &limits).map_err(with_limit_hint)?;
-    let kind = PlannerKind::parse(&args.planner).expect("clap checked the name");
-    let profile =
-        (kind == PlannerKind::Wilschut).then(|| apf_wilschut::Profile::parse(&args.profile).expect("clap checked"));
-    let spec = PlannerSpec { kind, profile };
-    let extra = parse_settings(&args.settings)?;
-    spec.check_settings(&extra).map_err(|e| input(format!("--set: {e}")))?;
-    spec.build(&scenario, &world::Settings::new())
-        .map_err(|e| input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), kind.as_str())))?;
-    let mut planner = spec.build(&scenario, &extra).map_err(|e| input(format!("--set: {e}")))?;
+    let scenario = io::read_scenario(&args.scenario, &args.limits.limits()).map_err(limits::with_hint)?;
+    let (label, blueprint) = run_blueprint(args, &scenario)?;
     if args.max_steps == Some(0) {
         return Err(input("--max-steps: must be at least 1"));
     }
@@ -295,58 +308,57 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }
-    let config =
-        SimConfig { stop_on_collision: !args.no_stop_on_collision, max_steps: args.max_steps, ..SimConfig::default() };
-    let ranges = planner.drawing_ranges();
-    let rec = episode::record_episode(&scenario, &mut planner, config);
+    let config = SimConfig {
+        stop_on_collision: !args.no_stop_on_collision,
+        max_steps: args.max_steps,
+        completion: blueprint.completion(),
+    };
+    let rec = episode::record_episode(&scenario, &mut blueprint.build(), config);
 
-    let mut table = Table::new(format!("{} with {spec}", scenario.name), &["metric", "value"]);
-    for (name, cell) in episode::METRIC_COLUMNS.iter().zip(episode::metric_cells(&rec.metrics)) {
+    let mut table = Table::new(format!("{} with {label}", scenario.name), &["metric", "value"]);
+    for (name, cell) in METRIC_COLUMNS.iter().zip(metric_cells(&rec.metrics)) {
         table.push(vec![Cell::text(*name), cell]);
     }
     print!("{}", Markdown { heading: 0 }.render(&table));
-
     if let Some(path) = &args.trace {
-        io::write_atomic(path, episode::trace_csv(&rec.trace).as_bytes())?;
+        io::write_atomic(path, trace_csv(&rec.trace).as_bytes())?;
     }
     if let Some(dir) = &args.plot {
-        let ranges = plot::Ranges { fixed_reach: ranges.0, influence: ranges.1 };
-        let svg =
-            plot::episode_figure(&scenario, &[(&spec.label(), &rec, ranges)], &format!("{} — {spec}", scenario.name))?;
-        let file = dir.join(format!("{}__{}.svg", scenario.name, spec.label().replace('/', "_")));
+        let name = label.to_string();
+        let svg = plot::episode_figure(&scenario, &[(&name, &rec, rec.ranges)], &format!("{} — {label}", scenario.name))?;
+        let file = dir.join(format!("{}__{}.svg", scenario.name, name.replace('/', "_")));
         io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
     }
     Ok(())
 }
 
+fn barn(a: &BarnArgs) -> anyhow::Result<()> {
+    let robot = BenchmarkRobot::default();
+    let circles = a.worlds.clone().unwrap_or_else(|| benchmarks::default_file("barn/barn_circles.csv"));
+    let paths = a.paths.clone().unwrap_or_else(|| benchmarks::default_file("barn/barn_optimal_paths.csv"));
+    benchmarks::load_barn(&circles, &paths, &robot).and_then(|w| benchmark("barn", &w, &a.options))
+}
+
+fn dynabarn(a: &DynabarnArgs) -> anyhow::Result<()> {
+    let robot = BenchmarkRobot::default();
+    let keys = a.keyframes.clone().unwrap_or_else(|| benchmarks::default_file("dynabarn/dynabarn_keyframes.csv"));
+    benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result =
-        match &cli.command {
-            Command::Run(a) => run(a),
-            Command::Reproduce(a) => reproduce(a),
-            Command::Sweep(a) => sweep(a),
-            Command::Barn(a) => {
-                let robot = compare::benchmarks::BenchmarkRobot::default();
-                let circles =
-                    a.worlds.clone().unwrap_or_else(|| compare::benchmarks::default_file("barn/barn_circles.csv"));
-                let paths =
-                    a.paths.clone().unwrap_or_else(|| compare::benchmarks::default_file("barn/barn_optimal_paths.csv"));
-                compare::benchmarks::load_barn(&circles, &paths, &robot).and_then(|w| benchmark("barn", &w, &a.options))
-            }
-            Command::Dynabarn(a) => {
-                let robot = compare::benchmarks::BenchmarkRobot::default();
-                let keys = a
-                    .keyframes
-                    .clone()
-                    .unwrap_or_else(|| compare::benchmarks::default_file("dynabarn/dynabarn_keyframes.csv"));
-                compare::benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options))
-            }
-            Command::Merge(a) => compare::sweep::merge(&a.out, &a.shards)
-                .map(|n| eprintln!("merged {n} episodes into {}", a.out.display())),
-            Command::Scenarios(a) => compare::bench::write_all(&a.golden, &a.out)
-                .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
-        };
+    let result = match &cli.command {
+        Command::Run(a) => run(a),
+        Command::Planners(a) => planners(a),
+        Command::Reproduce(a) => reproduce(a),
+        Command::Sweep(a) => sweep(a),
+        Command::Barn(a) => barn(a),
+        Command::Dynabarn(a) => dynabarn(a),
+        Command::Merge(a) => studies::sweep::merge(&a.out, &a.shards)
+            .map(|n| eprintln!("merged {n} episodes into {}", a.out.display())),
+        Command::Scenarios(a) => studies::bundled::write_all(&a.golden, &a.out)
+            .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

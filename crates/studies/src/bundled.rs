@@ -8,9 +8,9 @@
 
 use std::path::Path;
 
-use world::{Limits, Scenario, SettingValue, Settings};
-
-use crate::io;
+use harness::io;
+use serde_json::{Map, Value};
+use world::{Limits, Scenario};
 
 /// The step limit of the bundled scenarios: 1000 steps, 31.25 s. The printed `MaxSteps` of
 /// 150 (4.7 s) is too short for Mouton's slow escapes.
@@ -62,13 +62,10 @@ pub const ENTRIES: &[BenchEntry] = &[
 ];
 
 /// The printed `Constants` as settings for Wilschut's planner (ζ = 1).
-fn printed_constants() -> Settings {
+fn printed_constants() -> Value {
     let values = [2.0, 2.0, 2.0, 10.0, 20f64.sqrt(), 1.0, 0.5, 1.0, 5.0];
-    world::scenario::appendix::CONSTANT_KEYS
-        .iter()
-        .zip(values)
-        .map(|(k, v)| ((*k).to_string(), SettingValue::Number(v)))
-        .collect()
+    let constants = world::scenario::appendix::CONSTANT_KEYS.iter().zip(values);
+    Value::Object(constants.map(|(k, v)| ((*k).to_string(), Value::from(v))).collect::<Map<_, _>>())
 }
 
 /// The bundled scenarios that have no golden counterpart.
@@ -151,7 +148,11 @@ pub fn readme(scenarios: &[Scenario]) -> String {
             e.report_says
         ));
     }
-    out.push_str("\nSweep presets are in `sweeps/`; see the main README for the sweep format.\n");
+    out.push_str(
+        "\nSweep presets are in `sweeps/`; see the main README for the sweep format. The studies that run\n\
+         on these scenarios are data too, in `studies/`: `chapter8.json` (the report's chapter 7 and 8\n\
+         experiments) and the BARN and DynaBARN entrants.\n",
+    );
     out
 }
 

@@ -3,6 +3,8 @@
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
+use crate::rng::SplitMix64;
+
 /// Values kept for the median: exact up to this many, a seeded reservoir sample beyond.
 pub const RESERVOIR: usize = 65_536;
 
@@ -13,7 +15,7 @@ pub struct Summary {
     mean: f64,
     m2: f64,
     sample: Vec<f64>,
-    rng: u64,
+    rng: SplitMix64,
 }
 
 /// The statistics of one metric over a group.
@@ -31,16 +33,7 @@ impl Summary {
     /// `seed` decorrelates the reservoirs of different groups and metrics.
     #[must_use]
     pub fn new(seed: u64) -> Self {
-        Summary { n: 0, mean: 0.0, m2: 0.0, sample: Vec::new(), rng: seed ^ 0x9E37_79B9_7F4A_7C15 }
-    }
-
-    fn next_random(&mut self) -> u64 {
-        // SplitMix64: small, fast, and the same on every platform.
-        self.rng = self.rng.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.rng;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        Summary { n: 0, mean: 0.0, m2: 0.0, sample: Vec::new(), rng: SplitMix64(seed ^ 0x9E37_79B9_7F4A_7C15) }
     }
 
     pub fn push(&mut self, x: f64) {
@@ -55,7 +48,7 @@ impl Summary {
             self.sample.push(x);
         } else {
             // Algorithm R: keep each of the n values with probability RESERVOIR/n.
-            let j = self.next_random() % self.n;
+            let j = self.rng.next_u64() % self.n;
             if (j as usize) < RESERVOIR {
                 self.sample[j as usize] = x;
             }

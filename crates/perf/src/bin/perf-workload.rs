@@ -13,28 +13,27 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use compare::planners::parse_planner_label;
-use compare::workload::{self, StepBench};
+use harness::registry::PlannerLabel;
+use perf::workload::{self, StepBench};
 use world::metrics::MetricsWorkspace;
 use world::{Limits, Trace};
 
 fn run(args: &[String]) -> anyhow::Result<f64> {
     let arg = |i: usize| args.get(i).map(String::as_str).ok_or_else(|| anyhow::anyhow!("missing argument {i}"));
-    let spec =
-        parse_planner_label(arg(1)?).ok_or_else(|| anyhow::anyhow!("unknown planner {}", arg(1).unwrap_or("")))?;
+    let spec = PlannerLabel::parse(arg(1)?).map_err(|e| anyhow::anyhow!(e))?;
     match arg(0)? {
         "step" => {
             let mut bench = StepBench::new(spec, arg(2)?.parse()?);
             Ok(bench.run(arg(3)?.parse()?))
         }
         "episode" => {
-            let scenario = compare::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
+            let scenario = harness::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
             let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
             let repeats: u64 = arg(3)?.parse()?;
             Ok((0..repeats).map(|_| workload::episode(&scenario, spec, &mut trace, &mut ws)).sum())
         }
         "simulate" => {
-            let scenario = compare::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
+            let scenario = harness::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
             let mut trace = Trace::new();
             let repeats: u64 = arg(3)?.parse()?;
             Ok((0..repeats).map(|_| workload::simulate(&scenario, spec, &mut trace)).sum())

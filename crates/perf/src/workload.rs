@@ -3,11 +3,11 @@
 //! and a small sweep. Each returns a checksum of what it computed, so that a benchmark that
 //! stops doing the work is caught.
 
+use harness::episode::run_episode;
+use harness::random_fields::RandomFields;
+use harness::registry::{Blueprint, PlannerLabel};
 use world::metrics::MetricsWorkspace;
-use world::{Observation, ObstacleSpec, Planner, Scenario, Settings, SimConfig, Simulator, Trace, Vec2};
-
-use crate::episode::run_episode;
-use crate::planners::{AnyPlanner, PlannerSpec};
+use world::{Observation, ObstacleSpec, Planner, Scenario, SimConfig, Simulator, Trace, Vec2};
 
 /// A scene with `n` obstacles around a robot in mid-course: at (2.5, 2.5), moving at
 /// (1.5, 1.2) m/s towards the target at (4.5, 4.5) in a 5 m × 5 m field. The obstacles (radius
@@ -38,21 +38,34 @@ pub fn crowded_scenario(n: usize) -> Scenario {
     s
 }
 
+/// The planner of `label` with the scenario's own settings, and the simulator's options for it.
+#[must_use]
+pub fn planner_for(scenario: &Scenario, label: PlannerLabel) -> (Box<dyn Planner + Send>, SimConfig) {
+    let blueprint: Blueprint =
+        label.resolve(scenario.settings.get(label.id.as_str())).expect("the bundled settings are valid");
+    (blueprint.build(), SimConfig { completion: blueprint.completion(), ..SimConfig::default() })
+}
+
 /// A planner reset on `scenario`, and the observation it is stepped on.
-#[derive(Debug)]
 pub struct StepBench {
     pub scenario: Scenario,
-    pub planner: AnyPlanner,
+    pub planner: Box<dyn Planner + Send>,
     params: world::RobotParams,
     obstacles: Vec<world::ObstacleState>,
 }
 
+impl std::fmt::Debug for StepBench {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StepBench").field("scenario", &self.scenario.name).field("planner", &self.planner.name()).finish()
+    }
+}
+
 impl StepBench {
     #[must_use]
-    pub fn new(spec: PlannerSpec, obstacles: usize) -> Self {
+    pub fn new(label: PlannerLabel, obstacles: usize) -> Self {
         let scenario = crowded_scenario(obstacles);
-        let mut planner = spec.build(&scenario, &Settings::new()).expect("default settings");
-        let sim = Simulator::new(&scenario, &mut planner, SimConfig::default());
+        let (mut planner, config) = planner_for(&scenario, label);
+        let sim = Simulator::new(&scenario, &mut planner, config);
         drop(sim);
         let params = scenario.robot.params();
         let obstacles = scenario.obstacles.iter().map(ObstacleSpec::initial_state).collect();
@@ -82,32 +95,23 @@ impl StepBench {
 }
 
 /// A whole episode with metrics; the checksum is steps + path length.
-pub fn episode(scenario: &Scenario, spec: PlannerSpec, trace: &mut Trace, ws: &mut MetricsWorkspace) -> f64 {
-    let mut planner = spec.build(scenario, &Settings::new()).expect("default settings");
-    let (_, m) = run_episode(scenario, &mut planner, SimConfig::default(), trace, ws);
+pub fn episode(scenario: &Scenario, label: PlannerLabel, trace: &mut Trace, ws: &mut MetricsWorkspace) -> f64 {
+    let (mut planner, config) = planner_for(scenario, label);
+    let (_, m) = run_episode(scenario, &mut planner, config, trace, ws);
     m.steps as f64 + m.path_length
 }
 
 /// A whole episode, planner and simulator only (no metrics); the checksum is steps plus the
 /// final distance to the target.
-pub fn simulate(scenario: &Scenario, spec: PlannerSpec, trace: &mut Trace) -> f64 {
-    let mut planner = spec.build(scenario, &Settings::new()).expect("default settings");
-    let r = Simulator::run(scenario, &mut planner, SimConfig::default(), trace);
+pub fn simulate(scenario: &Scenario, label: PlannerLabel, trace: &mut Trace) -> f64 {
+    let (mut planner, config) = planner_for(scenario, label);
+    let r = Simulator::run(scenario, &mut planner, config, trace);
     r.steps as f64 + r.final_distance
 }
 
 /// The random-field family of the sweep preset, `count` fields.
 #[must_use]
 pub fn random_fields(count: u64) -> Vec<Scenario> {
-    let spec = crate::sweep::RandomFields {
-        count,
-        seed: 2011,
-        obstacles: [3, 12],
-        radius: [0.2, 0.6],
-        moving_fraction: 0.25,
-        speed: [0.5, 2.0],
-        clearance: 0.3,
-        max_steps: 1000,
-    };
+    let spec = RandomFields::preset(count);
     (0..count).map(|i| spec.generate(i)).collect()
 }

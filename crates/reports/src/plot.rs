@@ -2,21 +2,11 @@
 //! circles, moving obstacles' tracks and ghosts; the speed with `v_max`; the acceleration
 //! with `±a_max`; and the distances to the target and the obstacles over time.
 
+use harness::episode::Recording;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+pub use world::Ranges;
 use world::{Scenario, Vec2};
-
-use crate::episode::Recording;
-
-/// How to draw the obstacles of one planner's episode.
-#[derive(Debug, Clone, Copy)]
-pub struct Ranges {
-    /// A fixed combined radius (Wilschut as printed), or `None` for each obstacle's own
-    /// radius plus the robot's.
-    pub fixed_reach: Option<f64>,
-    /// Influence range beyond the combined radius.
-    pub influence: f64,
-}
 
 const PALETTE: [RGBColor; 4] =
     [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
@@ -110,7 +100,7 @@ fn draw_path_panel<DB: DrawingBackend>(
             .map_err(err)?;
     }
     for (_, rec, _) in runs {
-        for g in &rec.ghosts {
+        for g in &rec.markers {
             let r = g.radius.clamp(0.03, 0.1);
             chart
                 .draw_series(std::iter::once(PathElement::new(

@@ -3,19 +3,19 @@
 
 use std::path::Path;
 
-use compare::planners::PlannerSpec;
-use compare::sweep::{RunOptions, Shard, Sweep, SweepLimits};
-use compare::workload::{self, StepBench};
+use harness::registry::PlannerLabel;
+use perf::workload::{self, StepBench};
+use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use world::metrics::MetricsWorkspace;
 use world::{Limits, Trace};
 
 fn steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
-    for spec in PlannerSpec::ALL {
+    for spec in [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED] {
         for n in [1usize, 10, 100, 300] {
             let mut bench = StepBench::new(spec, n);
-            g.bench_with_input(BenchmarkId::new(spec.label(), n), &n, |b, _| b.iter(|| bench.run(1)));
+            g.bench_with_input(BenchmarkId::new(spec.to_string(), n), &n, |b, _| b.iter(|| bench.run(1)));
         }
     }
     g.finish();
@@ -26,11 +26,11 @@ fn episodes(c: &mut Criterion) {
     let mut g = c.benchmark_group("episode");
     g.sample_size(30);
     for name in ["ch8_1_one_obstacle", "ch8_2_2_three_obstacles", "mfile_move1_diag_headon"] {
-        let scenario = compare::io::read_scenario(&dir.join(format!("{name}.json")), &Limits::default()).unwrap();
-        for spec in PlannerSpec::ALL {
+        let scenario = harness::io::read_scenario(&dir.join(format!("{name}.json")), &Limits::default()).unwrap();
+        for spec in [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED] {
             let mut trace = Trace::new();
             let mut ws = MetricsWorkspace::new();
-            g.bench_function(BenchmarkId::new(spec.label(), name), |b| {
+            g.bench_function(BenchmarkId::new(spec.to_string(), name), |b| {
                 b.iter(|| workload::episode(&scenario, spec, &mut trace, &mut ws))
             });
         }
@@ -39,7 +39,7 @@ fn episodes(c: &mut Criterion) {
 }
 
 fn sweeps(c: &mut Criterion) {
-    let tmp = std::env::temp_dir().join(format!("compare-bench-{}", std::process::id()));
+    let tmp = std::env::temp_dir().join(format!("perf-bench-{}", std::process::id()));
     let spec_path = tmp.join("spec.json");
     std::fs::create_dir_all(&tmp).unwrap();
     std::fs::write(
@@ -64,7 +64,7 @@ fn sweeps(c: &mut Criterion) {
                     batch: 2048,
                     progress: false,
                 };
-                compare::sweep::run(&sweep, &opts).unwrap()
+                studies::sweep::run(&sweep, &opts).unwrap()
             })
         });
     }

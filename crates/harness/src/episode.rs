@@ -1,0 +1,79 @@
+//! One episode: run it, measure it, and record what the figures need.
+
+use world::metrics::{Metrics, MetricsWorkspace};
+use world::{EpisodeResult, Marker, Planner, Ranges, Scenario, SimConfig, Simulator, Trace, Vec2};
+
+/// Runs an episode into `trace` (cleared first) and measures it.
+pub fn run_episode<P: Planner + ?Sized>(
+    scenario: &Scenario,
+    planner: &mut P,
+    config: SimConfig,
+    trace: &mut Trace,
+    workspace: &mut MetricsWorkspace,
+) -> (EpisodeResult, Metrics) {
+    let result = Simulator::run(scenario, planner, config, trace);
+    let metrics = workspace.metrics(trace, &result, &scenario.robot.params());
+    (result, metrics)
+}
+
+/// An episode with everything needed to draw it.
+#[derive(Debug, Clone)]
+pub struct Recording {
+    pub trace: Trace,
+    pub result: EpisodeResult,
+    pub metrics: Metrics,
+    /// Obstacle centres at every recorded step (same length as the trace).
+    pub obstacles: Vec<Vec<Vec2>>,
+    /// Target position at every recorded step.
+    pub target: Vec<Vec2>,
+    /// Every distinct ghost or virtual obstacle the planner placed, in order of appearance.
+    pub markers: Vec<Marker>,
+    /// What the planner draws around obstacles.
+    pub ranges: Ranges,
+    /// The planner's name and the names of the flags it set, for legends and traces.
+    pub planner: String,
+    pub flag_names: &'static [world::FlagName],
+}
+
+impl Recording {
+    /// Steps whose flags include the one the planner calls `name` (`"ghost"`).
+    #[must_use]
+    pub fn flagged(&self, name: &str) -> impl Iterator<Item = &world::StepRecord> + '_ {
+        let bit = self.flag_names.iter().find(|(_, n)| *n == name).map(|(f, _)| *f);
+        self.trace.records.iter().filter(move |r| bit.is_some_and(|b| r.flags.contains(b)))
+    }
+}
+
+/// Runs an episode step by step, recording the world as it goes.
+pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P, config: SimConfig) -> Recording {
+    let mut sim = Simulator::new(scenario, planner, config);
+    let mut trace = Trace { dt: scenario.dt, records: vec![sim.initial_record()] };
+    let mut obstacles = vec![sim.obstacles().iter().map(|o| o.position).collect::<Vec<_>>()];
+    let mut target = vec![sim.target().position];
+    let mut markers: Vec<Marker> = Vec::new();
+    while sim.finished().is_none() {
+        trace.records.push(sim.step(planner));
+        obstacles.push(sim.obstacles().iter().map(|o| o.position).collect());
+        target.push(sim.target().position);
+        planner.markers(&mut |m| {
+            let seen = markers.iter().any(|h| (h.position - m.position).norm() < 1e-9);
+            if !seen {
+                markers.push(m);
+            }
+        });
+    }
+    let result = sim.result();
+    let metrics = MetricsWorkspace::new().metrics(&trace, &result, &scenario.robot.params());
+    Recording {
+        trace,
+        result,
+        metrics,
+        obstacles,
+        target,
+        markers,
+        ranges: planner.ranges(),
+        planner: planner.name().to_string(),
+        flag_names: planner.flag_names(),
+    }
+}
+

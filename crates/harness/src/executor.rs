@@ -1,0 +1,164 @@
+//! The one runner of every study: jobs (scenario × planner × settings) run in parallel on
+//! every core, their episodes handed to a [`Sink`] in job order.
+//!
+//! Jobs are numbered; a batch of them is computed in parallel while the batch before it is
+//! handed to the sink, so the cores are not idle while rows are formatted and written. The
+//! sink sees the episodes in index order whatever the number of threads, so a study's output
+//! is the same bytes on 1 thread or 64, and a study that checkpoints after each batch can be
+//! resumed from any batch boundary.
+
+use std::borrow::Cow;
+use std::io::IsTerminal;
+use std::ops::Range;
+
+use anyhow::Context;
+use rayon::prelude::*;
+use world::metrics::{Metrics, MetricsWorkspace};
+use world::{EpisodeResult, Scenario, SimConfig, Trace};
+
+use crate::episode::{record_episode, run_episode, Recording};
+use crate::registry::Blueprint;
+
+/// One episode to run: the scenario, the planner's checked configuration, the simulator's
+/// options (the completion rule is the planner's), and whether to record it for figures.
+#[derive(Debug)]
+pub struct Job<'a> {
+    pub scenario: Cow<'a, Scenario>,
+    pub planner: Cow<'a, Blueprint>,
+    pub sim: SimConfig,
+    pub record: bool,
+}
+
+/// A finished job.
+#[derive(Debug, Clone)]
+pub struct Episode {
+    /// The job's index.
+    pub index: u64,
+    pub result: EpisodeResult,
+    pub metrics: Metrics,
+    /// The whole episode, for jobs that asked to be recorded.
+    pub recording: Option<Recording>,
+}
+
+/// A numbered list of jobs, made on demand so that a million of them cost no memory.
+pub trait Jobs: Sync {
+    /// How many jobs there are.
+    fn count(&self) -> u64;
+    /// Job `index`, `0 <= index < count()`.
+    fn job(&self, index: u64) -> anyhow::Result<Job<'_>>;
+}
+
+/// Where episodes go, in job order.
+pub trait Sink: Send {
+    fn push(&mut self, episode: Episode) -> anyhow::Result<()>;
+    /// After each batch: every job before `done` has been pushed.
+    fn checkpoint(&mut self, _done: u64) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
+/// Every episode into a vector.
+impl Sink for Vec<Episode> {
+    fn push(&mut self, episode: Episode) -> anyhow::Result<()> {
+        Vec::push(self, episode);
+        Ok(())
+    }
+}
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Worker threads; `None` for every core.
+    pub threads: Option<usize>,
+    /// Jobs per batch: the sink checkpoints after each.
+    pub batch: u64,
+    /// A progress bar on stderr (shown only on a terminal), with this label.
+    pub progress: Option<String>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { threads: None, batch: 2048, progress: None }
+    }
+}
+
+/// Runs one job with a thread's reusable buffers.
+pub fn run_job(job: &Job<'_>, trace: &mut Trace, workspace: &mut MetricsWorkspace, index: u64) -> Episode {
+    let mut planner = job.planner.build();
+    let sim = SimConfig { completion: job.planner.completion(), ..job.sim };
+    if job.record {
+        let rec = record_episode(&job.scenario, &mut planner, sim);
+        Episode { index, result: rec.result, metrics: rec.metrics, recording: Some(rec) }
+    } else {
+        let (result, metrics) = run_episode(&job.scenario, &mut planner, sim, trace, workspace);
+        Episode { index, result, metrics, recording: None }
+    }
+}
+
+fn progress_bar(options: &Options, range: &Range<u64>) -> Option<indicatif::ProgressBar> {
+    let label = options.progress.as_ref()?;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(range.end);
+    let template = format!("{label} {{bar:40}} {{pos}}/{{len}} episodes  {{per_sec}}  {{elapsed}} elapsed, {{eta}} left");
+    bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("a valid template"));
+    bar.set_position(range.start);
+    Some(bar)
+}
+
+type Batch = Vec<anyhow::Result<Episode>>;
+
+/// Runs the jobs of `range` into `sink`, in order, and checkpoints after every batch.
+pub fn execute<J: Jobs + ?Sized>(
+    jobs: &J,
+    range: Range<u64>,
+    options: &Options,
+    sink: &mut dyn Sink,
+) -> anyhow::Result<()> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.unwrap_or(0))
+        .build()
+        .context("starting the worker threads")?;
+    let bar = progress_bar(options, &range);
+    let compute = |from: u64, to: u64| -> Batch {
+        (from..to)
+            .into_par_iter()
+            .map_init(
+                || (Trace::new(), MetricsWorkspace::new()),
+                |(trace, ws), i| jobs.job(i).map(|job| run_job(&job, trace, ws, i)),
+            )
+            .collect()
+    };
+    let mut hand_over = |episodes: Batch, end: u64| -> anyhow::Result<()> {
+        for e in episodes {
+            sink.push(e?)?;
+        }
+        sink.checkpoint(end)?;
+        if let Some(b) = &bar {
+            b.set_position(end);
+        }
+        Ok(())
+    };
+    let batch = options.batch.max(1);
+    let mut pending: Option<(Batch, u64)> = None;
+    let mut next = range.start;
+    while next < range.end || pending.is_some() {
+        let end = (next + batch).min(range.end);
+        let (computed, handed) = pool.install(|| {
+            rayon::join(
+                || if next < end { compute(next, end) } else { Vec::new() },
+                || pending.take().map_or(Ok(()), |(episodes, at)| hand_over(episodes, at)),
+            )
+        });
+        handed?;
+        if next < end {
+            pending = Some((computed, end));
+        }
+        next = end;
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(())
+}

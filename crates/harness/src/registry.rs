@@ -1,0 +1,366 @@
+//! The planner registry: the one place that maps a planner id and its settings to a planner.
+//!
+//! A planner is a crate implementing [`world::Planner`] with a typed configuration (serde,
+//! `Default`, unknown fields rejected). Registering it takes a [`PlannerId`] variant and an
+//! impl of [`PlannerConfig`] below; every runner, table and figure then knows it by name.
+//!
+//! Settings reach a configuration as JSON overlays (see [`crate::settings`]): the defaults,
+//! then the scenario's settings for that planner, then the run's, then the profile named in
+//! the label (`wilschut/as-printed`), each merged into the JSON of the configuration, which
+//! is then read back (errors name the path) and validated (errors name the field).
+
+use std::fmt;
+use std::sync::Arc;
+
+use apf_wilschut::{Profile, Wilschut, WilschutConfig};
+use newton_mouton::{Mouton, MoutonConfig};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use world::planner::StraightLine;
+use world::{CompletionRule, ConfigError, Planner};
+
+use crate::settings::merge;
+
+/// Every registered planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlannerId {
+    /// Mouton's Newton-direction baseline (report chapter 3, `newton-mouton`).
+    Mouton,
+    /// Wilschut's planner (report chapters 4-6, `apf-wilschut`), in either profile.
+    Wilschut,
+    /// Full force straight at the target: the trivial planner, a yardstick.
+    StraightLine,
+}
+
+impl PlannerId {
+    pub const ALL: [PlannerId; 3] = [PlannerId::Mouton, PlannerId::Wilschut, PlannerId::StraightLine];
+
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlannerId::Mouton => "mouton",
+            PlannerId::Wilschut => "wilschut",
+            PlannerId::StraightLine => "straight-line",
+        }
+    }
+
+    #[must_use]
+    pub fn parse(text: &str) -> Option<PlannerId> {
+        PlannerId::ALL.into_iter().find(|id| id.as_str() == text)
+    }
+
+    /// The registry entry: the configuration type behind the id.
+    fn entry(self) -> &'static dyn Entry {
+        match self {
+            PlannerId::Mouton => &Registered::<MoutonConfig>(std::marker::PhantomData),
+            PlannerId::Wilschut => &Registered::<WilschutConfig>(std::marker::PhantomData),
+            PlannerId::StraightLine => &Registered::<StraightLineConfig>(std::marker::PhantomData),
+        }
+    }
+
+    /// The profiles the planner's label may name (`wilschut/as-printed`); the first is the
+    /// default.
+    #[must_use]
+    pub fn profiles(self) -> &'static [&'static str] {
+        self.entry().profiles()
+    }
+
+    /// The planner's default configuration as JSON.
+    #[must_use]
+    pub fn default_config(self) -> Value {
+        self.entry().default_json()
+    }
+}
+
+impl fmt::Display for PlannerId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// What the registry needs of a planner's configuration type.
+pub trait PlannerConfig: Serialize + DeserializeOwned + Default + Clone + fmt::Debug + Send + Sync + 'static {
+    /// The profiles a label may name; the first is the default. Empty: none.
+    const PROFILES: &'static [&'static str] = &[];
+    /// Checks every constant; the error names the field.
+    fn validate(&self) -> Result<(), ConfigError>;
+    /// A planner with this configuration.
+    fn build(&self) -> Box<dyn Planner + Send>;
+    /// The profile this configuration runs (`-` for a planner without profiles).
+    fn profile(&self) -> &'static str {
+        "-"
+    }
+    /// The completion test the planner was written for.
+    fn completion(&self) -> CompletionRule {
+        CompletionRule::AfterStep
+    }
+}
+
+impl PlannerConfig for WilschutConfig {
+    const PROFILES: &'static [&'static str] = &["corrected", "as-printed"];
+    fn validate(&self) -> Result<(), ConfigError> {
+        WilschutConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(Wilschut::new(self.clone()))
+    }
+    fn profile(&self) -> &'static str {
+        self.profile.as_str()
+    }
+    fn completion(&self) -> CompletionRule {
+        Wilschut::completion_rule(self)
+    }
+}
+
+impl PlannerConfig for MoutonConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        MoutonConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(Mouton::new(self.clone()))
+    }
+}
+
+/// [`StraightLine`] has nothing to configure.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StraightLineConfig {}
+
+impl PlannerConfig for StraightLineConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        Ok(())
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(StraightLine)
+    }
+}
+
+/// A registry entry with its configuration type erased.
+trait Entry: Sync {
+    fn profiles(&self) -> &'static [&'static str];
+    fn default_json(&self) -> Value;
+    fn resolve(&self, config: Value) -> Result<Arc<dyn Resolved>, SettingsError>;
+}
+
+struct Registered<C>(std::marker::PhantomData<fn() -> C>);
+
+impl<C: PlannerConfig> Entry for Registered<C> {
+    fn profiles(&self) -> &'static [&'static str] {
+        C::PROFILES
+    }
+    fn default_json(&self) -> Value {
+        serde_json::to_value(C::default()).expect("a configuration serialises")
+    }
+    fn resolve(&self, config: Value) -> Result<Arc<dyn Resolved>, SettingsError> {
+        let c: C = serde_path_to_error::deserialize(config).map_err(|e| {
+            let path = e.path().to_string();
+            SettingsError { field: if path == "." { String::new() } else { path }, problem: e.into_inner().to_string() }
+        })?;
+        c.validate().map_err(|e| SettingsError { field: e.field, problem: e.problem })?;
+        Ok(Arc::new(c))
+    }
+}
+
+/// A configuration read and checked, ready to build planners from.
+trait Resolved: fmt::Debug + Send + Sync {
+    fn build(&self) -> Box<dyn Planner + Send>;
+    fn completion(&self) -> CompletionRule;
+    fn profile(&self) -> &'static str;
+    fn to_json(&self) -> Value;
+}
+
+impl<C: PlannerConfig> Resolved for C {
+    fn build(&self) -> Box<dyn Planner + Send> {
+        PlannerConfig::build(self)
+    }
+    fn completion(&self) -> CompletionRule {
+        PlannerConfig::completion(self)
+    }
+    fn profile(&self) -> &'static str {
+        PlannerConfig::profile(self)
+    }
+    fn to_json(&self) -> Value {
+        serde_json::to_value(self).expect("a configuration serialises")
+    }
+}
+
+/// A setting that does not fit the planner's configuration, by its dotted path.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}{problem}", if field.is_empty() { String::new() } else { format!("setting `{field}`: ") })]
+pub struct SettingsError {
+    pub field: String,
+    pub problem: String,
+}
+
+/// A planner named as in tables and files: an id and, for planners with profiles, the profile
+/// (`mouton`, `wilschut/as-printed`; `wilschut` alone is its default profile).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PlannerLabel {
+    pub id: PlannerId,
+    pub profile: Option<&'static str>,
+}
+
+impl PlannerLabel {
+    pub const MOUTON: PlannerLabel = PlannerLabel { id: PlannerId::Mouton, profile: None };
+    pub const AS_PRINTED: PlannerLabel = PlannerLabel { id: PlannerId::Wilschut, profile: Some("as-printed") };
+    pub const CORRECTED: PlannerLabel = PlannerLabel { id: PlannerId::Wilschut, profile: Some("corrected") };
+    pub const STRAIGHT_LINE: PlannerLabel = PlannerLabel { id: PlannerId::StraightLine, profile: None };
+
+    /// Reads a label; the error lists what is known.
+    pub fn parse(text: &str) -> Result<PlannerLabel, String> {
+        let (id_text, profile) = match text.split_once('/') {
+            Some((i, p)) => (i, Some(p)),
+            None => (text, None),
+        };
+        let unknown = || format!("unknown planner {text:?} (known: {})", PlannerLabel::known().join(", "));
+        let id = PlannerId::parse(id_text).ok_or_else(unknown)?;
+        let profiles = id.profiles();
+        let profile = match profile {
+            None => profiles.first().copied(),
+            Some(p) => {
+                let p = Profile::parse(p).map_or(p.to_string(), |q| q.as_str().to_string());
+                Some(*profiles.iter().find(|q| **q == p).ok_or_else(unknown)?)
+            }
+        };
+        Ok(PlannerLabel { id, profile })
+    }
+
+    /// Every label with its profile spelt out.
+    #[must_use]
+    pub fn known() -> Vec<String> {
+        let mut out = Vec::new();
+        for id in PlannerId::ALL {
+            if id.profiles().is_empty() {
+                out.push(id.as_str().to_string());
+            }
+            for p in id.profiles() {
+                out.push(format!("{id}/{p}"));
+            }
+        }
+        out
+    }
+
+    /// The profile column of tables: `-` without one.
+    #[must_use]
+    pub fn profile_name(&self) -> &'static str {
+        self.profile.unwrap_or("-")
+    }
+
+    /// Resolves the planner's configuration from `overlays`, applied in order over the
+    /// defaults; the label's profile is applied last.
+    pub fn resolve<'a>(&self, overlays: impl IntoIterator<Item = &'a Value>) -> Result<Blueprint, SettingsError> {
+        let mut config = self.id.default_config();
+        for o in overlays {
+            merge(&mut config, o);
+        }
+        if let Some(p) = self.profile {
+            merge(&mut config, &serde_json::json!({ "profile": p }));
+        }
+        let resolved = self.id.entry().resolve(config)?;
+        Ok(Blueprint { label: *self, resolved })
+    }
+}
+
+impl fmt::Display for PlannerLabel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.profile {
+            Some(p) => write!(f, "{}/{p}", self.id),
+            None => f.write_str(self.id.as_str()),
+        }
+    }
+}
+
+impl std::str::FromStr for PlannerLabel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        PlannerLabel::parse(s)
+    }
+}
+
+/// A planner's checked configuration: builds planners, and knows how the simulator must
+/// judge completion for them. Cloning it is cheap (the configuration is shared).
+#[derive(Debug, Clone)]
+pub struct Blueprint {
+    label: PlannerLabel,
+    resolved: Arc<dyn Resolved>,
+}
+
+impl Blueprint {
+    /// The planner with its default settings.
+    #[must_use]
+    pub fn default_for(label: PlannerLabel) -> Blueprint {
+        label.resolve(std::iter::empty()).expect("the defaults are valid")
+    }
+
+    #[must_use]
+    pub fn label(&self) -> PlannerLabel {
+        self.label
+    }
+
+    /// A new planner, ready for [`Planner::reset`].
+    #[must_use]
+    pub fn build(&self) -> Box<dyn Planner + Send> {
+        self.resolved.build()
+    }
+
+    #[must_use]
+    pub fn completion(&self) -> CompletionRule {
+        self.resolved.completion()
+    }
+
+    /// The profile the configuration runs (`-` without one).
+    #[must_use]
+    pub fn profile(&self) -> &'static str {
+        self.resolved.profile()
+    }
+
+    /// The configuration, as JSON.
+    #[must_use]
+    pub fn config(&self) -> Value {
+        self.resolved.to_json()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_read_and_print_back() {
+        for text in PlannerLabel::known() {
+            assert_eq!(PlannerLabel::parse(&text).unwrap().to_string(), text);
+        }
+        assert_eq!(PlannerLabel::parse("wilschut").unwrap(), PlannerLabel::CORRECTED);
+        assert_eq!(PlannerLabel::parse("wilschut/printed").unwrap(), PlannerLabel::AS_PRINTED);
+        let e = PlannerLabel::parse("mouton/fast").unwrap_err();
+        assert!(e.contains("unknown planner \"mouton/fast\"") && e.contains("straight-line"), "{e}");
+    }
+
+    #[test]
+    fn overlays_apply_in_order_and_the_label_profile_wins() {
+        let a = serde_json::json!({"alpha_v": 0.0, "profile": "corrected", "escape": {"gain": 0.2}});
+        let b = serde_json::json!({"escape": {"hold_time": 1.0}});
+        let bp = PlannerLabel::AS_PRINTED.resolve([&a, &b]).unwrap();
+        let c = bp.config();
+        assert_eq!((c["alpha_v"].as_f64(), c["profile"].as_str()), (Some(0.0), Some("as-printed")));
+        assert_eq!((c["escape"]["gain"].as_f64(), c["escape"]["hold_time"].as_f64()), (Some(0.2), Some(1.0)));
+        assert_eq!(bp.completion(), CompletionRule::BeforeStep);
+        assert_eq!(bp.build().name(), "wilschut/as-printed");
+    }
+
+    #[test]
+    fn errors_name_the_path() {
+        let bad = serde_json::json!({"escape": {"gain": "high"}});
+        let e = PlannerLabel::CORRECTED.resolve([&bad]).unwrap_err();
+        assert_eq!(e.field, "escape.gain");
+        let bad = serde_json::json!({"alpah_v": 0});
+        let e = PlannerLabel::MOUTON.resolve([&bad]).unwrap_err();
+        assert!(e.to_string().contains("unknown field `alpah_v`"), "{e}");
+        let bad = serde_json::json!({"decay": {"factor": 2.0}});
+        let e = PlannerLabel::CORRECTED.resolve([&bad]).unwrap_err();
+        assert_eq!(e.to_string(), "setting `decay.factor`: must lie in [0, 1), got 2");
+        assert!(PlannerLabel::STRAIGHT_LINE.resolve([&serde_json::json!({"k": 1})]).is_err());
+    }
+}

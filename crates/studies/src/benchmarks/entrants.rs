@@ -1,0 +1,148 @@
+//! The entrants of a benchmark, as data (`bench-scenarios/studies/{barn,dynabarn}_entrants.json`).
+//!
+//! The tuning behind `tuned` (a handful of constants, chosen on whole-benchmark scores, see
+//! the README):
+//! - Wilschut, BARN: `k = 0` (the goal-distance factor `ρ_t^k` multiplies the repulsion by
+//!   about 100 ten metres from the goal; the goal is in free space, so `k > 1` is not needed),
+//!   `η = 0.5`, and the decaying repulsion of report 7.2 (`λ = 0.99`): without it the robot
+//!   creeps into cylinders it slides past, because the repulsion switches off whenever it stops
+//!   approaching. As printed, `ρ_R` is also set to the real combined radius (0.345 m).
+//! - Wilschut, DynaBARN: `ρ_0 = 2 m` (the obstacles move at up to 1.95 m/s) and the decay
+//!   (`λ = 0.97`); as printed, `ρ_R = 0.77 m`.
+//! - Mouton: sharper penalty factors (`κ = 20`, proximity 0.5 m: among hundreds of cylinders
+//!   the far ones' barriers swamp the Newton direction) and a stuck test for a 0.5 m/s robot
+//!   (0.5 m in 4 s instead of 1 m in 1 s, which it could never move).
+//!
+//! `+swept-path` (DynaBARN only; BARN's obstacles do not move): the repulsion from the strip
+//! each moving obstacle will sweep in the next 4 s, with its defaults (see `apf-wilschut`'s
+//! "Swept paths"). `+adaptive` (report 9.1's variable weights): the attraction grows while the
+//! robot stalls (rate 0.2/s, up to 4×), with a 3 cm safety margin, because a stronger pull
+//! alone trades timeouts for collisions (BARN: 4.8% collisions without the margin, 0 with it).
+
+use std::path::{Path, PathBuf};
+
+use harness::error::input;
+use harness::registry::{Blueprint, PlannerLabel};
+use harness::settings::Settings;
+use serde::Deserialize;
+use serde_json::Value;
+
+use crate::spec::{read_json, settings_of, Extends};
+
+/// An entrants file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntrantsFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub entrants: Vec<EntrantSpec>,
+}
+
+/// One entrant as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntrantSpec {
+    pub planner: String,
+    pub variant: String,
+    #[serde(default)]
+    pub extends: Option<String>,
+    #[serde(default = "empty")]
+    pub settings: Value,
+}
+
+fn empty() -> Value {
+    Value::Object(Default::default())
+}
+
+impl Extends for EntrantSpec {
+    fn name(&self) -> String {
+        label(&self.planner, &self.variant)
+    }
+    fn extends(&self) -> Option<&str> {
+        self.extends.as_deref()
+    }
+    fn own_settings(&self) -> &Value {
+        &self.settings
+    }
+}
+
+fn label(planner: &str, variant: &str) -> String {
+    if variant == "plain" {
+        planner.to_string()
+    } else {
+        format!("{planner}+{variant}")
+    }
+}
+
+/// A configuration to run: a planner and the settings on top of its defaults.
+#[derive(Debug, Clone)]
+pub struct Entrant {
+    pub planner: PlannerLabel,
+    pub variant: String,
+    pub settings: Settings,
+}
+
+impl Entrant {
+    /// A planner with its defaults.
+    #[must_use]
+    pub fn plain(planner: PlannerLabel) -> Entrant {
+        Entrant { planner, variant: "plain".into(), settings: Settings::new() }
+    }
+
+    /// `wilschut/corrected`, or `wilschut/corrected+tuned` for a variant.
+    #[must_use]
+    pub fn label(&self) -> String {
+        label(&self.planner.to_string(), &self.variant)
+    }
+
+    /// The entrant's checked configuration.
+    pub fn blueprint(&self) -> anyhow::Result<Blueprint> {
+        self.planner
+            .resolve(self.settings.overlays(self.planner.id))
+            .map_err(|e| input(format!("entrant {}: {e}", self.label())))
+    }
+}
+
+/// The bundled entrants file of a benchmark.
+#[must_use]
+pub fn default_file(benchmark: &str) -> PathBuf {
+    PathBuf::from("bench-scenarios/studies").join(format!("{benchmark}_entrants.json"))
+}
+
+/// Reads an entrants file; every planner and setting is checked.
+pub fn load(path: &Path) -> anyhow::Result<Vec<Entrant>> {
+    let file: EntrantsFile = read_json(path)?;
+    let resolve = || -> anyhow::Result<Vec<Entrant>> {
+        let mut out = Vec::new();
+        for (i, e) in file.entrants.iter().enumerate() {
+            let planner = PlannerLabel::parse(&e.planner).map_err(|m| input(format!("entrants[{i}].planner: {m}")))?;
+            let settings = settings_of(&file.entrants, i, "entrants")?;
+            let entrant = Entrant { planner, variant: e.variant.clone(), settings };
+            entrant.blueprint()?;
+            out.push(entrant);
+        }
+        Ok(out)
+    };
+    resolve().map_err(|e| harness::error::input_in(path, format!("{e:#}")))
+}
+
+/// Keeps the entrants `wanted` names (an entrant's label or its planner's); a planner label
+/// that no entrant has joins as a plain entrant, so that any registered planner can run.
+pub fn select(entrants: Vec<Entrant>, wanted: &[String]) -> anyhow::Result<Vec<Entrant>> {
+    if wanted.is_empty() {
+        return Ok(entrants);
+    }
+    let mut out: Vec<Entrant> = entrants
+        .into_iter()
+        .filter(|e| wanted.iter().any(|w| *w == e.label() || *w == e.planner.to_string()))
+        .collect();
+    for w in wanted {
+        if out.iter().any(|e| *w == e.label() || *w == e.planner.to_string()) {
+            continue;
+        }
+        let planner = PlannerLabel::parse(w).map_err(|m| input(format!("--planner: no entrant is called {w} ({m})")))?;
+        out.push(Entrant::plain(planner));
+    }
+    Ok(out)
+}

@@ -1,0 +1,197 @@
+//! Running a benchmark through the harness, and its tables and figures.
+
+use std::borrow::Cow;
+use std::path::Path;
+
+use harness::episode::Recording;
+use harness::executor::{self, Episode, Job, Jobs};
+use harness::registry::Blueprint;
+use reports::table::{Cell, Csv, Exporter, Markdown, Table};
+use world::metrics::Metrics;
+use world::SimConfig;
+
+use super::entrants::Entrant;
+use super::worlds::{score, World, TIME_LIMIT};
+
+/// One benchmark run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub world: u32,
+    /// The entrant's index.
+    pub entrant: usize,
+    pub metrics: Metrics,
+    pub score: f64,
+    pub t_opt: f64,
+}
+
+/// Every world with every entrant, in world, entrant order.
+struct Benchmark<'a> {
+    worlds: &'a [World],
+    blueprints: Vec<Blueprint>,
+}
+
+impl Jobs for Benchmark<'_> {
+    fn count(&self) -> u64 {
+        (self.worlds.len() * self.blueprints.len()) as u64
+    }
+
+    fn job(&self, index: u64) -> anyhow::Result<Job<'_>> {
+        let (w, e) = (index as usize / self.blueprints.len(), index as usize % self.blueprints.len());
+        let scenario = Cow::Borrowed(&self.worlds[w].scenario);
+        Ok(Job { scenario, planner: Cow::Borrowed(&self.blueprints[e]), sim: SimConfig::default(), record: false })
+    }
+}
+
+/// Runs every world with every entrant, in parallel; results in world, entrant order.
+pub fn run_all(worlds: &[World], entrants: &[Entrant], progress: Option<String>) -> anyhow::Result<Vec<Run>> {
+    let blueprints = entrants.iter().map(Entrant::blueprint).collect::<anyhow::Result<Vec<_>>>()?;
+    let bench = Benchmark { worlds, blueprints };
+    let mut episodes: Vec<Episode> = Vec::new();
+    let options = executor::Options { progress, ..executor::Options::default() };
+    executor::execute(&bench, 0..bench.count(), &options, &mut episodes)?;
+    let n = entrants.len();
+    Ok(episodes
+        .into_iter()
+        .map(|e| {
+            let w = &worlds[e.index as usize / n];
+            let time = e.metrics.completion_time.unwrap_or(TIME_LIMIT);
+            Run {
+                world: w.id,
+                entrant: e.index as usize % n,
+                metrics: e.metrics,
+                score: score(e.metrics.reached, time, w.t_opt),
+                t_opt: w.t_opt,
+            }
+        })
+        .collect())
+}
+
+/// Records one run again for its figure.
+pub fn record(world: &World, entrant: &Entrant) -> anyhow::Result<Recording> {
+    let blueprint = entrant.blueprint()?;
+    let job = Job {
+        scenario: Cow::Borrowed(&world.scenario),
+        planner: Cow::Owned(blueprint),
+        sim: SimConfig::default(),
+        record: true,
+    };
+    let episode = executor::run_job(&job, &mut world::Trace::new(), &mut world::metrics::MetricsWorkspace::new(), 0);
+    Ok(episode.recording.expect("asked to record"))
+}
+
+/// The best and the worst world of an entrant: the highest score, and the lowest score with
+/// the robot left furthest from the goal.
+fn best_and_worst(mine: &[&Run]) -> [(&'static str, Option<u32>); 2] {
+    let best = mine.iter().max_by(|a, b| a.score.total_cmp(&b.score).then(b.world.cmp(&a.world)));
+    let worst = mine.iter().min_by(|a, b| {
+        a.score
+            .total_cmp(&b.score)
+            .then(a.metrics.final_distance.total_cmp(&b.metrics.final_distance).reverse())
+            .then(a.world.cmp(&b.world))
+    });
+    [("best", best.map(|r| r.world)), ("worst", worst.map(|r| r.world))]
+}
+
+fn write_figures(name: &str, worlds: &[World], entrants: &[Entrant], runs: &[Run], out: &Path) -> anyhow::Result<()> {
+    let figures = out.join("figures");
+    harness::io::prepare_output_dir(&figures)?;
+    for (k, e) in entrants.iter().enumerate() {
+        let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
+        for (which, id) in best_and_worst(&mine) {
+            let Some(run) = mine.iter().find(|r| Some(r.world) == id) else { continue };
+            let Some(w) = worlds.iter().find(|w| w.id == run.world) else { continue };
+            let rec = record(w, e)?;
+            let label = e.label();
+            let ranges = reports::plot::Ranges { fixed_reach: None, influence: 0.0 };
+            let title = format!("{name} world {} ({which} of {label}): score {:.3}", w.id, run.score);
+            let svg = reports::plot::episode_figure(&w.scenario, &[(&label, &rec, ranges)], &title)?;
+            let file = figures.join(format!("{which}__{}.svg", label.replace(['/', '+'], "_")));
+            harness::io::write_atomic(&file, svg.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// Runs a benchmark and writes `worlds.md`, `worlds.csv`, `overall.md`, `overall.csv` and
+/// figures of each entrant's best and worst world into `out`; returns `overall.md`.
+pub fn run_and_write(
+    name: &str,
+    worlds: &[World],
+    entrants: &[Entrant],
+    out: &Path,
+    progress: bool,
+) -> anyhow::Result<String> {
+    let runs = run_all(worlds, entrants, progress.then(|| name.to_string()))?;
+    let per_world = world_table(&format!("{name}: every world"), &runs, entrants);
+    let overall = overall_table(&format!("{name}: over {} worlds", worlds.len()), &runs, entrants);
+    harness::io::write_atomic(&out.join("worlds.md"), Markdown { heading: 1 }.render(&per_world).as_bytes())?;
+    harness::io::write_atomic(&out.join("worlds.csv"), Csv.render(&per_world).as_bytes())?;
+    let overall_md = Markdown { heading: 1 }.render(&overall);
+    harness::io::write_atomic(&out.join("overall.md"), overall_md.as_bytes())?;
+    harness::io::write_atomic(&out.join("overall.csv"), Csv.render(&overall).as_bytes())?;
+    write_figures(name, worlds, entrants, &runs, out)?;
+    Ok(overall_md)
+}
+
+/// Per world: every entrant's outcome, time and score.
+#[must_use]
+pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
+    let mut t = Table::new(
+        title,
+        &[
+            "world",
+            "planner",
+            "variant",
+            "outcome",
+            "reached",
+            "collided",
+            "time s",
+            "t_opt s",
+            "score",
+            "path length m",
+            "min clearance m",
+        ],
+    );
+    for r in runs {
+        let e = &entrants[r.entrant];
+        t.push(vec![
+            Cell::Int(u64::from(r.world)),
+            Cell::text(e.planner.to_string()),
+            Cell::text(e.variant.clone()),
+            Cell::text(r.metrics.outcome.as_str()),
+            Cell::Bool(r.metrics.reached),
+            Cell::Bool(r.metrics.collided),
+            Cell::opt(r.metrics.completion_time, 2),
+            Cell::real(r.t_opt, 2),
+            Cell::real(r.score, 4),
+            Cell::real(r.metrics.path_length, 2),
+            Cell::opt(r.metrics.min_clearance, 3),
+        ]);
+    }
+    t
+}
+
+/// Over all worlds, per entrant: success, collision and timeout rates, mean time of the
+/// successful runs, mean score.
+#[must_use]
+pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
+    let mut t =
+        Table::new(title, &["planner", "variant", "worlds", "success", "collision", "timeout", "mean time s", "score"]);
+    for (k, e) in entrants.iter().enumerate() {
+        let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
+        let n = mine.len() as f64;
+        let count = |f: &dyn Fn(&Run) -> bool| mine.iter().filter(|r| f(r)).count() as f64;
+        let times: Vec<f64> = mine.iter().filter_map(|r| r.metrics.completion_time).collect();
+        t.push(vec![
+            Cell::text(e.planner.to_string()),
+            Cell::text(e.variant.clone()),
+            Cell::Int(mine.len() as u64),
+            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Reached) / n, 3),
+            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Collided) / n, 3),
+            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::TimedOut) / n, 3),
+            Cell::opt((!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64), 2),
+            Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
+        ]);
+    }
+    t
+}

@@ -1,0 +1,181 @@
+//! The worlds of BARN and DynaBARN as scenarios, the robot we put in them, and the
+//! challenge's rules and score.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use harness::error::input_in;
+use world::{Field, Limits, ObstacleSpec, Scenario, Vec2};
+
+/// The robot of the comparison, and the physics we add to the challenge's task.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchmarkRobot {
+    /// Disc radius, m (the Jackal's footprint circumradius, 0.267 m).
+    pub radius: f64,
+    /// Speed limit, m/s (the published baseline's).
+    pub v_max: f64,
+    /// Acceleration limit, m/s². The challenge does not set one; 2 m/s² is about a Jackal's.
+    pub a_max: f64,
+    /// Time step, s.
+    pub dt: f64,
+}
+
+impl Default for BenchmarkRobot {
+    fn default() -> Self {
+        BenchmarkRobot { radius: 0.27, v_max: 0.5, a_max: 2.0, dt: 1.0 / 32.0 }
+    }
+}
+
+/// The challenge's success radius and time limit.
+pub const SUCCESS_RADIUS: f64 = 1.0;
+pub const TIME_LIMIT: f64 = 100.0;
+
+/// One world of either benchmark.
+#[derive(Debug, Clone)]
+pub struct World {
+    pub id: u32,
+    pub scenario: Scenario,
+    /// The challenge's optimal time, s.
+    pub t_opt: f64,
+}
+
+/// The challenge's score of one run.
+#[must_use]
+pub fn score(reached: bool, time: f64, t_opt: f64) -> f64 {
+    if !reached {
+        return 0.0;
+    }
+    t_opt / time.clamp(2.0 * t_opt, 8.0 * t_opt)
+}
+
+fn base_scenario(name: &str, field: Field, start: Vec2, goal: Vec2, robot: &BenchmarkRobot) -> Scenario {
+    let mut s = Scenario::report(name, vec![]);
+    s.field = field;
+    s.dt = robot.dt;
+    s.max_steps = (TIME_LIMIT / robot.dt).round() as u64;
+    s.time_limit = Some(TIME_LIMIT);
+    s.completion_tolerance = SUCCESS_RADIUS;
+    s.robot.position = [start.x, start.y];
+    s.robot.radius = robot.radius;
+    s.robot.v_max = robot.v_max;
+    s.robot.a_max = robot.a_max;
+    s.robot.tau0 = Some(robot.a_max);
+    s.target.position = [goal.x, goal.y];
+    s
+}
+
+/// Reads a CSV file into records, with errors naming the file and the line.
+fn read_csv(path: &Path, columns: &[&str]) -> anyhow::Result<Vec<csv::StringRecord>> {
+    let mut rdr = csv::ReaderBuilder::new().from_path(path).map_err(|e| input_in(path, format!("cannot read: {e}")))?;
+    let header = rdr.headers().map_err(|e| input_in(path, format!("no header: {e}")))?.clone();
+    let got: Vec<&str> = header.iter().collect();
+    if got != columns {
+        return Err(input_in(path, format!("expected the columns {} , got {}", columns.join(","), got.join(","))));
+    }
+    rdr.records()
+        .map(|r| r.map_err(|e| input_in(path, format!("line {}: {e}", e.position().map_or(0, csv::Position::line)))))
+        .collect()
+}
+
+fn number(path: &Path, rec: &csv::StringRecord, i: usize, name: &str) -> anyhow::Result<f64> {
+    let line = rec.position().map_or(0, csv::Position::line);
+    let x: f64 = rec
+        .get(i)
+        .unwrap_or("")
+        .trim()
+        .parse()
+        .map_err(|_| input_in(path, format!("line {line}: column `{name}` is not a number")))?;
+    if !x.is_finite() {
+        return Err(input_in(path, format!("line {line}: column `{name}` must be finite")));
+    }
+    Ok(x)
+}
+
+/// Loads BARN worlds: cylinders from `circles` (`world,x,y,r`), optimal times from `paths`
+/// (`world,path_length_m,optimal_time_s`). Start (−2.25, 3), goal (−2.25, 13).
+pub fn load_barn(circles: &Path, paths: &Path, robot: &BenchmarkRobot) -> anyhow::Result<Vec<World>> {
+    let mut cylinders: BTreeMap<u32, Vec<ObstacleSpec>> = BTreeMap::new();
+    for rec in read_csv(circles, &["world", "x", "y", "r"])? {
+        let id = number(circles, &rec, 0, "world")? as u32;
+        let (x, y, r) =
+            (number(circles, &rec, 1, "x")?, number(circles, &rec, 2, "y")?, number(circles, &rec, 3, "r")?);
+        cylinders.entry(id).or_default().push(ObstacleSpec::fixed(x, y, r));
+    }
+    let mut t_opt = BTreeMap::new();
+    for rec in read_csv(paths, &["world", "path_length_m", "optimal_time_s"])? {
+        t_opt.insert(number(paths, &rec, 0, "world")? as u32, number(paths, &rec, 2, "optimal_time_s")?);
+    }
+    let field = Field { left: -4.6, bottom: 0.0, right: 0.1, top: 14.0 };
+    let mut worlds = Vec::new();
+    for (id, obstacles) in cylinders {
+        let t = *t_opt.get(&id).ok_or_else(|| input_in(paths, format!("no optimal time for world {id}")))?;
+        let mut s =
+            base_scenario(&format!("barn-{id:03}"), field, Vec2::new(-2.25, 3.0), Vec2::new(-2.25, 13.0), robot);
+        s.source = format!("BARN world {id} ({})", circles.display());
+        s.obstacles = obstacles;
+        s.validate_with(&Limits::default()).map_err(|e| input_in(circles, format!("world {id}: {e}")))?;
+        worlds.push(World { id, scenario: s, t_opt: t });
+    }
+    if worlds.is_empty() {
+        return Err(input_in(circles, "holds no world"));
+    }
+    Ok(worlds)
+}
+
+/// A wall of touching cylinders from `a` to `b`, for the DynaBARN arena.
+fn wall(a: Vec2, b: Vec2, radius: f64) -> impl Iterator<Item = ObstacleSpec> {
+    let n = ((b - a).norm() / (1.6 * radius)).ceil() as usize;
+    (0..=n).map(move |i| {
+        let p = a + (b - a) * (i as f64 / n as f64);
+        ObstacleSpec::fixed(p.x, p.y, radius)
+    })
+}
+
+/// Loads DynaBARN worlds from `keyframes` (`world,obstacle,plugin,r,duration_s,t,x,y`): each
+/// obstacle loops through its keyframes; the arena's walls (x = −10, y = ±10) are rows of
+/// cylinders. Start (11, 0), goal (−9, 0), `t_opt` = 10 s.
+pub fn load_dynabarn(keyframes: &Path, robot: &BenchmarkRobot) -> anyhow::Result<Vec<World>> {
+    /// One obstacle's radius, loop period and `[t, x, y]` keyframes.
+    struct Track(f64, f64, Vec<[f64; 3]>);
+    let mut tracks: BTreeMap<(u32, u32), Track> = BTreeMap::new();
+    for rec in read_csv(keyframes, &["world", "obstacle", "plugin", "r", "duration_s", "t", "x", "y"])? {
+        let key = (number(keyframes, &rec, 0, "world")? as u32, number(keyframes, &rec, 1, "obstacle")? as u32);
+        let (r, period) = (number(keyframes, &rec, 3, "r")?, number(keyframes, &rec, 4, "duration_s")?);
+        let k = [number(keyframes, &rec, 5, "t")?, number(keyframes, &rec, 6, "x")?, number(keyframes, &rec, 7, "y")?];
+        tracks.entry(key).or_insert(Track(r, period, Vec::new())).2.push(k);
+    }
+    let mut by_world: BTreeMap<u32, Vec<ObstacleSpec>> = BTreeMap::new();
+    for ((w, _), Track(r, period, mut keys)) in tracks {
+        keys.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        by_world.entry(w).or_default().push(ObstacleSpec::keyframed(period, keys, r));
+    }
+    let field = Field { left: -10.0, bottom: -10.0, right: 12.0, top: 10.0 };
+    let mut worlds = Vec::new();
+    for (id, moving) in by_world {
+        let mut s =
+            base_scenario(&format!("dynabarn-{id:02}"), field, Vec2::new(11.0, 0.0), Vec2::new(-9.0, 0.0), robot);
+        s.source = format!("DynaBARN world {id} ({})", keyframes.display());
+        s.obstacles = moving;
+        let r = 0.25;
+        s.obstacles.extend(wall(Vec2::new(-10.0 - r, -10.0 - r), Vec2::new(-10.0 - r, 10.0 + r), r));
+        s.obstacles.extend(wall(Vec2::new(-10.0, -10.0 - r), Vec2::new(10.0, -10.0 - r), r));
+        s.obstacles.extend(wall(Vec2::new(-10.0, 10.0 + r), Vec2::new(10.0, 10.0 + r), r));
+        s.validate_with(&Limits::default()).map_err(|e| input_in(keyframes, format!("world {id}: {e}")))?;
+        worlds.push(World { id, scenario: s, t_opt: 10.0 });
+    }
+    if worlds.is_empty() {
+        return Err(input_in(keyframes, "holds no world"));
+    }
+    Ok(worlds)
+}
+
+/// The default location of a benchmark file: the vendored copy, or the shared folder.
+#[must_use]
+pub fn default_file(relative: &str) -> PathBuf {
+    let vendored = PathBuf::from("reference/benchmarks").join(relative);
+    if vendored.exists() {
+        vendored
+    } else {
+        PathBuf::from("../shared/benchmarks").join(relative)
+    }
+}

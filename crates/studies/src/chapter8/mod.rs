@@ -1,0 +1,262 @@
+//! `compare reproduce`: the report's chapter 7 and 8 experiments on the bundled scenarios,
+//! into `table.md`, `table.csv`, `chapter8.md`, `claims.md` and `figures/*.svg`.
+//!
+//! The experiments are data (`bench-scenarios/studies/chapter8.json`): a scenario, the
+//! planners, the variants. [`Study::jobs`] lays them out as one job per row, the harness
+//! runs them, and [`claims`] judges each claim of the report on the measured rows.
+
+pub mod claims;
+mod output;
+
+use std::borrow::Cow;
+use std::path::Path;
+
+use harness::error::input;
+use harness::executor::{self, Episode, Job, Jobs};
+use harness::episode::Recording;
+use harness::registry::{Blueprint, PlannerLabel};
+use serde::Deserialize;
+use serde_json::Value;
+use world::metrics::Metrics;
+use world::{Scenario, SimConfig, Vec2};
+
+pub use output::{chapter8_table, table, write};
+
+use crate::bundled;
+use crate::spec::{read_json, settings_of, Extends};
+
+/// The study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub experiments: Vec<ExperimentSpec>,
+}
+
+/// One experiment: a bundled scenario, the planners to compare, the variants.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSpec {
+    pub id: String,
+    pub title: String,
+    /// A bundled scenario's name.
+    pub scenario: String,
+    #[serde(default = "default_planners")]
+    pub planners: Vec<String>,
+    #[serde(default = "plain")]
+    pub variants: Vec<VariantSpec>,
+    /// Observe the whole episode: never complete (tolerance 0), this many steps.
+    #[serde(default)]
+    pub observe_steps: Option<u64>,
+}
+
+fn default_planners() -> Vec<String> {
+    ["mouton", "wilschut/as-printed", "wilschut/corrected"].map(String::from).to_vec()
+}
+
+fn plain() -> Vec<VariantSpec> {
+    vec![VariantSpec { label: "-".into(), extends: None, settings: Value::Object(Default::default()) }]
+}
+
+/// Settings on top of the scenario's, keyed `planner.path`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    pub label: String,
+    #[serde(default)]
+    pub extends: Option<String>,
+    #[serde(default = "empty")]
+    pub settings: Value,
+}
+
+fn empty() -> Value {
+    Value::Object(Default::default())
+}
+
+impl Extends for VariantSpec {
+    fn name(&self) -> String {
+        self.label.clone()
+    }
+    fn extends(&self) -> Option<&str> {
+        self.extends.as_deref()
+    }
+    fn own_settings(&self) -> &Value {
+        &self.settings
+    }
+}
+
+/// What identifies a row, for the claims.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RowKey {
+    pub experiment: String,
+    pub scenario: String,
+    pub variant: String,
+    pub planner: PlannerLabel,
+}
+
+/// Measures beyond [`Metrics`] that some claims need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Extra {
+    /// How far the robot passes the target along the start-target line, m.
+    pub overshoot: f64,
+    /// When the robot comes within 0.1 m of the target for good, s.
+    pub settle_time: Option<f64>,
+    /// Largest distance to the target over the last 2 s, m.
+    pub final_swing: f64,
+    /// Largest speed over the second half of the episode, m/s: the amplitude of the velocity
+    /// oscillation around the target once the approach is over.
+    pub late_speed: f64,
+    /// Steps with a ghost (Mouton) and the first of them.
+    pub ghost_steps: u32,
+    pub first_ghost_step: Option<u64>,
+}
+
+/// One row of the chapter 8 table.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub key: RowKey,
+    pub title: String,
+    pub metrics: Metrics,
+    pub extra: Extra,
+    pub recording: Recording,
+    /// The scenario's step and speed limit, for claims that speak of steps and `v_max`.
+    pub dt: f64,
+    pub v_max: f64,
+}
+
+fn extra_of(rec: &Recording, start: Vec2) -> Extra {
+    let records = &rec.trace.records;
+    let target = *rec.target.last().expect("the initial state is recorded");
+    let axis = (target - start).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
+    let overshoot = records.iter().map(|r| (r.position - target).dot(&axis)).fold(0.0, f64::max);
+    let settle_time =
+        records.iter().rposition(|r| r.distance_to_target > 0.1).and_then(|i| records.get(i + 1)).map(|r| r.t);
+    let tail = records.len().saturating_sub(64);
+    let final_swing = records[tail..].iter().map(|r| r.distance_to_target).fold(0.0, f64::max);
+    let t_end = records.last().map_or(0.0, |r| r.t);
+    let late_speed = records.iter().filter(|r| r.t >= t_end / 2.0).map(|r| r.velocity.norm()).fold(0.0, f64::max);
+    let ghost_steps = rec.flagged("ghost").count() as u32;
+    let first_ghost_step = rec.flagged("ghost").next().map(|r| r.step);
+    Extra { overshoot, settle_time, final_swing, late_speed, ghost_steps, first_ghost_step }
+}
+
+/// One planned row: its key, its scenario (shared by the experiment's rows) and planner.
+#[derive(Debug)]
+struct Planned {
+    key: RowKey,
+    title: String,
+    scenario: usize,
+    planner: Blueprint,
+}
+
+/// The experiments laid out as jobs, in table order.
+#[derive(Debug)]
+pub struct Study {
+    scenarios: Vec<Scenario>,
+    rows: Vec<Planned>,
+}
+
+impl Jobs for Study {
+    fn count(&self) -> u64 {
+        self.rows.len() as u64
+    }
+
+    fn job(&self, index: u64) -> anyhow::Result<Job<'_>> {
+        let r = &self.rows[index as usize];
+        let scenario = Cow::Borrowed(&self.scenarios[r.scenario]);
+        Ok(Job { scenario, planner: Cow::Borrowed(&r.planner), sim: SimConfig::default(), record: true })
+    }
+}
+
+impl Study {
+    /// Reads the study file and the bundled scenarios it names from `scenario_dir`, and checks
+    /// every planner and setting.
+    pub fn load(file: &Path, scenario_dir: &Path) -> anyhow::Result<Study> {
+        let spec: StudyFile = read_json(file)?;
+        Study::plan(&spec, scenario_dir).map_err(|e| harness::error::input_in(file, format!("{e:#}")))
+    }
+
+    fn plan(spec: &StudyFile, scenario_dir: &Path) -> anyhow::Result<Study> {
+        let mut study = Study { scenarios: Vec::new(), rows: Vec::new() };
+        for (i, e) in spec.experiments.iter().enumerate() {
+            let at = format!("experiments[{i}]");
+            let mut scenario = bundled::load(scenario_dir, &e.scenario)?;
+            if let Some(n) = e.observe_steps {
+                scenario.max_steps = n;
+                scenario.completion_tolerance = f64::MIN_POSITIVE;
+            }
+            study.scenarios.push(scenario);
+            let labels = e
+                .planners
+                .iter()
+                .enumerate()
+                .map(|(k, p)| PlannerLabel::parse(p).map_err(|m| input(format!("{at}.planners[{k}]: {m}"))))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            study.plan_experiment(e, &labels, &at)?;
+        }
+        Ok(study)
+    }
+
+    fn plan_experiment(&mut self, e: &ExperimentSpec, labels: &[PlannerLabel], at: &str) -> anyhow::Result<()> {
+        let index = self.scenarios.len() - 1;
+        let variants = format!("{at}.variants");
+        let settings: Vec<_> =
+            (0..e.variants.len()).map(|v| settings_of(&e.variants, v, &variants)).collect::<anyhow::Result<_>>()?;
+        for (v, variant) in e.variants.iter().enumerate() {
+            for label in labels {
+                // A planner that no variant's settings touch runs once, as variant `-`.
+                let mut name = variant.label.clone();
+                if e.variants.len() > 1 && settings.iter().all(|s| !s.touches(label.id)) {
+                    if v > 0 {
+                        continue;
+                    }
+                    name = "-".into();
+                }
+                let scenario = &self.scenarios[index];
+                let own = scenario.settings.get(label.id.as_str());
+                let planner = label
+                    .resolve(own.into_iter().chain(settings[v].overlays(label.id)))
+                    .map_err(|err| input(format!("{variants}[{v}] ({}) for {label}: {err}", variant.label)))?;
+                let key =
+                    RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: name, planner: *label };
+                self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner });
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs every row (in parallel; the rows come back in table order).
+    pub fn run(&self, options: &executor::Options) -> anyhow::Result<Vec<Row>> {
+        let mut episodes: Vec<Episode> = Vec::new();
+        executor::execute(self, 0..self.count(), options, &mut episodes)?;
+        Ok(episodes.into_iter().map(|e| self.row(e)).collect())
+    }
+
+    fn row(&self, e: Episode) -> Row {
+        let planned = &self.rows[e.index as usize];
+        let scenario = &self.scenarios[planned.scenario];
+        let recording = e.recording.expect("chapter 8 records every run");
+        Row {
+            key: planned.key.clone(),
+            title: planned.title.clone(),
+            metrics: e.metrics,
+            extra: extra_of(&recording, Vec2::from(scenario.robot.position)),
+            recording,
+            dt: scenario.dt,
+            v_max: scenario.robot.v_max,
+        }
+    }
+}
+
+/// The study file of the report's chapters 7 and 8 in a folder of bundled scenarios.
+#[must_use]
+pub fn default_file(scenario_dir: &Path) -> std::path::PathBuf {
+    scenario_dir.join("studies/chapter8.json")
+}
+
+/// Loads and runs the bundled chapter 7 and 8 study.
+pub fn run_all(scenario_dir: &Path) -> anyhow::Result<Vec<Row>> {
+    Study::load(&default_file(scenario_dir), scenario_dir)?.run(&executor::Options::default())
+}
