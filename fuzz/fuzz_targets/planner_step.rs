@@ -10,5 +10,5 @@ fuzz_target!(|data: &[u8]| {
 
 /// Shared with the bounded property test in `crates/compare/tests/invariants.rs`.
 mod world_fuzz {
-    include!("../../crates/compare/tests/common/fuzz_step.rs");
+    include!("../../crates/harness/tests/common/fuzz_step.rs");
 }

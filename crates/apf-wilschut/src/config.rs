@@ -351,7 +351,8 @@ impl WilschutConfig {
 
     /// Checks every constant; the error names the first field out of range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        for (name, x) in [("m", self.m), ("n", self.n), ("alpha_p", self.alpha_p), ("eta", self.eta), ("rho_0", self.rho_0)]
+        for (name, x) in
+            [("m", self.m), ("n", self.n), ("alpha_p", self.alpha_p), ("eta", self.eta), ("rho_0", self.rho_0)]
         {
             config::positive(name, x)?;
         }

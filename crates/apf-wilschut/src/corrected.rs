@@ -11,9 +11,9 @@
 //! with `w_i = 1` for real obstacles and the ghost's weight for the wall ghost. The force is
 //! `F = −∇_p U − ∇_v U`; [`Potential`] evaluates both gradients separately.
 
+use ghosts::Ghost;
 use nalgebra::{Matrix2, Matrix4, SymmetricEigen, Vector4};
 use world::math::perp_cw;
-use ghosts::Ghost;
 use world::{Observation, Real, Vec2};
 
 use crate::config::{EscapeWeight, WilschutConfig};

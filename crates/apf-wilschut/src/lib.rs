@@ -7,7 +7,9 @@ mod decay;
 mod path;
 mod printed;
 
-pub use config::{Adaptive, Decay, EscapeConfig, EscapeWeight, Fallback, ForceSpeed, Profile, SweptPath, WilschutConfig};
+pub use config::{
+    Adaptive, Decay, EscapeConfig, EscapeWeight, Fallback, ForceSpeed, Profile, SweptPath, WilschutConfig,
+};
 pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
 
 use ghosts::{Ghost, GhostRule, PositionLog, StuckGhosts, WallGhost};

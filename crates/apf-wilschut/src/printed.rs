@@ -9,8 +9,8 @@
 //!
 //! Functions are named after the M-files they follow.
 
-use world::math::{scaled_norm as norm, vec2};
 use ghosts::Ghost;
+use world::math::{scaled_norm as norm, vec2};
 use world::{Observation, Real, Vec2};
 
 use crate::config::WilschutConfig;

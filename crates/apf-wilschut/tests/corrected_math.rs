@@ -1,9 +1,9 @@
 //! The corrected profile's forces are the negative gradients of its potential.
 
 use apf_wilschut::{Potential, WilschutConfig};
+use ghosts::Ghost;
 use nalgebra::Matrix4;
 use world::math::vec2;
-use ghosts::Ghost;
 use world::{Field, Observation, ObstacleState, RobotParams, RobotState, TargetState, Vec2};
 
 /// A small deterministic generator, so that failures reproduce.

@@ -66,7 +66,8 @@ fn planners(args: &PlannersArgs) -> anyhow::Result<()> {
     let Some(label) = args.planner else {
         for id in PlannerId::ALL {
             let profiles = id.profiles();
-            let shown = if profiles.is_empty() { String::new() } else { format!(" (profiles: {})", profiles.join(", ")) };
+            let shown =
+                if profiles.is_empty() { String::new() } else { format!(" (profiles: {})", profiles.join(", ")) };
             println!("{id}{shown}");
         }
         return Ok(());
@@ -192,8 +193,14 @@ fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let sweep = Sweep::load(&args.spec, &limits).map_err(limits::with_hint)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/sweeps").join(&sweep.name));
-    let opts =
-        RunOptions { out: out.clone(), shard, threads: args.threads, resume: args.resume, batch: args.batch, progress: true };
+    let opts = RunOptions {
+        out: out.clone(),
+        shard,
+        threads: args.threads,
+        resume: args.resume,
+        batch: args.batch,
+        progress: true,
+    };
     let outcome = studies::sweep::run(&sweep, &opts)?;
     if !args.quiet {
         print!("{}", outcome.summary);
@@ -282,16 +289,19 @@ struct RunArgs {
 /// first so that the error names where the bad setting came from.
 fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(PlannerLabel, Blueprint)> {
     let label = match &args.profile {
-        Some(p) => PlannerLabel::parse(&format!("{}/{p}", args.planner.id)).map_err(|e| input(format!("--profile: {e}")))?,
+        Some(p) => {
+            PlannerLabel::parse(&format!("{}/{p}", args.planner.id)).map_err(|e| input(format!("--profile: {e}")))?
+        }
         None => args.planner,
     };
     let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
     label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
     let own = scenario.settings.get(label.id.as_str());
-    label.resolve(own).map_err(|e| {
-        input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), label.id))
-    })?;
-    let blueprint = label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("--set: {e}")))?;
+    label
+        .resolve(own)
+        .map_err(|e| input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), label.id)))?;
+    let blueprint =
+        label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("--set: {e}")))?;
     Ok((label, blueprint))
 }
 
@@ -325,7 +335,8 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     if let Some(dir) = &args.plot {
         let name = label.to_string();
-        let svg = plot::episode_figure(&scenario, &[(&name, &rec, rec.ranges)], &format!("{} — {label}", scenario.name))?;
+        let svg =
+            plot::episode_figure(&scenario, &[(&name, &rec, rec.ranges)], &format!("{} — {label}", scenario.name))?;
         let file = dir.join(format!("{}__{}.svg", scenario.name, name.replace('/', "_")));
         io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
     }
@@ -354,8 +365,9 @@ fn main() -> ExitCode {
         Command::Sweep(a) => sweep(a),
         Command::Barn(a) => barn(a),
         Command::Dynabarn(a) => dynabarn(a),
-        Command::Merge(a) => studies::sweep::merge(&a.out, &a.shards)
-            .map(|n| eprintln!("merged {n} episodes into {}", a.out.display())),
+        Command::Merge(a) => {
+            studies::sweep::merge(&a.out, &a.shards).map(|n| eprintln!("merged {n} episodes into {}", a.out.display()))
+        }
         Command::Scenarios(a) => studies::bundled::write_all(&a.golden, &a.out)
             .map(|n| println!("wrote {n} scenarios to {}", a.out.display())),
     };

@@ -130,7 +130,7 @@ fn cases() -> Vec<Case> {
             title: "bad --set value",
             file: Some(("scenario.json", GOOD.into())),
             args: ["run", "{file}", "--planner", "wilschut", "--set", "profile=printedd", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--set", "`profile`", "expected as-printed or corrected"],
+            expect: &["--set", "`profile`", "unknown variant `printedd`", "`as-printed`", "`corrected`"],
         },
         Case {
             title: "scenario file missing",

@@ -51,7 +51,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         .unwrap();
     let start = Instant::now();
     let done_at_kill = loop {
-        let done = compare::sweep::Manifest::read(&cut).ok().flatten().map_or(0, |m| m.done);
+        let done = studies::sweep::Manifest::read(&cut).ok().flatten().map_or(0, |m| m.done);
         if done >= 200 {
             child.kill().unwrap(); // SIGKILL
             child.wait().unwrap();
@@ -63,7 +63,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         assert!(start.elapsed() < Duration::from_secs(120), "no progress");
         std::thread::sleep(Duration::from_millis(2));
     };
-    let manifest = compare::sweep::Manifest::read(&cut).unwrap().unwrap();
+    let manifest = studies::sweep::Manifest::read(&cut).unwrap().unwrap();
     assert!(!manifest.complete, "killed at {done_at_kill} of {}", manifest.cells);
     assert!(cut.join("episodes.csv.partial").exists());
     assert!(!cut.join("episodes.csv").exists(), "no final file before the sweep is complete");

@@ -76,4 +76,3 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         flag_names: planner.flag_names(),
     }
 }
-

@@ -101,7 +101,8 @@ fn progress_bar(options: &Options, range: &Range<u64>) -> Option<indicatif::Prog
         return None;
     }
     let bar = indicatif::ProgressBar::new(range.end);
-    let template = format!("{label} {{bar:40}} {{pos}}/{{len}} episodes  {{per_sec}}  {{elapsed}} elapsed, {{eta}} left");
+    let template =
+        format!("{label} {{bar:40}} {{pos}}/{{len}} episodes  {{per_sec}}  {{elapsed}} elapsed, {{eta}} left");
     bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("a valid template"));
     bar.set_position(range.start);
     Some(bar)

@@ -156,9 +156,9 @@ impl<C: PlannerConfig> Entry for Registered<C> {
     fn resolve(&self, config: Value) -> Result<Arc<dyn Resolved>, SettingsError> {
         let c: C = serde_path_to_error::deserialize(config).map_err(|e| {
             let path = e.path().to_string();
-            SettingsError { field: if path == "." { String::new() } else { path }, problem: e.into_inner().to_string() }
+            SettingsError::from_serde(if path == "." { "" } else { &path }, &e.into_inner().to_string())
         })?;
-        c.validate().map_err(|e| SettingsError { field: e.field, problem: e.problem })?;
+        c.validate().map_err(|e| SettingsError::invalid(e.field, &e.problem))?;
         Ok(Arc::new(c))
     }
 }
@@ -188,10 +188,44 @@ impl<C: PlannerConfig> Resolved for C {
 
 /// A setting that does not fit the planner's configuration, by its dotted path.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{}{problem}", if field.is_empty() { String::new() } else { format!("setting `{field}`: ") })]
+#[error("{message}")]
 pub struct SettingsError {
+    /// The dotted path of the setting.
     pub field: String,
-    pub problem: String,
+    /// The whole message, naming the setting.
+    pub message: String,
+}
+
+impl SettingsError {
+    fn invalid(field: String, problem: &str) -> Self {
+        SettingsError { message: format!("setting `{field}`: {problem}"), field }
+    }
+
+    /// From serde's message at `path`: an unknown field becomes an unknown setting, named by
+    /// its whole path, with the settings known there.
+    fn from_serde(path: &str, problem: &str) -> Self {
+        // serde_path_to_error's path already ends with an unknown field's name.
+        let join = |name: &str| {
+            if path.is_empty() {
+                name.to_string()
+            } else if path == name || path.ends_with(&format!(".{name}")) {
+                path.to_string()
+            } else {
+                format!("{path}.{name}")
+            }
+        };
+        if let Some(rest) = problem.strip_prefix("unknown field `") {
+            let (name, known) = rest.split_once('`').unwrap_or((rest, ""));
+            let known = known.trim_start_matches(", expected one of ").trim_start_matches(", expected ");
+            let field = join(name);
+            let message = format!("unknown setting `{field}` (known: {})", known.replace('`', ""));
+            return SettingsError { field, message };
+        }
+        if path.is_empty() {
+            return SettingsError { field: String::new(), message: problem.to_string() };
+        }
+        SettingsError::invalid(path.to_string(), problem)
+    }
 }
 
 /// A planner named as in tables and files: an id and, for planners with profiles, the profile
@@ -252,11 +286,24 @@ impl PlannerLabel {
     /// defaults; the label's profile is applied last.
     pub fn resolve<'a>(&self, overlays: impl IntoIterator<Item = &'a Value>) -> Result<Blueprint, SettingsError> {
         let mut config = self.id.default_config();
+        let mut profile_set = false;
         for o in overlays {
+            profile_set |= o.get("profile").is_some();
             merge(&mut config, o);
         }
         if let Some(p) = self.profile {
-            merge(&mut config, &serde_json::json!({ "profile": p }));
+            let named = serde_json::json!({ "profile": p });
+            if profile_set && config["profile"] != named["profile"] {
+                // A setting that names another profile than the label: an error, whether the
+                // value is no profile at all or one that contradicts the label.
+                self.id.entry().resolve(config.clone())?;
+                let given = &config["profile"];
+                return Err(SettingsError::invalid(
+                    "profile".into(),
+                    &format!("{given} contradicts the planner {self}; name the profile in the planner instead"),
+                ));
+            }
+            merge(&mut config, &named);
         }
         let resolved = self.id.entry().resolve(config)?;
         Ok(Blueprint { label: *self, resolved })
@@ -340,7 +387,7 @@ mod tests {
 
     #[test]
     fn overlays_apply_in_order_and_the_label_profile_wins() {
-        let a = serde_json::json!({"alpha_v": 0.0, "profile": "corrected", "escape": {"gain": 0.2}});
+        let a = serde_json::json!({"alpha_v": 0.0, "profile": "as-printed", "escape": {"gain": 0.2}});
         let b = serde_json::json!({"escape": {"hold_time": 1.0}});
         let bp = PlannerLabel::AS_PRINTED.resolve([&a, &b]).unwrap();
         let c = bp.config();
@@ -357,10 +404,17 @@ mod tests {
         assert_eq!(e.field, "escape.gain");
         let bad = serde_json::json!({"alpah_v": 0});
         let e = PlannerLabel::MOUTON.resolve([&bad]).unwrap_err();
-        assert!(e.to_string().contains("unknown field `alpah_v`"), "{e}");
+        assert!(e.to_string().starts_with("unknown setting `alpah_v` (known: target_weight_exponent, "), "{e}");
+        let e = PlannerLabel::CORRECTED.resolve([&serde_json::json!({"escape": {"gian": 1}})]).unwrap_err();
+        assert_eq!(e.field, "escape.gian");
         let bad = serde_json::json!({"decay": {"factor": 2.0}});
         let e = PlannerLabel::CORRECTED.resolve([&bad]).unwrap_err();
         assert_eq!(e.to_string(), "setting `decay.factor`: must lie in [0, 1), got 2");
         assert!(PlannerLabel::STRAIGHT_LINE.resolve([&serde_json::json!({"k": 1})]).is_err());
+        let other = serde_json::json!({"profile": "as-printed"});
+        let e = PlannerLabel::CORRECTED.resolve([&other]).unwrap_err();
+        assert!(e.to_string().contains("contradicts the planner wilschut/corrected"), "{e}");
+        let e = PlannerLabel::CORRECTED.resolve([&serde_json::json!({"profile": "printedd"})]).unwrap_err();
+        assert!(e.to_string().contains("unknown variant `printedd`"), "{e}");
     }
 }

@@ -178,7 +178,10 @@ mod tests {
         let w: Vec<&Value> = s.overlays(PlannerId::Wilschut).collect();
         assert_eq!(w, [&json!({"alpha_v": 0}), &json!({"escape": {"gain": 0.2}})]);
         assert!(s.touches(PlannerId::StraightLine));
-        assert_eq!(s.to_json(), json!({"alpha_v": 0, "mouton": {"ghosts": false}, "wilschut": {"escape": {"gain": 0.2}}}));
+        assert_eq!(
+            s.to_json(),
+            json!({"alpha_v": 0, "mouton": {"ghosts": false}, "wilschut": {"escape": {"gain": 0.2}}})
+        );
     }
 
     #[test]

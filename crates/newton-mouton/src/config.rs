@@ -142,7 +142,8 @@ mod tests {
 
     #[test]
     fn json_reads_every_velocity_cap_and_rejects_unknown_fields() {
-        let c: MoutonConfig = serde_json::from_str(r#"{"velocity_cap": {"linear": {"full_speed_distance": 2}}}"#).unwrap();
+        let c: MoutonConfig =
+            serde_json::from_str(r#"{"velocity_cap": {"linear": {"full_speed_distance": 2}}}"#).unwrap();
         assert_eq!(c.velocity_cap, VelocityCap::Linear { full_speed_distance: 2.0 });
         let c: MoutonConfig = serde_json::from_str(r#"{"velocity_cap": "off"}"#).unwrap();
         assert_eq!(c.velocity_cap, VelocityCap::Off);

@@ -12,7 +12,7 @@ pub use velocity::{velocity_change, VelocityCase};
 
 use ::ghosts::{Ghost, GhostRule, PositionLog, StuckGhosts, WallGhost};
 use world::planner::{Command, CommandFlags};
-use world::{FlagName, Mat2, Marker, MarkerKind, Observation, Planner, Ranges, Real, Vec2};
+use world::{FlagName, Marker, MarkerKind, Mat2, Observation, Planner, Ranges, Real, Vec2};
 
 /// The flags of this planner's steps in a trace.
 pub mod flags {

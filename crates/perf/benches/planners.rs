@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use harness::registry::PlannerLabel;
 use perf::workload::{self, StepBench};
 use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use world::metrics::MetricsWorkspace;
 use world::{Limits, Trace};
 

@@ -56,7 +56,10 @@ pub struct StepBench {
 
 impl std::fmt::Debug for StepBench {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("StepBench").field("scenario", &self.scenario.name).field("planner", &self.planner.name()).finish()
+        f.debug_struct("StepBench")
+            .field("scenario", &self.scenario.name)
+            .field("planner", &self.planner.name())
+            .finish()
     }
 }
 

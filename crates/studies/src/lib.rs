@@ -26,3 +26,8 @@ mod spec;
 pub mod sweep;
 
 pub use spec::read_json;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -54,8 +54,8 @@ pub fn settings_of<E: Extends>(entries: &[E], index: usize, at: &str) -> anyhow:
     }
     let mut settings = Settings::new();
     for &i in chain.iter().rev() {
-        let own = Settings::from_json(entries[i].own_settings())
-            .map_err(|e| input(format!("{at}[{i}].settings: {e}")))?;
+        let own =
+            Settings::from_json(entries[i].own_settings()).map_err(|e| input(format!("{at}[{i}].settings: {e}")))?;
         settings.extend(&own);
     }
     Ok(settings)

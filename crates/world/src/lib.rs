@@ -41,8 +41,8 @@ pub mod robot;
 pub mod scenario;
 pub mod sim;
 
-pub use field::Field;
 pub use config::ConfigError;
+pub use field::Field;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
 pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges};

@@ -141,7 +141,8 @@ pub fn select(entrants: Vec<Entrant>, wanted: &[String]) -> anyhow::Result<Vec<E
         if out.iter().any(|e| *w == e.label() || *w == e.planner.to_string()) {
             continue;
         }
-        let planner = PlannerLabel::parse(w).map_err(|m| input(format!("--planner: no entrant is called {w} ({m})")))?;
+        let planner =
+            PlannerLabel::parse(w).map_err(|m| input(format!("--planner: no entrant is called {w} ({m})")))?;
         out.push(Entrant::plain(planner));
     }
     Ok(out)

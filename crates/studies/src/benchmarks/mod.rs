@@ -15,6 +15,4 @@ mod worlds;
 
 pub use entrants::Entrant;
 pub use run::{overall_table, record, run_all, run_and_write, world_table, Run};
-pub use worlds::{
-    default_file, load_barn, load_dynabarn, score, BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT,
-};
+pub use worlds::{default_file, load_barn, load_dynabarn, score, BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT};

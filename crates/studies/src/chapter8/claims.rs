@@ -140,24 +140,42 @@ fn section_7_2(r: &Rows<'_>) -> Vec<Claim> {
 fn section_7_3(r: &Rows<'_>) -> Vec<Claim> {
     let s = "s7_3_target_approach";
     let row = |variant: &str, w| r.get("7.3", s, variant, w);
-    let settled_within = |a: Option<f64>, b: Option<f64>, factor: f64| matches!((a, b), (Some(y), Some(x)) if y <= factor * x);
+    let settled_within =
+        |a: Option<f64>, b: Option<f64>, factor: f64| matches!((a, b), (Some(y), Some(x)) if y <= factor * x);
     let mut out = vec![
-        per_profile("7.3", "Undamped (α_v = 0), the robot keeps oscillating around the target at its eigenfrequency.", |w| {
-            let x = row("zeta 0", w)?;
-            Some((x.extra.final_swing > 0.5, format!("still {:.2} m from the target within the last 2 s of 10 s", x.extra.final_swing)))
-        }),
+        per_profile(
+            "7.3",
+            "Undamped (α_v = 0), the robot keeps oscillating around the target at its eigenfrequency.",
+            |w| {
+                let x = row("zeta 0", w)?;
+                Some((
+                    x.extra.final_swing > 0.5,
+                    format!("still {:.2} m from the target within the last 2 s of 10 s", x.extra.final_swing),
+                ))
+            },
+        ),
         per_profile("7.3", "Under-damped (ζ = 0.5), the robot overshoots the target.", |w| {
             let x = row("zeta 0.5", w)?;
             Some((x.extra.overshoot > 0.1, format!("overshoot {:.3} m", x.extra.overshoot)))
         }),
         per_profile("7.3", "Critically or over-damped (ζ = 1, 2), the robot does not overshoot.", |w| {
             let (a, b) = (row("zeta 1", w)?, row("zeta 2", w)?);
-            Some((a.extra.overshoot < 0.05 && b.extra.overshoot < 0.05, format!("overshoot {:.3} m (ζ = 1), {:.3} m (ζ = 2)", a.extra.overshoot, b.extra.overshoot)))
+            Some((
+                a.extra.overshoot < 0.05 && b.extra.overshoot < 0.05,
+                format!("overshoot {:.3} m (ζ = 1), {:.3} m (ζ = 2)", a.extra.overshoot, b.extra.overshoot),
+            ))
         }),
         per_profile("7.3", "A higher damping ratio approaches more slowly.", |w| {
             let (a, b) = (row("zeta 1", w)?, row("zeta 2", w)?);
             let ok = matches!((a.extra.settle_time, b.extra.settle_time), (Some(x), Some(y)) if y > x);
-            Some((ok, format!("within 0.1 m for good after {} s (ζ = 1) and {} s (ζ = 2)", fmt_opt(a.extra.settle_time), fmt_opt(b.extra.settle_time))))
+            Some((
+                ok,
+                format!(
+                    "within 0.1 m for good after {} s (ζ = 1) and {} s (ζ = 2)",
+                    fmt_opt(a.extra.settle_time),
+                    fmt_opt(b.extra.settle_time)
+                ),
+            ))
         }),
         per_profile("7.3", "The landing limit reduces the error about as fast as ζ = 1 (within a factor 1.5).", |w| {
             let (a, b) = (row("zeta 1", w)?, row("landing, zeta 0", w)?);
@@ -165,14 +183,27 @@ fn section_7_3(r: &Rows<'_>) -> Vec<Claim> {
             let ok = settled_within(y, x, 1.5) && settled_within(x, y, 1.5);
             Some((ok, format!("settled after {} s (landing limit) against {} s (ζ = 1)", fmt_opt(y), fmt_opt(x))))
         }),
-        per_profile("7.3", "... but the velocity oscillates around the target with a larger amplitude than with ζ = 1.", |w| {
-            let (a, b) = (row("zeta 1", w)?, row("landing, zeta 0", w)?);
-            Some((b.extra.late_speed > a.extra.late_speed, format!("speed up to {:.3} m/s in the last 5 s (landing limit) against {:.3} m/s (ζ = 1)", b.extra.late_speed, a.extra.late_speed)))
-        }),
-        per_profile("7.3", "The landing limit with slight over-damping is fast with fewer oscillations (the preferred setting).", |w| {
-            let (a, b, c) = (row("landing, zeta 0", w)?, row("landing, zeta 1.2", w)?, row("zeta 1", w)?);
-            let fast = settled_within(b.extra.settle_time, c.extra.settle_time, 1.5);
-            Some((
+        per_profile(
+            "7.3",
+            "... but the velocity oscillates around the target with a larger amplitude than with ζ = 1.",
+            |w| {
+                let (a, b) = (row("zeta 1", w)?, row("landing, zeta 0", w)?);
+                Some((
+                    b.extra.late_speed > a.extra.late_speed,
+                    format!(
+                        "speed up to {:.3} m/s in the last 5 s (landing limit) against {:.3} m/s (ζ = 1)",
+                        b.extra.late_speed, a.extra.late_speed
+                    ),
+                ))
+            },
+        ),
+        per_profile(
+            "7.3",
+            "The landing limit with slight over-damping is fast with fewer oscillations (the preferred setting).",
+            |w| {
+                let (a, b, c) = (row("landing, zeta 0", w)?, row("landing, zeta 1.2", w)?, row("zeta 1", w)?);
+                let fast = settled_within(b.extra.settle_time, c.extra.settle_time, 1.5);
+                Some((
                 fast && b.extra.late_speed < a.extra.late_speed,
                 format!(
                     "settled after {} s (ζ = 1: {} s); speed up to {:.3} m/s in the last 5 s against {:.3} m/s for the landing limit alone",
@@ -182,7 +213,8 @@ fn section_7_3(r: &Rows<'_>) -> Vec<Claim> {
                     a.extra.late_speed
                 ),
             ))
-        }),
+            },
+        ),
     ];
     let mouton = r.mouton("7.3", s, "zeta 0").map(|x| {
         let top = x.recording.trace.records.iter().map(|q| q.velocity.norm()).fold(0.0, f64::max);
@@ -245,12 +277,11 @@ fn section_7_8(r: &Rows<'_>) -> Vec<Claim> {
     let judgements = [MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED]
         .iter()
         .map(|label| {
-            let outside: Vec<String> = r
-                .0
-                .iter()
-                .filter(|x| x.key.planner == *label && x.metrics.time_outside_field > 0.0)
-                .map(|x| format!("{} ({:.2} s)", x.key.scenario, x.metrics.time_outside_field))
-                .collect();
+            let outside: Vec<String> =
+                r.0.iter()
+                    .filter(|x| x.key.planner == *label && x.metrics.time_outside_field > 0.0)
+                    .map(|x| format!("{} ({:.2} s)", x.key.scenario, x.metrics.time_outside_field))
+                    .collect();
             Judgement {
                 who: label.to_string(),
                 verdict: Verdict::of(!outside.is_empty()),
@@ -338,13 +369,20 @@ fn section_8_2_1(r: &Rows<'_>) -> Vec<Claim> {
             let ok = matches!((time(a), time(b)), (Some(x), Some(y)) if x < y);
             Some((ok, format!("{} against Mouton {}", steps(a), steps(b))))
         }),
-        per_profile("8.2.1", "Its escape causes only two slight velocity discontinuities (at most two acceleration reversals).", |w| {
-            let a = r.get("8.2.1", s, "-", w)?;
-            Some((
-                a.metrics.acceleration_reversals <= 2,
-                format!("{} acceleration reversals, {} speed peaks", a.metrics.acceleration_reversals, a.metrics.speed_peaks),
-            ))
-        }),
+        per_profile(
+            "8.2.1",
+            "Its escape causes only two slight velocity discontinuities (at most two acceleration reversals).",
+            |w| {
+                let a = r.get("8.2.1", s, "-", w)?;
+                Some((
+                    a.metrics.acceleration_reversals <= 2,
+                    format!(
+                        "{} acceleration reversals, {} speed peaks",
+                        a.metrics.acceleration_reversals, a.metrics.speed_peaks
+                    ),
+                ))
+            },
+        ),
         about_mouton(
             "8.2.1",
             "Mouton enters the minimum and waits at least a second for a ghost; its speed fluctuates strongly.",
@@ -380,16 +418,20 @@ fn section_8_3(r: &Rows<'_>) -> Vec<Claim> {
             "Mouton cannot avoid a head-on collision at maximum speed.",
             r.get("8.3", "mfile_move1_diag_headon", "-", MOUTON).map(|x| (x.metrics.collided, steps(x))),
         ),
-        per_profile("8.3", "Mouton cannot intercept a moving target efficiently: Wilschut's planner reaches it sooner.", |w| {
-            let a = r.get("8.3", "s7_7_moving_target", "zeta 1", w)?;
-            let b = r.mouton("8.3", "s7_7_moving_target", "zeta 1")?;
-            let ok = match (time(a), time(b)) {
-                (Some(x), Some(y)) => x < y,
-                (Some(_), None) => true,
-                _ => false,
-            };
-            Some((ok, format!("{} against Mouton {}", steps(a), steps(b))))
-        }),
+        per_profile(
+            "8.3",
+            "Mouton cannot intercept a moving target efficiently: Wilschut's planner reaches it sooner.",
+            |w| {
+                let a = r.get("8.3", "s7_7_moving_target", "zeta 1", w)?;
+                let b = r.mouton("8.3", "s7_7_moving_target", "zeta 1")?;
+                let ok = match (time(a), time(b)) {
+                    (Some(x), Some(y)) => x < y,
+                    (Some(_), None) => true,
+                    _ => false,
+                };
+                Some((ok, format!("{} against Mouton {}", steps(a), steps(b))))
+            },
+        ),
     ]
 }
 
@@ -420,17 +462,34 @@ fn section_8_5(r: &Rows<'_>) -> Vec<Claim> {
             .collect()
     };
     vec![
-        per_profile("8.5", "Wilschut's planner has a consistently shorter completion time (every chapter 8 run both complete).", |w| {
-            let both: Vec<_> = pairs(w).into_iter().filter(|(a, b)| a.metrics.reached && b.metrics.reached).collect();
-            let faster = both.iter().filter(|(a, b)| a.metrics.steps < b.metrics.steps).count();
-            Some((!both.is_empty() && faster == both.len(), format!("faster in {faster} of {} runs both completed", both.len())))
-        }),
-        per_profile("8.5", "Wilschut's planner has a smoother velocity profile (SPARC closer to zero in every chapter 8 run).", |w| {
-            let both: Vec<_> =
-                pairs(w).into_iter().filter(|(a, b)| a.metrics.sparc.is_some() && b.metrics.sparc.is_some()).collect();
-            let smoother = both.iter().filter(|(a, b)| a.metrics.sparc > b.metrics.sparc).count();
-            Some((!both.is_empty() && smoother == both.len(), format!("smoother in {smoother} of {} runs", both.len())))
-        }),
+        per_profile(
+            "8.5",
+            "Wilschut's planner has a consistently shorter completion time (every chapter 8 run both complete).",
+            |w| {
+                let both: Vec<_> =
+                    pairs(w).into_iter().filter(|(a, b)| a.metrics.reached && b.metrics.reached).collect();
+                let faster = both.iter().filter(|(a, b)| a.metrics.steps < b.metrics.steps).count();
+                Some((
+                    !both.is_empty() && faster == both.len(),
+                    format!("faster in {faster} of {} runs both completed", both.len()),
+                ))
+            },
+        ),
+        per_profile(
+            "8.5",
+            "Wilschut's planner has a smoother velocity profile (SPARC closer to zero in every chapter 8 run).",
+            |w| {
+                let both: Vec<_> = pairs(w)
+                    .into_iter()
+                    .filter(|(a, b)| a.metrics.sparc.is_some() && b.metrics.sparc.is_some())
+                    .collect();
+                let smoother = both.iter().filter(|(a, b)| a.metrics.sparc > b.metrics.sparc).count();
+                Some((
+                    !both.is_empty() && smoother == both.len(),
+                    format!("smoother in {smoother} of {} runs", both.len()),
+                ))
+            },
+        ),
     ]
 }
 

@@ -11,9 +11,9 @@ mod output;
 use std::borrow::Cow;
 use std::path::Path;
 
+use harness::episode::Recording;
 use harness::error::input;
 use harness::executor::{self, Episode, Job, Jobs};
-use harness::episode::Recording;
 use harness::registry::{Blueprint, PlannerLabel};
 use serde::Deserialize;
 use serde_json::Value;

@@ -106,8 +106,9 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
     let mut groups: Vec<Vec<&Row>> = Vec::new();
     for r in rows {
         match groups.last_mut() {
-            Some(g) if (&g[0].key.experiment, &g[0].key.scenario, &g[0].key.variant)
-                == (&r.key.experiment, &r.key.scenario, &r.key.variant) =>
+            Some(g)
+                if (&g[0].key.experiment, &g[0].key.scenario, &g[0].key.variant)
+                    == (&r.key.experiment, &r.key.scenario, &r.key.variant) =>
             {
                 g.push(r)
             }

@@ -169,8 +169,7 @@ impl Sweep {
 
 impl SweepRow {
     fn record(&self) -> csv::StringRecord {
-        let mut fields =
-            vec![self.cell.to_string(), self.scenario.clone(), self.planner.clone(), self.profile.clone()];
+        let mut fields = vec![self.cell.to_string(), self.scenario.clone(), self.planner.clone(), self.profile.clone()];
         fields.extend(self.axes.iter().cloned());
         fields.extend(self.metrics.cells().iter().map(Cell::raw));
         csv::StringRecord::from(fields)
@@ -282,7 +281,11 @@ fn start(sweep: &Sweep, opts: &RunOptions, total: u64, partial: &Path) -> anyhow
         Some(m) => {
             let (summary, rows) = replay(partial, m.bytes, &sweep.axis_keys())?;
             if rows != m.done {
-                anyhow::bail!("{}: holds {rows} rows, its manifest {}; start afresh without --resume", partial.display(), m.done);
+                anyhow::bail!(
+                    "{}: holds {rows} rows, its manifest {}; start afresh without --resume",
+                    partial.display(),
+                    m.done
+                );
             }
             Ok(Start::Resumed(m, summary))
         }
@@ -360,7 +363,8 @@ fn shard_manifests(shard_dirs: &[PathBuf]) -> anyhow::Result<Vec<Manifest>> {
     for d in shard_dirs {
         let m = Manifest::read(d)?.ok_or_else(|| input_in(d, "no manifest.json: not a sweep output"))?;
         if !m.complete {
-            let why = format!("shard {}/{} is not finished ({} of {} cells)", m.shard.index, m.shard.count, m.done, m.cells);
+            let why =
+                format!("shard {}/{} is not finished ({} of {} cells)", m.shard.index, m.shard.count, m.done, m.cells);
             return Err(input_in(d, why));
         }
         manifests.push(m);

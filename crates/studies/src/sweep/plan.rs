@@ -128,7 +128,10 @@ impl AxisSpec {
     fn numbers(&self, at: &str) -> anyhow::Result<Vec<Value>> {
         let given = [self.values.is_some(), self.range.is_some(), self.random.is_some()].iter().filter(|x| **x).count();
         if given != 1 {
-            return Err(input(format!("{at}: give exactly one of `values`, `range`, `random` for axis `{}`", self.key)));
+            return Err(input(format!(
+                "{at}: give exactly one of `values`, `range`, `random` for axis `{}`",
+                self.key
+            )));
         }
         if let Some(v) = &self.values {
             if v.is_empty() {
@@ -202,8 +205,13 @@ impl Sweep {
     pub fn load(path: &Path, limits: &SweepLimits) -> anyhow::Result<Sweep> {
         let spec: SweepSpec = read_json(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Sweep::resolve(&spec, base, limits)
-            .map_err(|e| if is_input_error(&e) { input_in(path, format!("{e:#}")) } else { e })
+        Sweep::resolve(&spec, base, limits).map_err(|e| {
+            if is_input_error(&e) {
+                input_in(path, format!("{e:#}"))
+            } else {
+                e
+            }
+        })
     }
 
     /// Checks and expands a parsed sweep; paths are relative to `base`.
@@ -348,8 +356,7 @@ impl Sweep {
 
     /// Every scenario, and every variant the scenario axes make of it, must be valid.
     fn check_scenarios(&self, limits: &SweepLimits) -> anyhow::Result<()> {
-        let scenario_axes: Vec<&Axis> =
-            self.axes.iter().filter(|a| matches!(a.target, Target::Scenario(_))).collect();
+        let scenario_axes: Vec<&Axis> = self.axes.iter().filter(|a| matches!(a.target, Target::Scenario(_))).collect();
         let variants: u64 = scenario_axes.iter().map(|a| a.values.len() as u64).product();
         for index in 0..self.scenario_count {
             let s = self.scenario(index);

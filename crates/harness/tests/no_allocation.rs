@@ -5,8 +5,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use compare::planners::PlannerSpec;
-use world::{ObstacleSpec, Planner, Scenario, SettingValue, Settings, SimConfig, Simulator};
+use harness::registry::PlannerLabel;
+use harness::settings::Settings;
+use world::{ObstacleSpec, Planner, Scenario, SimConfig, Simulator};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -34,6 +35,9 @@ static GLOBAL: Counting = Counting;
 struct Watched<P>(P, usize);
 
 impl<P: Planner> Planner for Watched<P> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
     fn reset(&mut self, initial: &world::Observation<'_>) {
         self.0.reset(initial);
     }
@@ -65,27 +69,29 @@ fn planner_steps_do_not_allocate() {
         ],
     );
     for s in [&scenario, &pocket] {
-        for spec in PlannerSpec::ALL {
+        for spec in
+            [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED, PlannerLabel::STRAIGHT_LINE]
+        {
             // Every option that keeps state between steps, on and off.
             for on in [false, true] {
-                let settings: Settings = [
-                    ("wilschut.hessian".to_string(), SettingValue::Bool(on)),
-                    ("wilschut.fallback_ghosts".to_string(), SettingValue::Bool(on)),
-                    ("wilschut.adaptive_weights".to_string(), SettingValue::Bool(on)),
-                    ("wilschut.path_repulsion".to_string(), SettingValue::Bool(on)),
-                    ("wilschut.speed_force_scale".to_string(), SettingValue::Number(if on { 5.0 } else { 0.0 })),
-                    ("wilschut.decay".to_string(), SettingValue::Bool(true)),
-                    ("wilschut.landing_limit".to_string(), SettingValue::Bool(true)),
-                ]
-                .into_iter()
-                .collect();
-                let mut planner = Watched(spec.build(s, &settings).unwrap(), 0);
+                let settings = Settings::from_json(&serde_json::json!({
+                    "wilschut.hessian": on,
+                    "wilschut.fallback": on,
+                    "wilschut.adaptive": on,
+                    "wilschut.swept_path": on,
+                    "wilschut.force_speed": if on { serde_json::json!({"scale": 5.0}) } else { serde_json::json!(null) },
+                    "wilschut.decay": true,
+                    "wilschut.landing_limit": true,
+                }))
+                .unwrap();
+                let blueprint = spec.resolve(settings.overlays(spec.id)).unwrap();
+                let mut planner = Watched(blueprint.build(), 0);
                 let mut trace = world::Trace::new();
                 trace.records.reserve(2000);
                 let r = Simulator::run(
                     s,
                     &mut planner,
-                    SimConfig { stop_on_collision: false, ..SimConfig::default() },
+                    SimConfig { stop_on_collision: false, completion: blueprint.completion(), ..SimConfig::default() },
                     &mut trace,
                 );
                 assert!(r.steps > 50, "{spec} on {}: only {} steps", s.name, r.steps);

@@ -10,7 +10,7 @@ fn root() -> PathBuf {
 
 #[test]
 fn committed_scenarios_equal_the_generator() {
-    let built = compare::bench::build_all(&root().join("reference/golden/scenarios")).unwrap();
+    let built = studies::bundled::build_all(&root().join("reference/golden/scenarios")).unwrap();
     for s in &built {
         let path = root().join(format!("bench-scenarios/{}.json", s.name));
         let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -22,7 +22,7 @@ fn committed_scenarios_equal_the_generator() {
         );
     }
     let readme = std::fs::read_to_string(root().join("bench-scenarios/README.md")).unwrap();
-    assert_eq!(readme, compare::bench::readme(&built));
+    assert_eq!(readme, studies::bundled::readme(&built));
 }
 
 #[test]
@@ -32,7 +32,7 @@ fn every_golden_scenario_has_its_counterpart() {
     for e in std::fs::read_dir(&golden_dir).unwrap() {
         let path = e.unwrap().path();
         let golden = Scenario::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
-        let ours = compare::io::read_scenario(
+        let ours = harness::io::read_scenario(
             &root().join(format!("bench-scenarios/{}.json", golden.name)),
             &Limits::default(),
         )

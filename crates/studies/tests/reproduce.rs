@@ -3,9 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
-use compare::claims::{self, Verdict};
-use compare::reproduce;
-use compare::table::{Csv, Exporter};
+use reports::table::{Csv, Exporter};
+use studies::chapter8::{
+    self as reproduce,
+    claims::{self, Verdict},
+};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use compare::benchmarks::{self, BenchmarkRobot};
+use studies::benchmarks::{self, entrants, BenchmarkRobot};
 use world::{Motion, Vec2};
 
 fn root() -> PathBuf {
@@ -78,7 +78,7 @@ fn bad_benchmark_files_name_the_file_and_line() {
     std::fs::write(&paths, "world,path_length_m,optimal_time_s\n1,12,6\n").unwrap();
     std::fs::write(&circles, "world,x,y\n1,0,0\n").unwrap();
     let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
-    assert!(compare::error::is_input_error(&e) && format!("{e:#}").contains("expected the columns"), "{e:#}");
+    assert!(harness::error::is_input_error(&e) && format!("{e:#}").contains("expected the columns"), "{e:#}");
     std::fs::write(&circles, "world,x,y,r\n1,-2,7,0.075\n1,-2,abc,0.075\n").unwrap();
     let e = benchmarks::load_barn(&circles, &paths, &BenchmarkRobot::default()).unwrap_err();
     assert!(format!("{e:#}").contains("line 3") && format!("{e:#}").contains("`y`"), "{e:#}");
@@ -95,9 +95,9 @@ fn bad_benchmark_files_name_the_file_and_line() {
 fn the_committed_barn_results_are_current_for_the_first_worlds() {
     // The whole table takes seconds in release; the first 12 worlds show any drift.
     let worlds: Vec<_> = barn().into_iter().take(12).collect();
-    let entrants = benchmarks::entrants("barn");
-    let runs = benchmarks::run_all(&worlds, &entrants).unwrap();
-    let now = compare::table::Csv.render_rows(&benchmarks::world_table("barn", &runs));
+    let entrants = bundled_entrants("barn");
+    let runs = benchmarks::run_all(&worlds, &entrants, None).unwrap();
+    let now = reports::table::Csv.render_rows(&benchmarks::world_table("barn", &runs, &entrants));
     let committed = std::fs::read_to_string(root().join("results/benchmarks/barn/worlds.csv")).unwrap();
     for line in now.lines().skip(1) {
         assert!(
@@ -107,19 +107,20 @@ fn the_committed_barn_results_are_current_for_the_first_worlds() {
     }
 }
 
+fn bundled_entrants(benchmark: &str) -> Vec<benchmarks::Entrant> {
+    entrants::load(&root().join(entrants::default_file(benchmark))).unwrap()
+}
+
 /// Runs `wilschut/corrected` with an entrant's settings of `benchmark` on one world; returns
 /// the outcome and the largest attraction scale of the adaptive weights.
 fn corrected_on(benchmark: &str, world: &benchmarks::World, variant: &str) -> (world::Outcome, f64) {
-    use world::{Configurable, Simulator};
-    let entrant = benchmarks::entrants(benchmark)
+    use world::Simulator;
+    let entrant = bundled_entrants(benchmark)
         .into_iter()
-        .find(|e| e.spec == compare::planners::PlannerSpec::CORRECTED && e.variant == variant)
+        .find(|e| e.planner == harness::registry::PlannerLabel::CORRECTED && e.variant == variant)
         .unwrap();
-    let mut cfg = apf_wilschut::WilschutConfig::corrected();
-    for (k, v) in &entrant.settings {
-        cfg.set(k.strip_prefix("wilschut.").unwrap(), v).unwrap();
-    }
-    let mut planner = apf_wilschut::Wilschut::new(cfg);
+    let config = entrant.blueprint().unwrap().config();
+    let mut planner = apf_wilschut::Wilschut::new(serde_json::from_value(config).unwrap());
     let mut sim = Simulator::new(&world.scenario, &mut planner, world::SimConfig::default());
     let mut largest: f64 = 0.0;
     let outcome = loop {

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use compare::perfcount::{self, STEP_OBSTACLES};
+use perf::perfcount::{self, STEP_OBSTACLES};
 
 #[test]
 fn step_cost_is_linear_in_the_obstacle_count() {

@@ -70,11 +70,11 @@ pub fn check_planner_step(data: &[u8]) {
             let cfg = apf_wilschut::WilschutConfig {
                 profile,
                 hessian,
-                decay: true,
-                fallback_ghosts: hessian,
-                adaptive_weights: hessian,
-                speed_force_scale: if hessian { 5.0 } else { 0.0 },
-                path_repulsion: hessian,
+                decay: Some(apf_wilschut::Decay::default()),
+                fallback: hessian.then(apf_wilschut::Fallback::default),
+                adaptive: hessian.then(apf_wilschut::Adaptive::default),
+                force_speed: hessian.then_some(apf_wilschut::ForceSpeed { scale: 5.0 }),
+                swept_path: hessian.then(apf_wilschut::SweptPath::default),
                 ..Default::default()
             };
             let mut w = apf_wilschut::Wilschut::new(cfg);

@@ -2,9 +2,12 @@
 //! extreme but valid parameters, degenerate states, and the bounded versions of the fuzz
 //! targets (`fuzz/`), with the fuzzers' findings kept as regression cases.
 
-use compare::planners::PlannerSpec;
+use harness::registry::{Blueprint, PlannerLabel};
 use proptest::prelude::*;
-use world::{ObstacleSpec, Outcome, Planner, Scenario, Settings, SimConfig, Simulator, Trace};
+use world::{ObstacleSpec, Outcome, Planner, Scenario, SimConfig, Simulator, Trace};
+
+const ALL: [PlannerLabel; 4] =
+    [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED, PlannerLabel::STRAIGHT_LINE];
 
 mod common {
     include!("common/fuzz_step.rs");
@@ -46,7 +49,7 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
     })
 }
 
-fn check_trace(spec: PlannerSpec, s: &Scenario, trace: &Trace, r: &world::EpisodeResult) -> Result<(), TestCaseError> {
+fn check_trace(spec: PlannerLabel, s: &Scenario, trace: &Trace, r: &world::EpisodeResult) -> Result<(), TestCaseError> {
     let p = s.robot.params();
     for rec in &trace.records {
         let values = [
@@ -93,15 +96,15 @@ proptest! {
     #[test]
     fn traces_are_finite_limited_and_repeatable(s in scenario_strategy()) {
         prop_assume!(s.validate().is_ok());
-        for spec in PlannerSpec::ALL {
+        for spec in ALL {
+            let blueprint = Blueprint::default_for(spec);
+            let sim = SimConfig { completion: blueprint.completion(), ..SimConfig::default() };
             let mut trace = Trace::new();
-            let mut planner = spec.build(&s, &Settings::new()).unwrap();
-            let r = Simulator::run(&s, &mut planner, SimConfig::default(), &mut trace);
+            let r = Simulator::run(&s, &mut blueprint.build(), sim, &mut trace);
             check_trace(spec, &s, &trace, &r)?;
             // The same inputs give the same trace, bit for bit.
             let mut again = Trace::new();
-            let mut planner = spec.build(&s, &Settings::new()).unwrap();
-            Simulator::run(&s, &mut planner, SimConfig::default(), &mut again);
+            Simulator::run(&s, &mut blueprint.build(), sim, &mut again);
             prop_assert!(trace == again, "{}: two runs differ", spec);
         }
     }
@@ -150,12 +153,11 @@ fn fuzzer_findings_stay_fixed() {
 /// Every planner and profile on one hand-made observation.
 fn commands_on(obs: &world::Observation<'_>) -> Vec<(String, world::Command)> {
     let mut out = Vec::new();
-    let scenario = Scenario::report("x", vec![]);
-    for spec in PlannerSpec::ALL {
+    for spec in ALL {
         for hessian in [false, true] {
-            let settings: Settings =
-                [("wilschut.hessian".to_string(), world::SettingValue::Bool(hessian))].into_iter().collect();
-            let mut p = spec.build(&scenario, &settings).unwrap();
+            let settings =
+                harness::settings::Settings::from_assignments(&[format!("wilschut.hessian={hessian}")]).unwrap();
+            let mut p = spec.resolve(settings.overlays(spec.id)).unwrap().build();
             p.reset(obs);
             out.push((format!("{spec} hessian={hessian}"), p.command(obs)));
         }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use compare::sweep::{merge, run, RunOptions, Shard, Sweep, SweepLimits};
+use studies::sweep::{merge, run, RunOptions, Shard, Sweep, SweepLimits};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -92,7 +92,7 @@ fn shards_merge_into_the_bytes_of_one_run() {
     // A missing shard is refused.
     let e = merge(&tmp.path().join("bad"), &dirs[..2]).unwrap_err();
     assert!(format!("{e:#}").contains("exactly once"), "{e:#}");
-    assert!(compare::error::is_input_error(&e));
+    assert!(harness::error::is_input_error(&e));
 }
 
 #[test]
@@ -111,7 +111,7 @@ fn a_resumed_sweep_equals_an_uninterrupted_one() {
     std::fs::write(out.join("episodes.csv.partial"), &partial).unwrap();
     std::fs::remove_file(out.join("episodes.csv")).unwrap();
     std::fs::remove_file(out.join("summary.md")).unwrap();
-    let mut m = compare::sweep::Manifest::read(&out).unwrap().unwrap();
+    let mut m = studies::sweep::Manifest::read(&out).unwrap().unwrap();
     m.done = 100;
     m.bytes = keep as u64;
     m.complete = false;
@@ -126,7 +126,7 @@ fn a_resumed_sweep_equals_an_uninterrupted_one() {
 fn load_err(dir: &Path, body: &str) -> String {
     let p = write_spec(dir, body);
     let e = Sweep::load(&p, &SweepLimits::default()).unwrap_err();
-    assert!(compare::error::is_input_error(&e), "not an input error: {e:#}");
+    assert!(harness::error::is_input_error(&e), "not an input error: {e:#}");
     let text = format!("{e:#}");
     assert!(text.contains("spec.json"), "the message names the file: {text}");
     text
@@ -148,7 +148,7 @@ fn bad_sweep_files_get_clear_errors() {
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["dwa"]}}"#), "unknown planner \"dwa\""),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["wilschut"], "settings": {{"wilschut.alpah_v": 1}}}}"#), "unknown setting `alpah_v`"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["wilschut"], "axes": [{{"key": "alpha_v", "values": [-1]}}]}}"#), "must be zero or positive"),
-        (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "scenario.gravity", "values": [1]}}]}}"#), "unknown scenario parameter"),
+        (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "scenario.gravity", "values": [1]}}]}}"#), "scenario parameter `scenario.gravity`: unknown variant `gravity`"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "scenario.dt", "values": [0]}}]}}"#), "field `dt`: must be positive"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "scenario.obstacle_radius", "values": [0.5, 2.2]}}]}}"#), "starts inside obstacles[0]"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "k", "values": [1], "range": {{"from": 0, "to": 1, "step": 1}}}}]}}"#), "exactly one of"),
