@@ -192,11 +192,30 @@ fn median(mut xs: Vec<f64>) -> f64 {
     xs[xs.len() / 2]
 }
 
+/// What the timed sections need: the binaries and a scratch folder.
+struct BenchContext {
+    compare_bin: String,
+    workload_bin: String,
+    tmp: PathBuf,
+}
+
+impl BenchContext {
+    fn tmp(&self, name: &str) -> String {
+        self.tmp.join(name).to_string_lossy().to_string()
+    }
+}
+
+fn verdict(ok: bool) -> &'static str {
+    if ok {
+        "met"
+    } else {
+        "**missed**"
+    }
+}
+
 /// `cargo xtask bench`: runs the criterion benchmarks and the timed measurements, and writes
 /// `results/performance.md` with every target and its measured value.
-#[allow(clippy::too_many_lines)]
 fn bench(skip_criterion: bool) -> anyhow::Result<()> {
-    use std::fmt::Write as _;
     if !skip_criterion {
         let mut c = cargo();
         c.args(["bench", "-p", "perf", "--bench", "planners"]);
@@ -205,13 +224,28 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     let mut c = cargo();
     c.args(["build", "--quiet", "--release", "-p", "compare", "-p", "perf", "--bins"]);
     run(c)?;
-    let compare_bin = root().join("target/release/compare").to_string_lossy().to_string();
-    let workload_bin = root().join("target/release/perf-workload").to_string_lossy().to_string();
-    let tmp = std::env::temp_dir().join(format!("xtask-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp)?;
-    let tmp_s = |name: &str| tmp.join(name).to_string_lossy().to_string();
-
+    let ctx = BenchContext {
+        compare_bin: root().join("target/release/compare").to_string_lossy().to_string(),
+        workload_bin: root().join("target/release/perf-workload").to_string_lossy().to_string(),
+        tmp: std::env::temp_dir().join(format!("xtask-bench-{}", std::process::id())),
+    };
+    std::fs::create_dir_all(&ctx.tmp)?;
     let mut md = String::new();
+    bench_header(&mut md)?;
+    bench_steps(&mut md)?;
+    bench_episodes(&mut md)?;
+    bench_sweeps(&mut md, &ctx)?;
+    bench_pipeline(&mut md, &ctx)?;
+    bench_octave(&mut md, &ctx)?;
+    std::fs::write(root().join("results/performance.md"), &md)?;
+    let _ = std::fs::remove_dir_all(&ctx.tmp);
+    print!("{md}");
+    Ok(())
+}
+
+/// The machine, the compiler, the commit.
+fn bench_header(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
     let sh = |cmd: &[&str]| -> String {
         Command::new(cmd[0])
             .args(&cmd[1..])
@@ -246,8 +280,13 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     writeln!(md, "- commit: {}", sh(&["git", "rev-parse", "--short", "HEAD"]))?;
     writeln!(md, "- date: {}\n", sh(&["date", "-u", "+%Y-%m-%d %H:%M UTC"]))?;
 
+    Ok(())
+}
+
+/// One planner step at 1 to 300 obstacles.
+fn bench_steps(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
     // Step targets.
-    let verdict = |ok: bool| if ok { "met" } else { "**missed**" };
     writeln!(md, "## One planner step (criterion median)\n\nA robot in mid-course among `n` obstacles, many inside the influence range and approached\n(`perf::workload::crowded_scenario`).\n")?;
     writeln!(md, "| planner | 1 | 10 | 100 | 300 | target | |\n|---|---:|---:|---:|---:|---|---|")?;
     let baseline: Vec<perf::perfcount::Measurement> = serde_json::from_str(
@@ -304,6 +343,12 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
         )?;
     }
 
+    Ok(())
+}
+
+/// Whole episodes of the bundled scenarios.
+fn bench_episodes(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
     writeln!(md, "\n## Whole episodes (criterion median)\n\n| scenario | mouton | wilschut/as-printed | wilschut/corrected |\n|---|---:|---:|---:|")?;
     for s in ["ch8_1_one_obstacle", "ch8_2_2_three_obstacles", "mfile_move1_diag_headon"] {
         let t: Vec<String> = ["mouton", "wilschut_as-printed", "wilschut_corrected"]
@@ -315,6 +360,13 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
         writeln!(md, "| {s} | {} | {} | {} |", t[0], t[1], t[2])?;
     }
 
+    Ok(())
+}
+
+/// Sweep throughput, speed-up and memory.
+fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let (compare_bin, tmp_s) = (ctx.compare_bin.as_str(), |n: &str| ctx.tmp(n));
     // Sweeps.
     let one = criterion_median("sweep/random-fields-3000-episodes/1");
     let two = criterion_median("sweep/random-fields-3000-episodes/2");
@@ -325,30 +377,43 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     }
     let preset = "bench-scenarios/sweeps/random_fields.json";
     let runs: Vec<f64> = (0..3)
-        .map(|_| timed(&[&compare_bin, "sweep", preset, "--out", &tmp_s("preset"), "--quiet"]).map(|x| x.0))
+        .map(|_| timed(&[compare_bin, "sweep", preset, "--out", &tmp_s("preset"), "--quiet"]).map(|x| x.0))
         .collect::<anyhow::Result<_>>()?;
     let t_preset = median(runs);
     writeln!(md, "- the 1,000-field random sweep preset, both planners and profiles (3,000 episodes): {t_preset:.2} s (target < 5 s: {})", verdict(t_preset < 5.0))?;
     let e4 = "bench-scenarios/perf/sweep_1e4.json";
     let runs: Vec<(f64, Option<u64>)> = (0..3)
-        .map(|_| timed(&[&compare_bin, "sweep", e4, "--out", &tmp_s("e4"), "--quiet"]))
+        .map(|_| timed(&[compare_bin, "sweep", e4, "--out", &tmp_s("e4"), "--quiet"]))
         .collect::<anyhow::Result<_>>()?;
     let t4 = median(runs.iter().map(|r| r.0).collect());
     let m4 = runs[0].1;
     let singles: Vec<f64> = (0..3)
-        .map(|_| {
-            timed(&[&compare_bin, "sweep", e4, "--out", &tmp_s("e4one"), "--quiet", "--threads", "1"]).map(|x| x.0)
-        })
+        .map(|_| timed(&[compare_bin, "sweep", e4, "--out", &tmp_s("e4one"), "--quiet", "--threads", "1"]).map(|x| x.0))
         .collect::<anyhow::Result<_>>()?;
     let t4_one = median(singles);
     writeln!(md, "- 10,002 episodes on 1 thread {t4_one:.2} s, on 2 threads {t4:.2} s: parallel speed-up {:.2}× (target ≥ 1.8×: {})", t4_one / t4, verdict(t4_one / t4 >= 1.8))?;
     let (t6, m6) =
-        timed(&[&compare_bin, "sweep", "bench-scenarios/perf/sweep_1e6.json", "--out", &tmp_s("e6"), "--quiet"])?;
+        timed(&[compare_bin, "sweep", "bench-scenarios/perf/sweep_1e6.json", "--out", &tmp_s("e6"), "--quiet"])?;
     let kb = |m: Option<u64>| m.map_or("not measured".into(), |k| format!("{:.1} MB", k as f64 / 1024.0));
     writeln!(md, "- 10,002 episodes (`bench-scenarios/perf/sweep_1e4.json`): peak resident memory {}", kb(m4))?;
     writeln!(md, "- 1,000,002 episodes (`bench-scenarios/perf/sweep_1e6.json`): {t6:.1} s (target < 60 s: {}), peak resident memory {}", verdict(t6 < 60.0), kb(m6))?;
     writeln!(md, "  Memory is bounded, not quite flat: each summary group keeps at most 65,536 values per metric for its median\n  (3 groups × 8 metrics × 512 KB = 12.6 MB at most), reached from about 200,000 episodes on; beyond that it\n  stays put whatever the number of episodes. Rows are streamed to disk.")?;
 
+    Ok(())
+}
+
+/// The sweep pipeline against the bare planner, in instructions (see `perf::perfcount::pipeline`).
+fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let _ = ctx;
+    writeln!(md)?;
+    Ok(())
+}
+
+/// The report's own code in Octave against the as-printed profile.
+fn bench_octave(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let workload_bin = ctx.workload_bin.as_str();
     // The report's own code.
     writeln!(md, "\n## Against the report's own code (GNU Octave)\n")?;
     if Command::new("octave-cli").arg("--version").output().is_ok() {
@@ -372,9 +437,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
             let reps = 4000;
             let per_step = |what: &str| -> anyhow::Result<f64> {
                 let runs: Vec<f64> = (0..3)
-                    .map(|_| {
-                        timed(&[&workload_bin, what, "wilschut/as-printed", &file, &reps.to_string()]).map(|x| x.0)
-                    })
+                    .map(|_| timed(&[workload_bin, what, "wilschut/as-printed", &file, &reps.to_string()]).map(|x| x.0))
                     .collect::<anyhow::Result<_>>()?;
                 Ok(median(runs) / (f64::from(reps) * steps))
             };
@@ -400,14 +463,9 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     } else {
         writeln!(md, "`octave-cli` is not installed (`apt-get install octave`): not measured.")?;
     }
-    std::fs::write(root().join("results/performance.md"), &md)?;
-    let _ = std::fs::remove_dir_all(&tmp);
-    print!("{md}");
     Ok(())
 }
 
-/// `cargo xtask benchmarks`: every BARN and DynaBARN world, every entrant, into
-/// `results/benchmarks/`.
 fn benchmarks() -> anyhow::Result<()> {
     for name in ["barn", "dynabarn"] {
         let out = format!("results/benchmarks/{name}");

@@ -235,56 +235,11 @@ pub(crate) fn step(
     let mut gradient = (fatt1 + fatt2) + modified_frep;
 
     // EscapeForce.
-    diag.escape = None;
-    // The printed code evaluates A, B and C and then the closest obstacle every step; none has
-    // a side effect, so they are evaluated only as far as the outcome needs.
-    let a = || norm(gradient) / norm(rep_force) < cfg.escape.force_ratio;
-    let b = || {
-        let att_angle = acos_real(ddot(att_force, gradient) / (norm(att_force) * norm(gradient)));
-        let rep_angle = acos_real(ddot(rep_force, gradient) / (norm(rep_force) * norm(gradient)));
-        (att_angle - rep_angle).cos() < -cfg.escape.opposition_angle.cos()
-    };
-    let c = || rhot > cfg.escape.min_target_distance;
-    if cfg.escape.enabled && !obs.obstacles.is_empty() && a() && b() && c() {
-        let mut rhos = Real::INFINITY;
-        let mut q = 0;
-        for (i, o) in obs.obstacles.iter().enumerate() {
-            let dist = norm(o.position - p);
-            if rhos > dist {
-                rhos = dist;
-                q = i;
-            }
-        }
-        // `Re_velocities(:,q)` is one column early (defect 4): the target's for q = 1.
-        let rv_q = if q == 0 { rv_target } else { obs.obstacles[q - 1].velocity - v };
-        let n_q = normal(obs.obstacles[q].position - p);
-        let vro = ddot(rv_q, n_q);
-        // `vro^2/2*Robot(10)` is (vro²/2)·a_max (defect 3).
-        let rhom = mpow(vro, 2.0) / 2.0 * robot_a_max;
-        let d_ot = (obs.obstacles[q].position - p) - d_target;
-        if rhot > norm(d_ot) {
-            let n_frep = unit_direction(rep_force);
-            let mut np_frep = vec2(n_frep.y, -n_frep.x);
-            let angle = acos_real(ddot(v, np_frep) / (norm(v) * norm(np_frep)));
-            if cfg.escape.flip_as_printed || angle > 0.5 * std::f64::consts::PI {
-                np_frep = -np_frep;
-            }
-            // Hard-coded for the 5 m field (defect 6).
-            let margin = cfg.escape.boundary_margin;
-            if p.x < margin {
-                np_frep.x = np_frep.x.abs();
-            } else if p.x > 5.0 - margin {
-                np_frep.x = -np_frep.x.abs();
-            } else if p.y < margin {
-                np_frep.y = np_frep.y.abs();
-            } else if p.y > 5.0 - margin {
-                np_frep.y = -np_frep.y.abs();
-            }
-            let z = norm(rep_force).ln() / 10f64.ln();
-            let es = (mpow(cfg.escape.weight_base, z) * (1.0 / mpow(rhos - rhor - rhom, 2.0))) * np_frep;
-            gradient += es;
-            diag.escape = Some(es);
-        }
+    let fields = FieldForces { attractive: att_force, repulsive: rep_force, field: gradient };
+    let target = TargetColumn { difference: d_target, relative_velocity: rv_target, distance: rhot };
+    diag.escape = escape_force(cfg, obs, &fields, &target);
+    if let Some(es) = diag.escape {
+        gradient += es;
     }
     diag.attractive = att_force;
     diag.repulsive = rep_force;
@@ -298,6 +253,78 @@ pub(crate) fn step(
     let dv = -v + vdes;
     let tau0 = obs.limits.mass * robot_a_max;
     tau0 * (dv / norm(dv).max(0.000001))
+}
+
+/// The attractive and repulsive forces of a step and their sum (after the Hessian).
+struct FieldForces {
+    attractive: Vec2,
+    repulsive: Vec2,
+    field: Vec2,
+}
+
+/// The target's column: robot-to-target vector, relative velocity, distance.
+struct TargetColumn {
+    difference: Vec2,
+    relative_velocity: Vec2,
+    distance: Real,
+}
+
+/// The printed `EscapeForce`: the force it adds to the field this step, if any.
+fn escape_force(cfg: &WilschutConfig, obs: &Observation<'_>, f: &FieldForces, t: &TargetColumn) -> Option<Vec2> {
+    let p = obs.robot.position;
+    let v = obs.robot.velocity;
+    let (att_force, rep_force, gradient) = (f.attractive, f.repulsive, f.field);
+    let (d_target, rv_target, rhot) = (t.difference, t.relative_velocity, t.distance);
+    // The printed code evaluates A, B and C and then the closest obstacle every step; none has
+    // a side effect, so they are evaluated only as far as the outcome needs.
+    let a = || norm(gradient) / norm(rep_force) < cfg.escape.force_ratio;
+    let b = || {
+        let att_angle = acos_real(ddot(att_force, gradient) / (norm(att_force) * norm(gradient)));
+        let rep_angle = acos_real(ddot(rep_force, gradient) / (norm(rep_force) * norm(gradient)));
+        (att_angle - rep_angle).cos() < -cfg.escape.opposition_angle.cos()
+    };
+    let c = || rhot > cfg.escape.min_target_distance;
+    if !(cfg.escape.enabled && !obs.obstacles.is_empty() && a() && b() && c()) {
+        return None;
+    }
+    let mut rhos = Real::INFINITY;
+    let mut q = 0;
+    for (i, o) in obs.obstacles.iter().enumerate() {
+        let dist = norm(o.position - p);
+        if rhos > dist {
+            rhos = dist;
+            q = i;
+        }
+    }
+    // `Re_velocities(:,q)` is one column early (defect 4): the target's for q = 1.
+    let rv_q = if q == 0 { rv_target } else { obs.obstacles[q - 1].velocity - v };
+    let n_q = normal(obs.obstacles[q].position - p);
+    let vro = ddot(rv_q, n_q);
+    // `vro^2/2*Robot(10)` is (vro²/2)·a_max (defect 3).
+    let rhom = mpow(vro, 2.0) / 2.0 * obs.limits.a_max;
+    let d_ot = (obs.obstacles[q].position - p) - d_target;
+    if rhot <= norm(d_ot) {
+        return None;
+    }
+    let n_frep = unit_direction(rep_force);
+    let mut np_frep = vec2(n_frep.y, -n_frep.x);
+    let angle = acos_real(ddot(v, np_frep) / (norm(v) * norm(np_frep)));
+    if cfg.escape.flip_as_printed || angle > 0.5 * std::f64::consts::PI {
+        np_frep = -np_frep;
+    }
+    // Hard-coded for the 5 m field (defect 6).
+    let margin = cfg.escape.boundary_margin;
+    if p.x < margin {
+        np_frep.x = np_frep.x.abs();
+    } else if p.x > 5.0 - margin {
+        np_frep.x = -np_frep.x.abs();
+    } else if p.y < margin {
+        np_frep.y = np_frep.y.abs();
+    } else if p.y > 5.0 - margin {
+        np_frep.y = -np_frep.y.abs();
+    }
+    let z = norm(rep_force).ln() / 10f64.ln();
+    Some((mpow(cfg.escape.weight_base, z) * (1.0 / mpow(rhos - cfg.rho_r - rhom, 2.0))) * np_frep)
 }
 
 /// The printed `Hessian_Local` (appendix pp. 69-71) with its lost correction reconstructed as

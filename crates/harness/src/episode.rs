@@ -37,7 +37,6 @@ pub struct Recording {
 
 impl Recording {
     /// Steps whose flags include the one the planner calls `name` (`"ghost"`).
-    #[must_use]
     pub fn flagged(&self, name: &str) -> impl Iterator<Item = &world::StepRecord> + '_ {
         let bit = self.flag_names.iter().find(|(_, n)| *n == name).map(|(f, _)| *f);
         self.trace.records.iter().filter(move |r| bit.is_some_and(|b| r.flags.contains(b)))

@@ -20,8 +20,11 @@ pub struct SweepRow {
     pub metrics: MetricRow,
 }
 
+/// How a summarised metric is read from a row.
+type Metric = fn(&MetricRow) -> Option<f64>;
+
 /// The metrics summarised, with their names in `summary.csv`.
-const SUMMARISED: &[(&str, fn(&MetricRow) -> Option<f64>)] = &[
+const SUMMARISED: &[(&str, Metric)] = &[
     ("completion_time_s", |m| m.completion_time),
     ("path_length_m", |m| m.path_length),
     ("average_speed_m_s", |m| m.average_speed),

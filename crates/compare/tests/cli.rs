@@ -1,0 +1,73 @@
+//! Any registered planner is reachable from every command: `run`, a sweep, the benchmarks.
+//! The trivial `straight-line` planner shows it; `compare planners` lists the registry.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn compare(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_compare")).args(args).current_dir(root()).output().unwrap()
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).to_string()
+}
+
+#[test]
+fn the_registry_is_listed_and_configurations_print_with_settings() {
+    let list = ok(&compare(&["planners"]));
+    assert_eq!(list, "mouton\nwilschut (profiles: corrected, as-printed)\nstraight-line\n");
+    let config = ok(&compare(&["planners", "wilschut/as-printed", "--set", "adaptive.rate=0.2"]));
+    let v: serde_json::Value = serde_json::from_str(&config).unwrap();
+    assert_eq!(v["profile"], "as-printed");
+    assert_eq!(v["adaptive"]["rate"], 0.2);
+    assert_eq!(v["adaptive"]["max"], 4.0, "the other constants keep their defaults");
+    let bad = compare(&["planners", "straight-line", "--set", "k=1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown setting `k`"));
+}
+
+#[test]
+fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
+    let tmp = tempfile::tempdir().unwrap();
+    // run: through the obstacle of 8.1, which it does not avoid.
+    let table = ok(&compare(&["run", "bench-scenarios/ch8_1_one_obstacle.json", "--planner", "straight-line"]));
+    assert!(table.contains("| outcome                | collided |"), "{table}");
+    // A sweep beside Wilschut's planner.
+    let spec = tmp.path().join("sweep.json");
+    let scenario = root().join("bench-scenarios/s7_3_target_approach.json");
+    std::fs::write(
+        &spec,
+        format!(
+            r#"{{"name": "line", "scenarios": [{{"file": "{}"}}], "planners": ["straight-line", "wilschut"]}}"#,
+            scenario.display()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("sweep");
+    ok(&compare(&["sweep", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]));
+    let episodes = std::fs::read_to_string(out.join("episodes.csv")).unwrap();
+    let rows: Vec<&str> = episodes.lines().skip(1).collect();
+    assert!(rows[0].starts_with("0,s7_3_target_approach,straight-line,-,reached,"), "{}", rows[0]);
+    assert!(rows[1].starts_with("1,s7_3_target_approach,wilschut,corrected,reached,"), "{}", rows[1]);
+    // BARN, on two worlds of our own: a planner no entrant names joins as `plain`.
+    let circles = tmp.path().join("circles.csv");
+    let paths = tmp.path().join("paths.csv");
+    std::fs::write(&circles, "world,x,y,r\n1,-2.25,8,0.075\n2,-1,8,0.075\n").unwrap();
+    std::fs::write(&paths, "world,path_length_m,optimal_time_s\n1,10,5\n2,10,5\n").unwrap();
+    let bench = tmp.path().join("barn");
+    let args = ["barn", "--worlds", circles.to_str().unwrap(), "--paths", paths.to_str().unwrap()];
+    let table = ok(&compare(
+        &[&args[..], &["--out", bench.to_str().unwrap(), "--planner", "straight-line", "--planner", "mouton"]].concat(),
+    ));
+    assert!(table.contains("| straight-line | plain   |      2 |"), "{table}");
+    assert!(table.contains("| mouton        | plain   |      2 |"), "{table}");
+    let worlds = std::fs::read_to_string(bench.join("worlds.csv")).unwrap();
+    // World 1 has a cylinder on the straight line; world 2 does not.
+    assert!(worlds.contains("1,straight-line,plain,collided,0,1,"), "{worlds}");
+    assert!(worlds.contains("2,straight-line,plain,reached,1,0,"), "{worlds}");
+}
