@@ -85,11 +85,38 @@ impl RandomFields {
         Ok(())
     }
 
+    /// Whether every field of the family is within `limits`. With [`RandomFields::check`],
+    /// this is all it takes for every field to be valid: the field, the robot, the target and
+    /// the time step are the report's, every radius and speed lies in a checked range, and no
+    /// obstacle is placed within its radius (plus `clearance`) of the start or the target.
+    pub fn check_limits(&self, at: &str, limits: &world::Limits) -> Result<(), String> {
+        if self.obstacles[1] as usize > limits.max_obstacles {
+            let why = format!("{} obstacles exceed the limit of {}", self.obstacles[1], limits.max_obstacles);
+            return Err(format!("{at}.obstacles: {why}"));
+        }
+        if self.max_steps == 0 || self.max_steps > limits.max_steps {
+            return Err(format!("{at}.max_steps: must lie in 1..={}", limits.max_steps));
+        }
+        Ok(())
+    }
+
+    /// The name of field `i` of the family of `seed`: `random-SEED-IIIII`.
+    #[must_use]
+    pub fn name(seed: u64, i: u64) -> impl std::fmt::Display {
+        struct Name(u64, u64);
+        impl std::fmt::Display for Name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "random-{}-{:05}", self.0, self.1)
+            }
+        }
+        Name(seed, i)
+    }
+
     /// The `i`-th field of the family.
     #[must_use]
     pub fn generate(&self, i: u64) -> Scenario {
         let mut rng = SplitMix64(self.seed ^ i.wrapping_mul(0xD1B5_4A32_D192_ED03));
-        let mut s = Scenario::report(&format!("random-{}-{i:05}", self.seed), vec![]);
+        let mut s = Scenario::report(&RandomFields::name(self.seed, i).to_string(), vec![]);
         s.max_steps = self.max_steps;
         s.source = format!("random obstacle field {i} of seed {}", self.seed);
         let span = u64::from(self.obstacles[1] - self.obstacles[0]) + 1;
@@ -113,5 +140,34 @@ impl RandomFields {
             }
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_field_of_a_checked_family_is_valid() {
+        // What lets a sweep skip validating each generated field.
+        let family = RandomFields {
+            count: 2000,
+            seed: 3,
+            obstacles: [0, 40],
+            radius: [0.05, 1.5],
+            moving_fraction: 0.5,
+            speed: [0.0, 5.0],
+            clearance: 0.0,
+            max_steps: 10,
+        };
+        family.check("f").unwrap();
+        family.check_limits("f", &world::Limits::default()).unwrap();
+        for i in 0..family.count {
+            let s = family.generate(i);
+            s.validate().unwrap_or_else(|e| panic!("field {i}: {e}"));
+            assert_eq!(s.name, RandomFields::name(3, i).to_string());
+        }
+        let tight = world::Limits { max_obstacles: 10, max_steps: 5 };
+        assert!(family.check_limits("f", &tight).unwrap_err().contains("f.obstacles: 40 obstacles exceed"));
     }
 }

@@ -30,8 +30,9 @@ fn episodes(c: &mut Criterion) {
         for spec in [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED] {
             let mut trace = Trace::new();
             let mut ws = MetricsWorkspace::new();
+            let blueprint = workload::blueprint_for(&scenario, spec);
             g.bench_function(BenchmarkId::new(spec.to_string(), name), |b| {
-                b.iter(|| workload::episode(&scenario, spec, &mut trace, &mut ws))
+                b.iter(|| workload::episode(&scenario, &blueprint, &mut trace, &mut ws))
             });
         }
     }

@@ -68,6 +68,14 @@ pub fn benches(scenarios: &Path) -> Vec<Bench> {
             });
         }
     }
+    // The whole sweep pipeline (`compare sweep` on one thread) around the as-printed profile.
+    out.push(Bench {
+        name: "sweep/wilschut/as-printed".into(),
+        args: vec!["sweep".into(), "wilschut/as-printed".into()],
+        small: 20,
+        large: 80,
+        unit: "episode",
+    });
     for p in planners {
         out.push(Bench {
             name: format!("fields/{p}"),
@@ -135,4 +143,87 @@ mod tests {
         let quad: Vec<(f64, f64)> = [1.0, 10.0, 100.0, 300.0].iter().map(|&x| (x, 500.0 + 0.5 * x * x)).collect();
         assert!((slope_ratio(&quad) - 400.0 / 110.0).abs() < 1e-9);
     }
+}
+
+/// What a sweep costs per simulated step against what the planner alone costs in it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PipelineCost {
+    /// Simulated steps of the larger sweep beyond the smaller.
+    pub steps: u64,
+    /// Instructions of the whole `compare sweep` process per step (start-up cancels out).
+    pub per_step: f64,
+    /// Instructions inside the planner's `command` per step.
+    pub planner_per_step: f64,
+}
+
+impl PipelineCost {
+    /// The whole pipeline over the bare planner.
+    #[must_use]
+    pub fn ratio(&self) -> f64 {
+        self.per_step / self.planner_per_step
+    }
+}
+
+/// The sweep of [`pipeline`]: report-style random fields (the report's 5 m field, 1 to 12
+/// obstacles, a quarter of them moving) with the as-printed profile.
+#[must_use]
+pub fn pipeline_spec(count: u64) -> String {
+    format!(
+        r#"{{"name": "pipeline", "scenarios": [{{"random": {{"count": {count}, "seed": 2011, "obstacles": [1, 12], "moving_fraction": 0.25}}}}], "planners": ["wilschut/as-printed"]}}"#
+    )
+}
+
+/// One `compare sweep` of `count` fields on one thread under callgrind: total instructions,
+/// instructions inside the planner's `command`, simulated steps.
+fn pipeline_run(compare: &Path, dir: &Path, count: u64) -> anyhow::Result<(u64, u64, u64)> {
+    let spec = dir.join(format!("pipeline-{count}.json"));
+    std::fs::write(&spec, pipeline_spec(count))?;
+    let out = dir.join(format!("pipeline-{count}"));
+    let profile = dir.join(format!("callgrind-{count}.out"));
+    let run = Command::new("valgrind")
+        .args(["--tool=callgrind"])
+        .arg(format!("--callgrind-out-file={}", profile.display()))
+        .arg(compare)
+        .args(["sweep", &spec.to_string_lossy(), "--threads", "1", "--quiet", "--out", &out.to_string_lossy()])
+        .output()
+        .context("running valgrind (install it: apt-get install valgrind)")?;
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    if !run.status.success() {
+        bail!("compare sweep failed under valgrind: {stderr}");
+    }
+    let total: u64 = stderr
+        .lines()
+        .find_map(|l| l.split("Collected :").nth(1))
+        .with_context(|| format!("no instruction count in valgrind's output: {stderr}"))?
+        .trim()
+        .parse()?;
+    let annotated = Command::new("callgrind_annotate").args(["--inclusive=yes", "--auto=no"]).arg(&profile).output()?;
+    let text = String::from_utf8_lossy(&annotated.stdout);
+    // The inclusive cost of the planner's `command` is the largest count on a line naming it
+    // (the others are its parts, attributed to the files they were inlined from).
+    let planner: u64 = text
+        .lines()
+        .filter(|l| l.contains("<apf_wilschut::Wilschut as world::planner::Planner>::command"))
+        .filter_map(|l| l.split_whitespace().next()?.replace(',', "").parse::<u64>().ok())
+        .max()
+        .context("no planner command in callgrind_annotate's output")?;
+    let episodes = std::fs::read_to_string(out.join("episodes.csv"))?;
+    let mut lines = episodes.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let column = header.iter().position(|h| *h == "steps").context("episodes.csv has no steps column")?;
+    let steps = lines.map(|l| l.split(',').nth(column).unwrap_or("0").parse::<u64>().unwrap_or(0)).sum();
+    Ok((total, planner, steps))
+}
+
+/// The sweep pipeline's cost per step against the bare planner's, from two sweeps of `small`
+/// and `large` fields (the first fields of both are the same, so start-up cancels out).
+pub fn pipeline(compare: &Path, dir: &Path, small: u64, large: u64) -> anyhow::Result<PipelineCost> {
+    let (t0, p0, s0) = pipeline_run(compare, dir, small)?;
+    let (t1, p1, s1) = pipeline_run(compare, dir, large)?;
+    let steps = s1 - s0;
+    Ok(PipelineCost {
+        steps,
+        per_step: (t1 as f64 - t0 as f64) / steps as f64,
+        planner_per_step: (p1 as f64 - p0 as f64) / steps as f64,
+    })
 }

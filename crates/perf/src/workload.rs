@@ -38,11 +38,16 @@ pub fn crowded_scenario(n: usize) -> Scenario {
     s
 }
 
-/// The planner of `label` with the scenario's own settings, and the simulator's options for it.
+/// The configuration of `label` with the scenario's own settings, resolved once, as the
+/// harness does for every job of a study.
 #[must_use]
-pub fn planner_for(scenario: &Scenario, label: PlannerLabel) -> (Box<dyn Planner + Send>, SimConfig) {
-    let blueprint: Blueprint =
-        label.resolve(scenario.settings.get(label.id.as_str())).expect("the bundled settings are valid");
+pub fn blueprint_for(scenario: &Scenario, label: PlannerLabel) -> Blueprint {
+    label.resolve(scenario.settings.get(label.id.as_str())).expect("the bundled settings are valid")
+}
+
+/// A planner of `blueprint`, and the simulator's options for it.
+#[must_use]
+pub fn planner_for(blueprint: &Blueprint) -> (Box<dyn Planner + Send>, SimConfig) {
     (blueprint.build(), SimConfig { completion: blueprint.completion(), ..SimConfig::default() })
 }
 
@@ -67,7 +72,7 @@ impl StepBench {
     #[must_use]
     pub fn new(label: PlannerLabel, obstacles: usize) -> Self {
         let scenario = crowded_scenario(obstacles);
-        let (mut planner, config) = planner_for(&scenario, label);
+        let (mut planner, config) = planner_for(&blueprint_for(&scenario, label));
         let sim = Simulator::new(&scenario, &mut planner, config);
         drop(sim);
         let params = scenario.robot.params();
@@ -97,17 +102,18 @@ impl StepBench {
     }
 }
 
-/// A whole episode with metrics; the checksum is steps + path length.
-pub fn episode(scenario: &Scenario, label: PlannerLabel, trace: &mut Trace, ws: &mut MetricsWorkspace) -> f64 {
-    let (mut planner, config) = planner_for(scenario, label);
+/// A whole episode with metrics, a planner built from `blueprint`; the checksum is steps +
+/// path length.
+pub fn episode(scenario: &Scenario, blueprint: &Blueprint, trace: &mut Trace, ws: &mut MetricsWorkspace) -> f64 {
+    let (mut planner, config) = planner_for(blueprint);
     let (_, m) = run_episode(scenario, &mut planner, config, trace, ws);
     m.steps as f64 + m.path_length
 }
 
 /// A whole episode, planner and simulator only (no metrics); the checksum is steps plus the
 /// final distance to the target.
-pub fn simulate(scenario: &Scenario, label: PlannerLabel, trace: &mut Trace) -> f64 {
-    let (mut planner, config) = planner_for(scenario, label);
+pub fn simulate(scenario: &Scenario, blueprint: &Blueprint, trace: &mut Trace) -> f64 {
+    let (mut planner, config) = planner_for(blueprint);
     let r = Simulator::run(scenario, &mut planner, config, trace);
     r.steps as f64 + r.final_distance
 }
@@ -117,4 +123,33 @@ pub fn simulate(scenario: &Scenario, label: PlannerLabel, trace: &mut Trace) -> 
 pub fn random_fields(count: u64) -> Vec<Scenario> {
     let spec = RandomFields::preset(count);
     (0..count).map(|i| spec.generate(i)).collect()
+}
+
+/// A whole `compare sweep` of `count` report-style random fields (1 to 12 obstacles, a quarter
+/// moving) with one planner on one thread, files written: the pipeline around the planner
+/// (trace, metrics, rows, summary) as a user runs it. The checksum is the total of the steps.
+pub fn sweep(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
+    use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
+    let dir = std::env::temp_dir().join(format!("perf-workload-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let spec = dir.join("sweep.json");
+    let text = crate::perfcount::pipeline_spec(count).replace("wilschut/as-printed", &label.to_string());
+    std::fs::write(&spec, text)?;
+    let sweep = Sweep::load(&spec, &SweepLimits::default())?;
+    let out = dir.join("out");
+    let opts = RunOptions {
+        out: out.clone(),
+        shard: Shard::ALL,
+        threads: Some(1),
+        resume: false,
+        batch: 2048,
+        progress: false,
+    };
+    studies::sweep::run(&sweep, &opts)?;
+    let episodes = std::fs::read_to_string(out.join("episodes.csv"))?;
+    let mut lines = episodes.lines();
+    let column = lines.next().unwrap_or("").split(',').position(|h| h == "steps").unwrap_or(0);
+    let steps: u64 = lines.filter_map(|l| l.split(',').nth(column)?.parse::<u64>().ok()).sum();
+    std::fs::remove_dir_all(&dir)?;
+    Ok(steps as f64)
 }

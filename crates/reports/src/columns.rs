@@ -124,6 +124,47 @@ impl MetricRow {
         ]
     }
 
+    /// Hands each machine-readable field (as [`Cell::raw`] writes it) to `emit`, in column
+    /// order, formatting into `buffer` instead of allocating a string per field.
+    pub fn write_fields(&self, buffer: &mut String, mut emit: impl FnMut(&str)) {
+        use std::fmt::Write as _;
+        enum F<'a> {
+            Text(&'a str),
+            Real(Option<f64>),
+            Int(u64),
+        }
+        let flag = |b: bool| F::Text(if b { "1" } else { "0" });
+        let fields = [
+            F::Text(self.outcome.as_str()),
+            flag(self.reached),
+            flag(self.collided),
+            F::Real(self.completion_time),
+            F::Int(self.steps),
+            F::Real(self.path_length),
+            F::Real(self.average_speed),
+            F::Real(self.min_clearance),
+            F::Real(self.ldlj),
+            F::Real(self.sparc),
+            F::Int(self.speed_peaks),
+            F::Int(self.acceleration_reversals),
+            F::Real(self.time_outside),
+        ];
+        for f in fields {
+            buffer.clear();
+            match f {
+                F::Text(t) => buffer.push_str(t),
+                F::Real(Some(v)) => {
+                    let _ = write!(buffer, "{v}");
+                }
+                F::Real(None) => {}
+                F::Int(i) => {
+                    let _ = write!(buffer, "{i}");
+                }
+            }
+            emit(buffer);
+        }
+    }
+
     /// Reads the machine-readable fields of [`METRIC_COLUMNS`], in that order.
     pub fn parse<'a>(fields: impl IntoIterator<Item = &'a str>) -> Result<MetricRow, String> {
         let f: Vec<&str> = fields.into_iter().collect();
@@ -189,6 +230,9 @@ mod tests {
         };
         let raw: Vec<String> = row.cells().iter().map(Cell::raw).collect();
         assert_eq!(MetricRow::parse(raw.iter().map(String::as_str)).unwrap(), row);
+        let mut written = Vec::new();
+        row.write_fields(&mut String::new(), |f| written.push(f.to_string()));
+        assert_eq!(written, raw, "the allocation-free writer writes what the cells do");
         assert!(MetricRow::parse(["reached"]).is_err());
     }
 }

@@ -149,8 +149,14 @@ impl MetricsWorkspace {
         // Bins up to the cut-off: f = k·df <= fc.
         let last_bin = ((c.sparc_cutoff / df).floor() as usize).min(nfft - 1);
         let mag = |k: usize| magnitude_sq(k).sqrt() / peak;
-        let lo = (0..=last_bin).find(|&k| mag(k) >= c.sparc_threshold)?;
-        let hi = (lo..=last_bin).rev().find(|&k| mag(k) >= c.sparc_threshold)?;
+        // A bin whose squared magnitude is clearly below (threshold · peak)² is below the
+        // threshold whatever the rounding of the square root and the division, so the exact
+        // test is made only near the threshold: the same bins, without a root for each.
+        let level = c.sparc_threshold * peak;
+        let clearly_below = if level > 0.0 { level * level * (1.0 - 1e-9) } else { Real::NEG_INFINITY };
+        let above = |k: usize| magnitude_sq(k) >= clearly_below && mag(k) >= c.sparc_threshold;
+        let lo = (0..=last_bin).find(|&k| above(k))?;
+        let hi = (lo..=last_bin).rev().find(|&k| above(k))?;
         if hi == lo {
             return Some(0.0);
         }

@@ -5,6 +5,7 @@
 //! perf-workload episode PLANNER SCENARIO.json REPEATS     (with metrics)
 //! perf-workload simulate PLANNER SCENARIO.json REPEATS    (planner and simulator only)
 //! perf-workload fields PLANNER COUNT
+//! perf-workload sweep PLANNER COUNT                       (the whole sweep pipeline, 1 thread)
 //! ```
 //!
 //! Each prints a checksum of what it computed, so that a workload that stops doing its work
@@ -30,19 +31,23 @@ fn run(args: &[String]) -> anyhow::Result<f64> {
             let scenario = harness::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
             let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
             let repeats: u64 = arg(3)?.parse()?;
-            Ok((0..repeats).map(|_| workload::episode(&scenario, spec, &mut trace, &mut ws)).sum())
+            let blueprint = workload::blueprint_for(&scenario, spec);
+            Ok((0..repeats).map(|_| workload::episode(&scenario, &blueprint, &mut trace, &mut ws)).sum())
         }
         "simulate" => {
             let scenario = harness::io::read_scenario(Path::new(arg(2)?), &Limits::default())?;
             let mut trace = Trace::new();
             let repeats: u64 = arg(3)?.parse()?;
-            Ok((0..repeats).map(|_| workload::simulate(&scenario, spec, &mut trace)).sum())
+            let blueprint = workload::blueprint_for(&scenario, spec);
+            Ok((0..repeats).map(|_| workload::simulate(&scenario, &blueprint, &mut trace)).sum())
         }
         "fields" => {
             let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
             let fields = workload::random_fields(arg(2)?.parse()?);
-            Ok(fields.iter().map(|s| workload::episode(s, spec, &mut trace, &mut ws)).sum())
+            let blueprint = harness::registry::Blueprint::default_for(spec);
+            Ok(fields.iter().map(|s| workload::episode(s, &blueprint, &mut trace, &mut ws)).sum())
         }
+        "sweep" => workload::sweep(spec, arg(2)?.parse()?),
         other => anyhow::bail!("unknown workload {other:?}"),
     }
 }
@@ -55,7 +60,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}\nusage: perf-workload step|episode|fields PLANNER ARG COUNT");
+            eprintln!("error: {e:#}\nusage: perf-workload step|episode|simulate|fields|sweep PLANNER ARG COUNT");
             ExitCode::from(2)
         }
     }

@@ -10,7 +10,7 @@ use harness::error::{input, input_in};
 use harness::executor::{self, Episode, Sink};
 use harness::io;
 use reports::columns::{MetricRow, METRIC_COLUMNS};
-use reports::table::{machine_name, Cell, Csv, Exporter, Markdown};
+use reports::table::{machine_name, Csv, Exporter, Markdown};
 use serde::{Deserialize, Serialize};
 
 use super::plan::{ShardJobs, Sweep};
@@ -152,29 +152,53 @@ impl Sweep {
         self.axes.iter().map(|a| a.key.clone()).collect()
     }
 
-    /// The row of cell `cell`.
-    fn row(&self, cell: u64, episode: &Episode) -> SweepRow {
-        let c = self.decode(cell);
+    /// The summary group of cell `c`: its planner and axis values, numbered.
+    fn group_ordinal(&self, c: &super::plan::Cell) -> u64 {
+        let axes = self.axes.iter().zip(&c.digits);
+        axes.fold(c.planner as u64, |n, (a, d)| n * a.values.len() as u64 + *d as u64)
+    }
+
+    fn group_key(&self, c: &super::plan::Cell) -> Vec<String> {
         let label = self.planners[c.planner];
-        SweepRow {
-            cell,
-            scenario: self.scenario_name(&c),
-            planner: label.id.as_str().to_string(),
-            profile: label.profile_name().to_string(),
-            axes: self.axes.iter().zip(&c.digits).map(|(a, d)| a.values[*d].text.clone()).collect(),
-            metrics: MetricRow::from(&episode.metrics),
+        let mut key = vec![label.id.as_str().to_string(), label.profile_name().to_string()];
+        key.extend(self.axes.iter().zip(&c.digits).map(|(a, d)| a.values[*d].text.clone()));
+        key
+    }
+
+    /// Writes the row of cell `cell` into `out`, formatting through `buffer`.
+    fn write_row(
+        &self,
+        out: &mut csv::Writer<Vec<u8>>,
+        buffer: &mut String,
+        cell: u64,
+        c: &super::plan::Cell,
+        metrics: &MetricRow,
+    ) -> csv::Result<()> {
+        use std::fmt::Write as _;
+        let label = self.planners[c.planner];
+        buffer.clear();
+        let _ = write!(buffer, "{cell}");
+        out.write_field(buffer.as_str())?;
+        buffer.clear();
+        self.write_scenario_name(buffer, c);
+        out.write_field(buffer.as_str())?;
+        out.write_field(label.id.as_str())?;
+        out.write_field(label.profile_name())?;
+        for (a, d) in self.axes.iter().zip(&c.digits) {
+            out.write_field(&a.values[*d].text)?;
         }
+        let mut result = Ok(());
+        metrics.write_fields(buffer, |f| {
+            if result.is_ok() {
+                result = out.write_field(f);
+            }
+        });
+        result?;
+        out.write_record(None::<&[u8]>)
     }
 }
 
 impl SweepRow {
-    fn record(&self) -> csv::StringRecord {
-        let mut fields = vec![self.cell.to_string(), self.scenario.clone(), self.planner.clone(), self.profile.clone()];
-        fields.extend(self.axes.iter().cloned());
-        fields.extend(self.metrics.cells().iter().map(Cell::raw));
-        csv::StringRecord::from(fields)
-    }
-
     /// Reads a row of a file with `axes` axis columns.
     fn from_record(r: &csv::StringRecord, axes: usize) -> anyhow::Result<SweepRow> {
         let field = |i: usize| r.get(i).unwrap_or("").to_string();
@@ -225,15 +249,19 @@ struct SweepSink<'a> {
     out: &'a Path,
     file: fs::File,
     buffer: csv::Writer<Vec<u8>>,
+    /// Where numbers are formatted before they go into `buffer`.
+    text: String,
     summary: SummaryBuilder,
     manifest: Manifest,
 }
 
 impl Sink for SweepSink<'_> {
     fn push(&mut self, episode: Episode) -> anyhow::Result<()> {
-        let row = self.sweep.row(self.shard.cell(episode.index), &episode);
-        self.summary.push(&row);
-        self.buffer.write_record(&row.record())?;
+        let cell = self.shard.cell(episode.index);
+        let c = self.sweep.decode(cell);
+        let metrics = MetricRow::from(&episode.metrics);
+        self.summary.push_numbered(self.sweep.group_ordinal(&c), || self.sweep.group_key(&c), &metrics);
+        self.sweep.write_row(&mut self.buffer, &mut self.text, cell, &c, &metrics)?;
         Ok(())
     }
 
@@ -321,8 +349,16 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         .append(true)
         .open(&partial_path)
         .with_context(|| format!("{}: cannot open", partial_path.display()))?;
-    let mut sink =
-        SweepSink { sweep, shard: opts.shard, out: &opts.out, file, buffer: csv_writer(), summary, manifest };
+    let mut sink = SweepSink {
+        sweep,
+        shard: opts.shard,
+        out: &opts.out,
+        file,
+        buffer: csv_writer(),
+        text: String::new(),
+        summary,
+        manifest,
+    };
     let options = executor::Options {
         threads: opts.threads,
         batch: opts.batch,

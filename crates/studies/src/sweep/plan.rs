@@ -188,6 +188,7 @@ fn read_blocks(spec: &SweepSpec, base: &Path, limits: &SweepLimits) -> anyhow::R
             }
             ScenarioSource::Random(r) => {
                 r.check(&format!("{at}.random")).map_err(input)?;
+                r.check_limits(&format!("{at}.random"), &limits.scenario).map_err(input)?;
                 if r.count > limits.max_cells {
                     let why = format!("{} fields exceed the cell limit of {}", r.count, limits.max_cells);
                     return Err(input(format!("{at}.random.count: {why}")));
@@ -359,6 +360,12 @@ impl Sweep {
         let scenario_axes: Vec<&Axis> = self.axes.iter().filter(|a| matches!(a.target, Target::Scenario(_))).collect();
         let variants: u64 = scenario_axes.iter().map(|a| a.values.len() as u64).product();
         for index in 0..self.scenario_count {
+            // A generated field is valid by construction (`RandomFields::check_limits`); only
+            // what the scenario axes make of it needs checking.
+            let generated = matches!(self.blocks_at(index).0, Block::Random(_));
+            if generated && scenario_axes.is_empty() {
+                continue;
+            }
             let s = self.scenario(index);
             s.validate_with(&limits.scenario).map_err(|e| input(format!("scenario {}: {e}", s.name)))?;
             for k in 0..variants {
@@ -453,11 +460,14 @@ impl Sweep {
         Cell { scenario: rest / self.planners.len() as u64, planner, digits }
     }
 
-    /// The scenario name of cell `c`.
-    pub(crate) fn scenario_name(&self, c: &Cell) -> String {
+    /// Writes the scenario name of cell `c` (as [`RandomFields::generate`] names it).
+    pub(crate) fn write_scenario_name(&self, out: &mut String, c: &Cell) {
+        use std::fmt::Write as _;
         match self.blocks_at(c.scenario) {
-            (Block::Files(v), k) => v[k as usize].name.clone(),
-            (Block::Random(r), k) => format!("random-{}-{k:05}", r.seed),
+            (Block::Files(v), k) => out.push_str(&v[k as usize].name),
+            (Block::Random(r), k) => {
+                let _ = write!(out, "{}", RandomFields::name(r.seed, k));
+            }
         }
     }
 

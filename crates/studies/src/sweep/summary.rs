@@ -51,6 +51,8 @@ pub struct SummaryBuilder {
     key_columns: Vec<String>,
     groups: Vec<Group>,
     lookup: HashMap<Vec<String>, usize>,
+    /// Groups by the caller's numbering, for [`SummaryBuilder::push_numbered`].
+    by_ordinal: HashMap<u64, usize>,
 }
 
 impl SummaryBuilder {
@@ -59,7 +61,7 @@ impl SummaryBuilder {
     pub fn new(axis_keys: &[String]) -> Self {
         let mut key_columns = vec!["planner".to_string(), "profile".to_string()];
         key_columns.extend(axis_keys.iter().cloned());
-        SummaryBuilder { key_columns, groups: Vec::new(), lookup: HashMap::new() }
+        SummaryBuilder { key_columns, groups: Vec::new(), lookup: HashMap::new(), by_ordinal: HashMap::new() }
     }
 
     pub fn push(&mut self, row: &SweepRow) {
@@ -67,7 +69,27 @@ impl SummaryBuilder {
         key.push(row.planner.clone());
         key.push(row.profile.clone());
         key.extend(row.axes.iter().cloned());
-        let g = match self.lookup.get(&key) {
+        let g = self.group(key);
+        self.add(g, &row.metrics);
+    }
+
+    /// Pushes the metrics of a row whose group the caller numbers (`ordinal`, the same for
+    /// every row of a group); `key` gives the group's key the first time it is seen. The groups
+    /// and their order are those [`SummaryBuilder::push`] makes of the same rows.
+    pub fn push_numbered(&mut self, ordinal: u64, key: impl FnOnce() -> Vec<String>, metrics: &MetricRow) {
+        let g = match self.by_ordinal.get(&ordinal) {
+            Some(&g) => g,
+            None => {
+                let g = self.group(key());
+                self.by_ordinal.insert(ordinal, g);
+                g
+            }
+        };
+        self.add(g, metrics);
+    }
+
+    fn group(&mut self, key: Vec<String>) -> usize {
+        match self.lookup.get(&key) {
             Some(&g) => g,
             None => {
                 let seed = self.groups.len() as u64;
@@ -82,16 +104,19 @@ impl SummaryBuilder {
                 self.lookup.insert(key, self.groups.len() - 1);
                 self.groups.len() - 1
             }
-        };
+        }
+    }
+
+    fn add(&mut self, g: usize, metrics: &MetricRow) {
         let g = &mut self.groups[g];
         g.episodes += 1;
-        match row.metrics.outcome {
+        match metrics.outcome {
             world::Outcome::Reached => g.reached += 1,
             world::Outcome::Collided => g.collided += 1,
             world::Outcome::TimedOut => g.timed_out += 1,
         }
         for (s, (_, value)) in g.metrics.iter_mut().zip(SUMMARISED) {
-            s.push_opt(value(&row.metrics));
+            s.push_opt(value(metrics));
         }
     }
 

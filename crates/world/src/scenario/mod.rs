@@ -275,7 +275,7 @@ impl Scenario {
         non_negative("robot.radius", r.radius)?;
         positive("robot.mass", r.mass)?;
         if let Some(m) = r.inertia {
-            for (i, row) in m.iter().enumerate() {
+            for (i, row) in m.iter().enumerate().filter(|(_, row)| !row.iter().all(|x| x.is_finite())) {
                 finite2(&format!("robot.inertia[{i}]"), *row)?;
             }
             let sym = (m[0][1] - m[1][0]).abs() <= 1e-12 * (m[0][1].abs() + m[1][0].abs() + 1.0);
@@ -308,9 +308,15 @@ impl Scenario {
             ));
         }
         for (i, o) in self.obstacles.iter().enumerate() {
-            finite2(&format!("obstacles[{i}].centre"), o.centre)?;
-            positive(&format!("obstacles[{i}].radius"), o.radius)?;
-            o.check_motion().map_err(|why| E::invalid(format!("obstacles[{i}].motion"), why))?;
+            // The field's name is only formatted for an error: sweeps validate every scenario.
+            let at = |what: &str| format!("obstacles[{i}].{what}");
+            if !o.centre.iter().all(|c| c.is_finite()) {
+                finite2(&at("centre"), o.centre)?;
+            }
+            if !(o.radius.is_finite() && o.radius > 0.0) {
+                positive(&at("radius"), o.radius)?;
+            }
+            o.check_motion().map_err(|why| E::invalid(at("motion"), why))?;
         }
 
         if !f.contains(start) {
