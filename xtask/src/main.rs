@@ -402,11 +402,38 @@ fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The sweep pipeline against the bare planner, in instructions (see `perf::perfcount::pipeline`).
+/// The sweep pipeline against the bare planner: time per step of each layer, and instructions.
 fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    let _ = ctx;
-    writeln!(md)?;
+    let compare = Path::new(&ctx.compare_bin);
+    let t = perf::pipeline::times(compare, &ctx.tmp, 20_000)?;
+    let ns = |x: f64| x * 1e9;
+    writeln!(md, "\n## The sweep pipeline against the bare planner\n")?;
+    writeln!(md, "A `compare sweep` of the as-printed profile over 20,000 report-style random fields (the report's 5 m\nfield, 1 to 12 obstacles, a quarter of them moving; {} steps), one thread, the whole process, against\nthe planner alone replayed over the observations of the same episodes (`perf::pipeline`):\n", t.steps)?;
+    writeln!(md, "| layer | ns per step |\n|---|---:|")?;
+    writeln!(md, "| the planner's `command` alone | {:.0} |", ns(t.planner))?;
+    writeln!(md, "| + the simulator (dynamics, swept collisions, trace) | {:.0} |", ns(t.simulator - t.planner))?;
+    writeln!(
+        md,
+        "| + the metrics (SPARC's padded FFT, LDLJ, peaks, reversals) | {:.0} |",
+        ns(t.metrics - t.simulator)
+    )?;
+    writeln!(
+        md,
+        "| + the sweep (field generation, rows, summary, files, start-up) | {:.0} |",
+        ns(t.sweep - t.metrics)
+    )?;
+    writeln!(md, "| **the whole sweep** | **{:.0}** |\n", ns(t.sweep))?;
+    writeln!(
+        md,
+        "The whole sweep costs {:.2}× the bare planner step (target ≤ 2×: {}).",
+        t.ratio(),
+        verdict(t.ratio() <= 2.0)
+    )?;
+    match perf::perfcount::pipeline(compare, &ctx.tmp, 100, 400) {
+        Ok(c) => writeln!(md, "In instructions (callgrind, start-up cancelled by two sweeps of 100 and 400 fields): {:.0} per step for\nthe whole process against {:.0} inside the planner's `command`, {:.2}×; callgrind counts the 16 KB zero fill of\nSPARC's padded FFT input (`rep stosb`) as 16,000 instructions, about 200 per step, which take a few nanoseconds.", c.per_step, c.planner_per_step, c.ratio())?,
+        Err(e) => writeln!(md, "In instructions: not measured ({e:#}).")?,
+    }
     Ok(())
 }
 

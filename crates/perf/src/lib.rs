@@ -3,4 +3,5 @@
 //! callgrind. Not published: nothing here is for users of the toolkit.
 
 pub mod perfcount;
+pub mod pipeline;
 pub mod workload;

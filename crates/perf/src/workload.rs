@@ -153,3 +153,64 @@ pub fn sweep(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
     std::fs::remove_dir_all(&dir)?;
     Ok(steps as f64)
 }
+
+/// Every observation the planner of `blueprint` saw in an episode of `scenario`, recorded so
+/// that its steps can be replayed alone.
+#[derive(Debug, Clone)]
+pub struct Recorded {
+    pub scenario: Scenario,
+    pub robots: Vec<world::RobotState>,
+    pub targets: Vec<world::TargetState>,
+    /// `obstacles[k * n .. (k + 1) * n]` at step `k`.
+    pub obstacles: Vec<world::ObstacleState>,
+}
+
+/// Runs an episode and records what the planner saw at each step.
+#[must_use]
+pub fn record_observations(scenario: &Scenario, blueprint: &Blueprint) -> Recorded {
+    let (mut planner, config) = planner_for(blueprint);
+    let mut sim = Simulator::new(scenario, &mut planner, config);
+    let mut rec =
+        Recorded { scenario: scenario.clone(), robots: Vec::new(), targets: Vec::new(), obstacles: Vec::new() };
+    while sim.finished().is_none() {
+        let obs = sim.observation();
+        rec.robots.push(obs.robot);
+        rec.targets.push(obs.target);
+        rec.obstacles.extend_from_slice(obs.obstacles);
+        sim.step(&mut planner);
+    }
+    rec
+}
+
+/// The planner of `blueprint` alone, stepped through recorded episodes (each after a reset):
+/// the same commands as in the episodes, without the simulator, metrics or rows. Returns the
+/// steps taken and a checksum of the commands.
+pub fn replay(blueprint: &Blueprint, episodes: &[Recorded]) -> (u64, f64) {
+    let mut planner = blueprint.build();
+    let (mut steps, mut checksum) = (0, 0.0);
+    for e in episodes {
+        let params = e.scenario.robot.params();
+        let n = e.scenario.obstacles.len();
+        let dt = e.scenario.dt;
+        let observation = |k: usize| Observation {
+            step: k as u64,
+            time: k as f64 * dt,
+            dt,
+            robot: e.robots[k],
+            limits: &params,
+            target: e.targets[k],
+            obstacles: &e.obstacles[k * n..(k + 1) * n],
+            field: &e.scenario.field,
+        };
+        if e.robots.is_empty() {
+            continue;
+        }
+        planner.reset(&observation(0));
+        for k in 0..e.robots.len() {
+            let c = std::hint::black_box(&mut planner).command(std::hint::black_box(&observation(k)));
+            checksum += c.tau.x + 2.0 * c.tau.y;
+            steps += 1;
+        }
+    }
+    (steps, checksum)
+}

@@ -80,6 +80,7 @@ pub struct MetricsWorkspace {
     spectrum: Vec<Complex<Real>>,
     scratch: Vec<Complex<Real>>,
     speeds: Vec<Real>,
+    acceleration_norms: Vec<Real>,
     config: SmoothnessConfig,
 }
 
@@ -110,6 +111,7 @@ impl MetricsWorkspace {
             spectrum: Vec::new(),
             scratch: Vec::new(),
             speeds: Vec::new(),
+            acceleration_norms: Vec::new(),
             config,
         }
     }
@@ -188,11 +190,12 @@ impl MetricsWorkspace {
         self.speeds = speeds;
 
         let moving = recs.get(1..).unwrap_or(&[]);
-        let mean_abs_acceleration = if moving.is_empty() {
-            0.0
-        } else {
-            moving.iter().map(|r| r.acceleration.norm()).sum::<Real>() / moving.len() as Real
-        };
+        // Each acceleration's magnitude once; the mean and the reversals read them.
+        let mut norms = std::mem::take(&mut self.acceleration_norms);
+        norms.clear();
+        norms.extend(moving.iter().map(|r| r.acceleration.norm()));
+        let mean_abs_acceleration =
+            if moving.is_empty() { 0.0 } else { norms.iter().sum::<Real>() / moving.len() as Real };
         let rms_jerk = if moving.len() < 2 {
             0.0
         } else {
@@ -204,19 +207,20 @@ impl MetricsWorkspace {
         let mut acceleration_reversals = 0;
         let mut last_counted: Option<usize> = None;
         for k in 1..moving.len() {
-            let a = moving[k].acceleration;
-            if a.norm() < level {
+            let (a, na) = (moving[k].acceleration, norms[k]);
+            if na < level {
                 continue;
             }
             let reversed = (1..=2).filter(|j| *j <= k).any(|j| {
-                let b = moving[k - j].acceleration;
-                b.norm() >= level && a.dot(&b) < -0.5 * a.norm() * b.norm()
+                let (b, nb) = (moving[k - j].acceleration, norms[k - j]);
+                nb >= level && a.dot(&b) < -0.5 * na * nb
             });
             if reversed && last_counted.is_none_or(|l| k > l + 2) {
                 acceleration_reversals += 1;
                 last_counted = Some(k);
             }
         }
+        self.acceleration_norms = norms;
         Metrics {
             outcome: result.outcome,
             reached: result.reached,

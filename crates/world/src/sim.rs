@@ -159,6 +159,8 @@ pub struct Simulator<'s> {
     min_clearance: Option<Real>,
     outside_steps: u64,
     invalid_commands: u64,
+    /// The distance to the target at the current state.
+    distance: Real,
 }
 
 impl<'s> Simulator<'s> {
@@ -186,8 +188,10 @@ impl<'s> Simulator<'s> {
             min_clearance: None,
             outside_steps: 0,
             invalid_commands: 0,
+            distance: 0.0,
         };
         planner.reset(&sim.observation());
+        sim.distance = sim.distance_to_target();
         sim.min_clearance = sim.clearance();
         if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
             sim.reached = true;
@@ -277,7 +281,8 @@ impl<'s> Simulator<'s> {
     pub fn step<P: Planner + ?Sized>(&mut self, planner: &mut P) -> StepRecord {
         let dt = self.scenario.dt;
         let command: Command = planner.command(&self.observation());
-        let pre_distance = if self.rule == CompletionRule::BeforeStep { self.distance_to_target() } else { 0.0 };
+        // Before the move, robot and target are where the last record left them.
+        let pre_distance = self.distance;
 
         let mut tau = command.tau;
         if !is_finite(tau) {
@@ -346,6 +351,7 @@ impl<'s> Simulator<'s> {
             clearance: (!self.obstacles.is_empty()).then_some(sample_min),
             flags: command.flags,
         };
+        self.distance = record.distance_to_target;
         if !self.scenario.field.contains(self.robot.position) {
             self.outside_steps += 1;
         }
