@@ -406,7 +406,14 @@ fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
 fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     let compare = Path::new(&ctx.compare_bin);
-    let t = perf::pipeline::times(compare, &ctx.tmp, 20_000)?;
+    // Timed in the release build of perf-workload: xtask itself is not optimised.
+    let out = Command::new(&ctx.workload_bin).args(["pipeline-times", "-", "20000"]).output()?;
+    if !out.status.success() {
+        bail!("perf-workload pipeline-times failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json = stdout.lines().find(|l| l.starts_with('{')).context("no timings from perf-workload")?;
+    let t: perf::pipeline::PipelineTimes = serde_json::from_str(json)?;
     let ns = |x: f64| x * 1e9;
     writeln!(md, "\n## The sweep pipeline against the bare planner\n")?;
     writeln!(md, "A `compare sweep` of the as-printed profile over 20,000 report-style random fields (the report's 5 m\nfield, 1 to 12 obstacles, a quarter of them moving; {} steps), one thread, the whole process, against\nthe planner alone replayed over the observations of the same episodes (`perf::pipeline`):\n", t.steps)?;

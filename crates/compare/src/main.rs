@@ -64,7 +64,7 @@ struct PlannersArgs {
 
 fn planners(args: &PlannersArgs) -> anyhow::Result<()> {
     let Some(label) = args.planner else {
-        for id in PlannerId::ALL {
+        for &id in PlannerId::ALL {
             let profiles = id.profiles();
             let shown =
                 if profiles.is_empty() { String::new() } else { format!(" (profiles: {})", profiles.join(", ")) };

@@ -1,8 +1,9 @@
 //! The planner registry: the one place that maps a planner id and its settings to a planner.
 //!
 //! A planner is a crate implementing [`world::Planner`] with a typed configuration (serde,
-//! `Default`, unknown fields rejected). Registering it takes a [`PlannerId`] variant and an
-//! impl of [`PlannerConfig`] below; every runner, table and figure then knows it by name.
+//! `Default`, unknown fields rejected). Registering it takes one line of the `registry!` list
+//! (its id, its name, its configuration type) and an impl of [`PlannerConfig`]; every runner,
+//! table and figure then knows it by name.
 //!
 //! Settings reach a configuration as JSON overlays (see [`crate::settings`]): the defaults,
 //! then the scenario's settings for that planner, then the run's, then the profile named in
@@ -10,6 +11,7 @@
 //! is then read back (errors name the path) and validated (errors name the field).
 
 use std::fmt;
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 use apf_wilschut::{Profile, Wilschut, WilschutConfig};
@@ -22,42 +24,51 @@ use world::{CompletionRule, ConfigError, Planner};
 
 use crate::settings::merge;
 
-/// Every registered planner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum PlannerId {
+/// Declares [`PlannerId`] and the registry from one list: a planner's id, its name in files
+/// and on the command line, and its configuration type.
+macro_rules! registry {
+    ($($(#[$doc:meta])* $variant:ident => $name:literal, $config:ty;)*) => {
+        /// Every registered planner.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
+        pub enum PlannerId {
+            $($(#[$doc])* #[serde(rename = $name)] #[value(name = $name)] $variant,)*
+        }
+
+        impl PlannerId {
+            pub const ALL: &'static [PlannerId] = &[$(PlannerId::$variant),*];
+
+            /// The id in files and on the command line.
+            #[must_use]
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(PlannerId::$variant => $name,)*
+                }
+            }
+
+            /// The configuration type behind the id.
+            fn entry(self) -> &'static dyn Entry {
+                match self {
+                    $(PlannerId::$variant => &Registered::<$config>(PhantomData),)*
+                }
+            }
+        }
+    };
+}
+
+// The registry. Adding a planner: its line here and an impl of `PlannerConfig` below.
+registry! {
     /// Mouton's Newton-direction baseline (report chapter 3, `newton-mouton`).
-    Mouton,
+    Mouton => "mouton", MoutonConfig;
     /// Wilschut's planner (report chapters 4-6, `apf-wilschut`), in either profile.
-    Wilschut,
+    Wilschut => "wilschut", WilschutConfig;
     /// Full force straight at the target: the trivial planner, a yardstick.
-    StraightLine,
+    StraightLine => "straight-line", StraightLineConfig;
 }
 
 impl PlannerId {
-    pub const ALL: [PlannerId; 3] = [PlannerId::Mouton, PlannerId::Wilschut, PlannerId::StraightLine];
-
-    #[must_use]
-    pub fn as_str(self) -> &'static str {
-        match self {
-            PlannerId::Mouton => "mouton",
-            PlannerId::Wilschut => "wilschut",
-            PlannerId::StraightLine => "straight-line",
-        }
-    }
-
     #[must_use]
     pub fn parse(text: &str) -> Option<PlannerId> {
-        PlannerId::ALL.into_iter().find(|id| id.as_str() == text)
-    }
-
-    /// The registry entry: the configuration type behind the id.
-    fn entry(self) -> &'static dyn Entry {
-        match self {
-            PlannerId::Mouton => &Registered::<MoutonConfig>(std::marker::PhantomData),
-            PlannerId::Wilschut => &Registered::<WilschutConfig>(std::marker::PhantomData),
-            PlannerId::StraightLine => &Registered::<StraightLineConfig>(std::marker::PhantomData),
-        }
+        PlannerId::ALL.iter().copied().find(|id| id.as_str() == text)
     }
 
     /// The profiles the planner's label may name (`wilschut/as-printed`); the first is the
@@ -144,7 +155,7 @@ trait Entry: Sync {
     fn resolve(&self, config: Value) -> Result<Arc<dyn Resolved>, SettingsError>;
 }
 
-struct Registered<C>(std::marker::PhantomData<fn() -> C>);
+struct Registered<C>(PhantomData<fn() -> C>);
 
 impl<C: PlannerConfig> Entry for Registered<C> {
     fn profiles(&self) -> &'static [&'static str] {
@@ -265,7 +276,7 @@ impl PlannerLabel {
     #[must_use]
     pub fn known() -> Vec<String> {
         let mut out = Vec::new();
-        for id in PlannerId::ALL {
+        for &id in PlannerId::ALL {
             if id.profiles().is_empty() {
                 out.push(id.as_str().to_string());
             }

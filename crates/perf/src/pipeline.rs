@@ -14,7 +14,7 @@ use world::Trace;
 use crate::workload::{episode, record_observations, replay, simulate};
 
 /// Seconds per simulated step of each layer, cumulative.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PipelineTimes {
     pub steps: u64,
     /// The planner's `command` alone.

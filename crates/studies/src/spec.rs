@@ -27,6 +27,11 @@ pub fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
     })
 }
 
+/// No settings: an empty object (the default of every `settings` field of a study file).
+pub(crate) fn no_settings() -> serde_json::Value {
+    serde_json::Value::Object(serde_json::Map::new())
+}
+
 /// An entry of a study file that may build on another's settings.
 pub trait Extends {
     /// The name others extend it by.

@@ -6,6 +6,7 @@
 //! perf-workload simulate PLANNER SCENARIO.json REPEATS    (planner and simulator only)
 //! perf-workload fields PLANNER COUNT
 //! perf-workload sweep PLANNER COUNT                       (the whole sweep pipeline, 1 thread)
+//! perf-workload pipeline-times - COUNT                    (perf::pipeline, timed; prints JSON)
 //! ```
 //!
 //! Each prints a checksum of what it computed, so that a workload that stops doing its work
@@ -21,7 +22,11 @@ use world::{Limits, Trace};
 
 fn run(args: &[String]) -> anyhow::Result<f64> {
     let arg = |i: usize| args.get(i).map(String::as_str).ok_or_else(|| anyhow::anyhow!("missing argument {i}"));
-    let spec = PlannerLabel::parse(arg(1)?).map_err(|e| anyhow::anyhow!(e))?;
+    let spec = if arg(0)? == "pipeline-times" {
+        PlannerLabel::AS_PRINTED
+    } else {
+        PlannerLabel::parse(arg(1)?).map_err(|e| anyhow::anyhow!(e))?
+    };
     match arg(0)? {
         "step" => {
             let mut bench = StepBench::new(spec, arg(2)?.parse()?);
@@ -48,6 +53,17 @@ fn run(args: &[String]) -> anyhow::Result<f64> {
             Ok(fields.iter().map(|s| workload::episode(s, &blueprint, &mut trace, &mut ws)).sum())
         }
         "sweep" => workload::sweep(spec, arg(2)?.parse()?),
+        "pipeline-times" => {
+            // Timed here, in a release build, next to the `compare` binary it runs.
+            let exe = std::env::current_exe()?;
+            let compare = exe.with_file_name("compare");
+            let dir = std::env::temp_dir().join(format!("perf-pipeline-times-{}", std::process::id()));
+            std::fs::create_dir_all(&dir)?;
+            let t = perf::pipeline::times(&compare, &dir, arg(2)?.parse()?)?;
+            std::fs::remove_dir_all(&dir)?;
+            println!("{}", serde_json::to_string(&t)?);
+            Ok(t.steps as f64)
+        }
         other => anyhow::bail!("unknown workload {other:?}"),
     }
 }

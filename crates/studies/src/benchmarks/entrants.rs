@@ -47,12 +47,8 @@ pub struct EntrantSpec {
     pub variant: String,
     #[serde(default)]
     pub extends: Option<String>,
-    #[serde(default = "empty")]
+    #[serde(default = "crate::spec::no_settings")]
     pub settings: Value,
-}
-
-fn empty() -> Value {
-    Value::Object(Default::default())
 }
 
 impl Extends for EntrantSpec {

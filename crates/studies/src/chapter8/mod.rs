@@ -57,7 +57,7 @@ fn default_planners() -> Vec<String> {
 }
 
 fn plain() -> Vec<VariantSpec> {
-    vec![VariantSpec { label: "-".into(), extends: None, settings: Value::Object(Default::default()) }]
+    vec![VariantSpec { label: "-".into(), extends: None, settings: crate::spec::no_settings() }]
 }
 
 /// Settings on top of the scenario's, keyed `planner.path`.
@@ -67,12 +67,8 @@ pub struct VariantSpec {
     pub label: String,
     #[serde(default)]
     pub extends: Option<String>,
-    #[serde(default = "empty")]
+    #[serde(default = "crate::spec::no_settings")]
     pub settings: Value,
-}
-
-fn empty() -> Value {
-    Value::Object(Default::default())
 }
 
 impl Extends for VariantSpec {
@@ -128,12 +124,13 @@ pub struct Row {
 
 fn extra_of(rec: &Recording, start: Vec2) -> Extra {
     let records = &rec.trace.records;
+    let two_seconds = (2.0 / rec.trace.dt).round() as usize;
     let target = *rec.target.last().expect("the initial state is recorded");
     let axis = (target - start).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
     let overshoot = records.iter().map(|r| (r.position - target).dot(&axis)).fold(0.0, f64::max);
     let settle_time =
         records.iter().rposition(|r| r.distance_to_target > 0.1).and_then(|i| records.get(i + 1)).map(|r| r.t);
-    let tail = records.len().saturating_sub(64);
+    let tail = records.len().saturating_sub(two_seconds);
     let final_swing = records[tail..].iter().map(|r| r.distance_to_target).fold(0.0, f64::max);
     let t_end = records.last().map_or(0.0, |r| r.t);
     let late_speed = records.iter().filter(|r| r.t >= t_end / 2.0).map(|r| r.velocity.norm()).fold(0.0, f64::max);

@@ -18,7 +18,7 @@ pub struct SweepSpec {
     /// Planner labels (`mouton`, `wilschut/as-printed`; `wilschut` alone: corrected).
     pub planners: Vec<String>,
     /// Settings for every cell, keyed `planner.path` or bare (for every planner).
-    #[serde(default = "empty_object")]
+    #[serde(default = "crate::spec::no_settings")]
     pub settings: Value,
     #[serde(default)]
     pub axes: Vec<AxisSpec>,
@@ -32,10 +32,6 @@ pub struct SweepSpec {
 
 fn yes() -> bool {
     true
-}
-
-fn empty_object() -> Value {
-    Value::Object(Default::default())
 }
 
 /// Where scenarios come from.
