@@ -83,7 +83,7 @@ struct BenchmarkOptions {
     /// Where to write the tables and figures.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// The entrants file (default: bench-scenarios/studies/<benchmark>_entrants.json).
+    /// The entrants file (default: bench-scenarios/studies/BENCHMARK_entrants.json).
     #[arg(long)]
     entrants: Option<PathBuf>,
     /// A setting for every entrant, `key=value` (repeatable), `planner.key` or bare.
@@ -149,7 +149,7 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
 struct SweepArgs {
     /// The sweep file (JSON); see the README for its format.
     spec: PathBuf,
-    /// Output folder; default results/sweeps/<name>.
+    /// Output folder; default results/sweeps/NAME.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Worker threads (default: every core).
@@ -216,7 +216,7 @@ struct ReproduceArgs {
     /// The bundled scenarios.
     #[arg(long, default_value = "bench-scenarios")]
     scenarios: PathBuf,
-    /// The study file (default: <scenarios>/studies/chapter8.json).
+    /// The study file (default: SCENARIOS/studies/chapter8.json).
     #[arg(long)]
     study: Option<PathBuf>,
     /// Where to write table.md, table.csv, claims.md and figures/.

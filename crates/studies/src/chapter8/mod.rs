@@ -2,7 +2,7 @@
 //! into `table.md`, `table.csv`, `chapter8.md`, `claims.md` and `figures/*.svg`.
 //!
 //! The experiments are data (`bench-scenarios/studies/chapter8.json`): a scenario, the
-//! planners, the variants. [`Study::jobs`] lays them out as one job per row, the harness
+//! planners, the variants. [`Study`] lays them out as one job per row, the harness
 //! runs them, and [`claims`] judges each claim of the report on the measured rows.
 
 pub mod claims;
