@@ -1,5 +1,5 @@
 //! A planner step allocates nothing once the episode has started.
-#![allow(unsafe_code)]
+#![allow(unsafe_code)] // a counting global allocator must implement the unsafe `GlobalAlloc`
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

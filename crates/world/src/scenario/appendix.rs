@@ -42,7 +42,7 @@ pub const CONSTANT_KEYS: [&str; 9] = ["m", "n", "k", "alpha_p", "alpha_v", "eta"
 /// A scenario file as `run_scenario.m` reads it.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(non_snake_case)]
+#[allow(non_snake_case)] // the fields are the report's array names (`Robot`, `Obstacles`), as the files spell them
 pub struct AppendixScenario {
     #[serde(default)]
     pub name: String,
