@@ -110,6 +110,11 @@ fn progress_bar(options: &Options, range: &Range<u64>) -> Option<indicatif::Prog
 
 type Batch = Vec<anyhow::Result<Episode>>;
 
+thread_local! {
+    static BUFFERS: std::cell::RefCell<(Trace, MetricsWorkspace)> =
+        std::cell::RefCell::new((Trace::new(), MetricsWorkspace::new()));
+}
+
 /// Runs the jobs of `range` into `sink`, in order, and checkpoints after every batch.
 pub fn execute<J: Jobs + ?Sized>(
     jobs: &J,
@@ -125,10 +130,14 @@ pub fn execute<J: Jobs + ?Sized>(
     let compute = |from: u64, to: u64| -> Batch {
         (from..to)
             .into_par_iter()
-            .map_init(
-                || (Trace::new(), MetricsWorkspace::new()),
-                |(trace, ws), i| jobs.job(i).map(|job| run_job(&job, trace, ws, i)),
-            )
+            .map(|i| {
+                // One trace and one metrics workspace (FFT plans, buffers) per worker thread,
+                // kept across batches: rayon's `map_init` would make them anew for every split.
+                BUFFERS.with(|b| {
+                    let (trace, ws) = &mut *b.borrow_mut();
+                    jobs.job(i).map(|job| run_job(&job, trace, ws, i))
+                })
+            })
             .collect()
     };
     let mut hand_over = |episodes: Batch, end: u64| -> anyhow::Result<()> {

@@ -121,6 +121,7 @@ impl RandomFields {
         s.source = format!("random obstacle field {i} of seed {}", self.seed);
         let span = u64::from(self.obstacles[1] - self.obstacles[0]) + 1;
         let n = self.obstacles[0] + (rng.next_u64() % span) as u32;
+        s.obstacles.reserve_exact(n as usize);
         let start = Vec2::from(s.robot.position);
         let target = Vec2::from(s.target.position);
         for _ in 0..n {
