@@ -30,8 +30,7 @@ pub struct Recording {
     pub markers: Vec<Marker>,
     /// What the planner draws around obstacles.
     pub ranges: Ranges,
-    /// The planner's name and the names of the flags it set, for legends and traces.
-    pub planner: String,
+    /// The names of the flags the planner sets, for traces and the measures built on them.
     pub flag_names: &'static [world::FlagName],
 }
 
@@ -71,7 +70,6 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         target,
         markers,
         ranges: planner.ranges(),
-        planner: planner.name().to_string(),
         flag_names: planner.flag_names(),
     }
 }
