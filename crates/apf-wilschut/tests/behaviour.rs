@@ -212,6 +212,7 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: &[],
         field: &field,
+        path: &[],
     };
     for profile in [Profile::AsPrinted, Profile::Corrected] {
         let mut w = Wilschut::new(cfg(profile));
@@ -254,6 +255,7 @@ fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
         target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
         obstacles: &[],
         field: &field,
+        path: &[],
     };
     let mut w = Wilschut::new(c.clone());
     w.reset(&obs(0));

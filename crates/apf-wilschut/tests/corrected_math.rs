@@ -58,6 +58,7 @@ impl Scene {
             target: self.target,
             obstacles: &self.obstacles,
             field: &self.field,
+            path: &[],
         }
     }
 }
@@ -240,6 +241,7 @@ fn one_obstacle_obs<'a>(
         target: TargetState { position: target, velocity: Vec2::zeros() },
         obstacles,
         field,
+        path: &[],
     }
 }
 

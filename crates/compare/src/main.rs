@@ -265,6 +265,10 @@ struct RunArgs {
     /// The profile, for planners that have them (the same as `--planner ID/PROFILE`).
     #[arg(long)]
     profile: Option<String>,
+    /// Guide the planner along a global path (the same as `--planner ID+guided`); its
+    /// settings are `guidance.*`.
+    #[arg(long)]
+    guided: bool,
     /// A planner setting, `key=value` (repeatable): a dotted path into the planner's
     /// configuration (`escape.gain=0.2`; `compare planners ID` prints them all).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -288,12 +292,13 @@ struct RunArgs {
 /// The planner of `compare run`: the scenario's settings, then `--set`, each checked alone
 /// first so that the error names where the bad setting came from.
 fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(PlannerLabel, Blueprint)> {
-    let label = match &args.profile {
+    let mut label = match &args.profile {
         Some(p) => {
             PlannerLabel::parse(&format!("{}/{p}", args.planner.id)).map_err(|e| input(format!("--profile: {e}")))?
         }
         None => args.planner,
     };
+    label.guided |= args.guided || args.planner.guided;
     let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
     label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
     let own = scenario.settings.get(label.id.as_str());

@@ -15,12 +15,16 @@ use std::marker::PhantomData;
 use std::sync::Arc;
 
 use apf_wilschut::{Profile, Wilschut, WilschutConfig};
+use dwa::{Dwa, DwaConfig};
+use guidance::{GuidanceConfig, Guided};
+use khatib::{Khatib, KhatibConfig};
 use newton_mouton::{Mouton, MoutonConfig};
+use orca::{Orca, OrcaConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use world::planner::StraightLine;
-use world::{CompletionRule, ConfigError, Planner};
+use world::{CompletionRule, ConfigError, Planner, VelocityControl};
 
 use crate::settings::merge;
 
@@ -63,6 +67,12 @@ registry! {
     Wilschut => "wilschut", WilschutConfig;
     /// Full force straight at the target: the trivial planner, a yardstick.
     StraightLine => "straight-line", StraightLineConfig;
+    /// The dynamic window approach (Fox, Burgard & Thrun 1997; `dwa`).
+    Dwa => "dwa", DwaConfig;
+    /// ORCA (van den Berg et al. 2011) through `dodgy_2d` (`orca`).
+    Orca => "orca", OrcaConfig;
+    /// Khatib's (1986) artificial potential field (`khatib`).
+    Khatib => "khatib", KhatibConfig;
 }
 
 impl PlannerId {
@@ -131,6 +141,33 @@ impl PlannerConfig for MoutonConfig {
     }
     fn build(&self) -> Box<dyn Planner + Send> {
         Box::new(Mouton::new(self.clone()))
+    }
+}
+
+impl PlannerConfig for DwaConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        DwaConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(VelocityControl::new(Dwa::new(*self)))
+    }
+}
+
+impl PlannerConfig for OrcaConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        OrcaConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(VelocityControl::new(Orca::new(*self)))
+    }
+}
+
+impl PlannerConfig for KhatibConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        KhatibConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(Khatib::new(*self))
     }
 }
 
@@ -245,21 +282,39 @@ impl SettingsError {
 pub struct PlannerLabel {
     pub id: PlannerId,
     pub profile: Option<&'static str>,
+    /// Guided along a global path (`+guided`, the `guidance` crate).
+    pub guided: bool,
 }
 
 impl PlannerLabel {
-    pub const MOUTON: PlannerLabel = PlannerLabel { id: PlannerId::Mouton, profile: None };
-    pub const AS_PRINTED: PlannerLabel = PlannerLabel { id: PlannerId::Wilschut, profile: Some("as-printed") };
-    pub const CORRECTED: PlannerLabel = PlannerLabel { id: PlannerId::Wilschut, profile: Some("corrected") };
-    pub const STRAIGHT_LINE: PlannerLabel = PlannerLabel { id: PlannerId::StraightLine, profile: None };
+    pub const MOUTON: PlannerLabel = PlannerLabel { id: PlannerId::Mouton, profile: None, guided: false };
+    pub const AS_PRINTED: PlannerLabel =
+        PlannerLabel { id: PlannerId::Wilschut, profile: Some("as-printed"), guided: false };
+    pub const CORRECTED: PlannerLabel =
+        PlannerLabel { id: PlannerId::Wilschut, profile: Some("corrected"), guided: false };
+    pub const STRAIGHT_LINE: PlannerLabel = PlannerLabel { id: PlannerId::StraightLine, profile: None, guided: false };
+    pub const DWA: PlannerLabel = PlannerLabel { id: PlannerId::Dwa, profile: None, guided: false };
+    pub const ORCA: PlannerLabel = PlannerLabel { id: PlannerId::Orca, profile: None, guided: false };
+    pub const KHATIB: PlannerLabel = PlannerLabel { id: PlannerId::Khatib, profile: None, guided: false };
+
+    /// The same planner with global guidance.
+    #[must_use]
+    pub fn guided(self) -> PlannerLabel {
+        PlannerLabel { guided: true, ..self }
+    }
 
     /// Reads a label; the error lists what is known.
     pub fn parse(text: &str) -> Result<PlannerLabel, String> {
-        let (id_text, profile) = match text.split_once('/') {
-            Some((i, p)) => (i, Some(p)),
-            None => (text, None),
+        let (plain, guided) = match text.strip_suffix(GUIDED) {
+            Some(p) => (p, true),
+            None => (text, false),
         };
-        let unknown = || format!("unknown planner {text:?} (known: {})", PlannerLabel::known().join(", "));
+        let (id_text, profile) = match plain.split_once('/') {
+            Some((i, p)) => (i, Some(p)),
+            None => (plain, None),
+        };
+        let unknown =
+            || format!("unknown planner {text:?} (known: {}; each also {GUIDED})", PlannerLabel::known().join(", "));
         let id = PlannerId::parse(id_text).ok_or_else(unknown)?;
         let profiles = id.profiles();
         let profile = match profile {
@@ -269,7 +324,7 @@ impl PlannerLabel {
                 Some(*profiles.iter().find(|q| **q == p).ok_or_else(unknown)?)
             }
         };
-        Ok(PlannerLabel { id, profile })
+        Ok(PlannerLabel { id, profile, guided })
     }
 
     /// Every label with its profile spelt out.
@@ -294,7 +349,8 @@ impl PlannerLabel {
     }
 
     /// Resolves the planner's configuration from `overlays`, applied in order over the
-    /// defaults; the label's profile is applied last.
+    /// defaults; the label's profile is applied last. The `guidance` setting configures the
+    /// guidance of a `+guided` planner.
     pub fn resolve<'a>(&self, overlays: impl IntoIterator<Item = &'a Value>) -> Result<Blueprint, SettingsError> {
         let mut config = self.id.default_config();
         let mut profile_set = false;
@@ -302,6 +358,7 @@ impl PlannerLabel {
             profile_set |= o.get("profile").is_some();
             merge(&mut config, o);
         }
+        let guidance = self.guidance(config.as_object_mut().and_then(|m| m.remove("guidance")))?;
         if let Some(p) = self.profile {
             let named = serde_json::json!({ "profile": p });
             if profile_set && config["profile"] != named["profile"] {
@@ -317,16 +374,47 @@ impl PlannerLabel {
             merge(&mut config, &named);
         }
         let resolved = self.id.entry().resolve(config)?;
-        Ok(Blueprint { label: *self, resolved })
+        Ok(Blueprint { label: *self, resolved, guidance })
+    }
+
+    /// The guidance settings, checked; an error for a planner that is not guided.
+    fn guidance(&self, given: Option<Value>) -> Result<Option<GuidanceConfig>, SettingsError> {
+        if !self.guided {
+            return match given {
+                None => Ok(None),
+                Some(_) => Err(SettingsError::invalid(
+                    "guidance".into(),
+                    &format!("the planner {self} is not guided; name it {self}{GUIDED}"),
+                )),
+            };
+        }
+        let mut json = serde_json::to_value(GuidanceConfig::default()).expect("a configuration serialises");
+        if let Some(g) = given {
+            merge(&mut json, &g);
+        }
+        let c: GuidanceConfig = serde_path_to_error::deserialize(json).map_err(|e| {
+            let path = e.path().to_string();
+            let path = if path == "." { "guidance".to_string() } else { format!("guidance.{path}") };
+            SettingsError::from_serde(&path, &e.into_inner().to_string())
+        })?;
+        c.validate().map_err(|e| SettingsError::invalid(format!("guidance.{}", e.field), &e.problem))?;
+        Ok(Some(c))
     }
 }
+
+/// The suffix of a guided planner's label.
+pub const GUIDED: &str = "+guided";
 
 impl fmt::Display for PlannerLabel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.profile {
-            Some(p) => write!(f, "{}/{p}", self.id),
-            None => f.write_str(self.id.as_str()),
+            Some(p) => write!(f, "{}/{p}", self.id)?,
+            None => f.write_str(self.id.as_str())?,
         }
+        if self.guided {
+            f.write_str(GUIDED)?;
+        }
+        Ok(())
     }
 }
 
@@ -343,6 +431,7 @@ impl std::str::FromStr for PlannerLabel {
 pub struct Blueprint {
     label: PlannerLabel,
     resolved: Arc<dyn Resolved>,
+    guidance: Option<GuidanceConfig>,
 }
 
 impl Blueprint {
@@ -360,7 +449,17 @@ impl Blueprint {
     /// A new planner, ready for [`Planner::reset`].
     #[must_use]
     pub fn build(&self) -> Box<dyn Planner + Send> {
-        self.resolved.build()
+        let planner = self.resolved.build();
+        match self.guidance {
+            Some(g) => Box::new(Guided::new(planner, g)),
+            None => planner,
+        }
+    }
+
+    /// The guidance, for a `+guided` planner.
+    #[must_use]
+    pub fn guidance(&self) -> Option<&GuidanceConfig> {
+        self.guidance.as_ref()
     }
 
     #[must_use]
@@ -377,7 +476,11 @@ impl Blueprint {
     /// The configuration, as JSON.
     #[must_use]
     pub fn config(&self) -> Value {
-        self.resolved.to_json()
+        let mut json = self.resolved.to_json();
+        if let (Some(g), Value::Object(m)) = (self.guidance, &mut json) {
+            m.insert("guidance".into(), serde_json::to_value(g).expect("a configuration serialises"));
+        }
+        json
     }
 }
 

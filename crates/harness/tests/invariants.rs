@@ -180,6 +180,7 @@ fn degenerate_states_give_finite_commands() {
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: std::slice::from_ref(&obstacle),
         field: &field,
+        path: &[],
     };
     let on_boundary =
         Observation { robot: RobotState { position: Vec2::new(1.5, 2.0), velocity: Vec2::new(1.0, 0.0) }, ..base };

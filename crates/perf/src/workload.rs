@@ -94,6 +94,7 @@ impl StepBench {
                 target: self.scenario.target.initial_state(),
                 obstacles: &self.obstacles,
                 field: &self.scenario.field,
+                path: &[],
             };
             let c = std::hint::black_box(&mut self.planner).command(std::hint::black_box(&obs));
             checksum += c.tau.x + 2.0 * c.tau.y;
@@ -201,6 +202,7 @@ pub fn replay(blueprint: &Blueprint, episodes: &[Recorded]) -> (u64, f64) {
             target: e.targets[k],
             obstacles: &e.obstacles[k * n..(k + 1) * n],
             field: &e.scenario.field,
+            path: &[],
         };
         if e.robots.is_empty() {
             continue;

@@ -40,6 +40,7 @@ pub mod planner;
 pub mod robot;
 pub mod scenario;
 pub mod sim;
+pub mod velocity;
 
 pub use config::ConfigError;
 pub use field::Field;
@@ -49,3 +50,4 @@ pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, Marke
 pub use robot::{RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
 pub use sim::{EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};
+pub use velocity::{VelocityCommand, VelocityControl, VelocityPlanner};

@@ -19,6 +19,10 @@ pub struct Observation<'a> {
     /// Real obstacles only; ghosts are the planner's own business.
     pub obstacles: &'a [ObstacleState],
     pub field: &'a Field,
+    /// The global path the planner is guided along, from near the robot up to a little
+    /// beyond the target it was given (see the `guidance` crate); empty without guidance.
+    /// A planner that has no use for a path ignores it.
+    pub path: &'a [Vec2],
 }
 
 /// What happened inside the planner this step, for the trace: a bit set whose bits each

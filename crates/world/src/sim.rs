@@ -218,6 +218,7 @@ impl<'s> Simulator<'s> {
             target: self.target,
             obstacles: &self.obstacles,
             field: &self.scenario.field,
+            path: &[],
         }
     }
 

@@ -62,6 +62,7 @@ pub fn check_planner_step(data: &[u8]) {
         target: TargetState { position: target, velocity: target_v },
         obstacles: &obstacles,
         field: &field,
+        path: &[],
     };
     let profiles = [apf_wilschut::Profile::AsPrinted, apf_wilschut::Profile::Corrected];
     for profile in profiles {

@@ -1,0 +1,384 @@
+#![doc = include_str!("../README.md")]
+//!
+//! ```
+//! use dwa::{Dwa, DwaConfig};
+//! use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace, VelocityControl};
+//!
+//! let mut scenario = Scenario::report("one obstacle", vec![ObstacleSpec::fixed(2.5, 2.4, 0.5)]);
+//! scenario.robot.position = [0.5, 0.5];
+//! scenario.target.position = [4.5, 4.5];
+//! let mut planner = VelocityControl::new(Dwa::new(DwaConfig::default()));
+//! let result = Simulator::run(&scenario, &mut planner, SimConfig::default(), &mut Trace::new());
+//! assert_eq!(result.outcome, Outcome::Reached);
+//! ```
+
+mod rollout;
+
+use serde::{Deserialize, Serialize};
+use world::config::{self, ConfigError};
+use world::{CommandFlags, FlagName, Observation, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
+
+pub use rollout::{closest_approach, first_contact, Rollout};
+
+/// The flags of this planner's steps.
+pub mod flags {
+    use world::CommandFlags;
+    /// No sample was admissible; the least bad one was taken.
+    pub const NO_ADMISSIBLE: CommandFlags = CommandFlags(1);
+}
+
+const FLAG_NAMES: &[FlagName] = &[(flags::NO_ADMISSIBLE, "no-admissible")];
+
+/// Which samples a collision drops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Reject {
+    /// Any contact within the horizon (PythonRobotics, ROS).
+    Horizon,
+    /// A contact the robot could not brake for (Fox et al. 1997).
+    #[default]
+    Braking,
+}
+
+/// ROS's costmap cost in place of `1/d`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Inflation {
+    /// Distance from the robot's centre to a surface within which cost is paid, m.
+    pub radius: Real,
+    /// The exponential's rate, 1/m.
+    pub scaling: Real,
+}
+
+impl Default for Inflation {
+    fn default() -> Self {
+        Inflation { radius: 0.30, scaling: 10.0 }
+    }
+}
+
+/// DWA's constants; the crate docs give each one's source.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DwaConfig {
+    pub window_time: Real,
+    pub samples: u32,
+    pub horizon: Real,
+    pub heading_weight: Real,
+    pub speed_weight: Real,
+    pub clearance_weight: Real,
+    pub clearance_range: Real,
+    pub goal_weight: Real,
+    pub path_weight: Real,
+    #[serde(deserialize_with = "world::config::toggle::deserialize")]
+    pub inflation: Option<Inflation>,
+    pub safety_margin: Real,
+    pub predict_obstacles: bool,
+    pub reject: Reject,
+}
+
+impl Default for DwaConfig {
+    fn default() -> Self {
+        DwaConfig {
+            window_time: 0.0,
+            samples: 18,
+            horizon: 3.0,
+            heading_weight: 0.15,
+            speed_weight: 1.0,
+            clearance_weight: 1.0,
+            clearance_range: 2.0,
+            goal_weight: 0.0,
+            path_weight: 0.0,
+            inflation: None,
+            safety_margin: 0.0,
+            predict_obstacles: true,
+            reject: Reject::Braking,
+        }
+    }
+}
+
+impl DwaConfig {
+    /// Checks every constant; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        config::non_negative("window_time", self.window_time)?;
+        if !(2..=200).contains(&self.samples) {
+            return Err(ConfigError::new("samples", format!("must lie in [2, 200], got {}", self.samples)));
+        }
+        config::positive("horizon", self.horizon)?;
+        for (name, w) in [
+            ("heading_weight", self.heading_weight),
+            ("speed_weight", self.speed_weight),
+            ("clearance_weight", self.clearance_weight),
+            ("goal_weight", self.goal_weight),
+            ("path_weight", self.path_weight),
+            ("safety_margin", self.safety_margin),
+        ] {
+            config::non_negative(name, w)?;
+        }
+        config::positive("clearance_range", self.clearance_range)?;
+        if let Some(i) = self.inflation {
+            config::positive("inflation.radius", i.radius)?;
+            config::non_negative("inflation.scaling", i.scaling)?;
+        }
+        Ok(())
+    }
+}
+
+/// An obstacle near enough to matter this step, relative to the robot.
+#[derive(Debug, Clone, Copy)]
+struct Near {
+    /// Robot minus obstacle centre, m.
+    offset: Vec2,
+    /// The obstacle's velocity over the rollout.
+    velocity: Vec2,
+    /// Contact distance: both radii and the safety margin.
+    contact: Real,
+    /// The obstacle's radius (for the clearance term, from the robot's centre).
+    radius: Real,
+}
+
+/// What the planner chose in its last step, for tests and figures.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Choice {
+    pub velocity: Vec2,
+    pub cost: Real,
+    /// Samples scored, and how many of them were admissible.
+    pub samples: u32,
+    pub admissible: u32,
+}
+
+/// The dynamic window approach.
+#[derive(Debug, Clone)]
+pub struct Dwa {
+    config: DwaConfig,
+    /// The control period, s (the simulator's step).
+    step: Real,
+    near: Vec<Near>,
+    last: Choice,
+}
+
+impl Dwa {
+    #[must_use]
+    pub fn new(config: DwaConfig) -> Self {
+        Dwa { config, step: 0.0, near: Vec::new(), last: Choice::default() }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &DwaConfig {
+        &self.config
+    }
+
+    /// The last step's choice.
+    #[must_use]
+    pub fn last_choice(&self) -> Choice {
+        self.last
+    }
+
+    /// The radius of the dynamic window, m/s.
+    fn window(&self, obs: &Observation<'_>) -> Real {
+        obs.limits.a_max * self.config.window_time.max(obs.dt)
+    }
+
+    /// Keeps the obstacles that a rollout can come within `clearance_range` of.
+    fn gather(&mut self, obs: &Observation<'_>) {
+        let c = &self.config;
+        let p = obs.robot.position;
+        let reach_robot = (obs.robot.velocity.norm() + self.window(obs)).min(obs.limits.v_max) * c.horizon;
+        // Over the step the robot reaches the sample along a parabola that strays up to
+        // ½·a_max·Δt² from the straight rollout.
+        let curve = 0.5 * obs.limits.a_max * obs.dt * obs.dt;
+        let range = c.clearance_range.max(c.inflation.map_or(0.0, |i| i.radius));
+        self.near.clear();
+        for o in obs.obstacles {
+            let velocity = if c.predict_obstacles { o.velocity } else { Vec2::zeros() };
+            let contact = o.radius + obs.limits.radius + c.safety_margin + curve;
+            let reach = reach_robot + velocity.norm() * c.horizon + contact.max(o.radius + range);
+            let offset = p - o.position;
+            if offset.norm_squared() <= reach * reach {
+                self.near.push(Near { offset, velocity, contact, radius: o.radius });
+            }
+        }
+    }
+
+    /// Rolls `v` out against the gathered obstacles.
+    fn rollout(&self, v: Vec2) -> Rollout {
+        let mut r = Rollout::clear(self.config.clearance_range);
+        for n in &self.near {
+            r.add(n.offset, v - n.velocity, n.contact, n.radius, self.config.horizon);
+        }
+        r
+    }
+
+    /// The rollout of `v` against every obstacle of `obs`, as the planner judges it.
+    #[must_use]
+    pub fn rollout_of(&mut self, obs: &Observation<'_>, v: Vec2) -> Rollout {
+        self.gather(obs);
+        self.rollout(v)
+    }
+
+    /// Whether the planner drops a sample with this rollout.
+    #[must_use]
+    pub fn rejects(&self, rollout: &Rollout, speed: Real, a_max: Real) -> bool {
+        match self.config.reject {
+            Reject::Horizon => rollout.time_to_contact <= self.config.horizon,
+            // One step to react, then braking at a_max.
+            Reject::Braking => rollout.time_to_contact * speed <= speed * speed / (2.0 * a_max) + speed * self.step,
+        }
+    }
+
+    fn score(&self, obs: &Observation<'_>, v: Vec2, rollout: &Rollout) -> Real {
+        let c = &self.config;
+        let end = obs.robot.position + v * c.horizon;
+        let to_target = obs.target.position - end;
+        // Fox et al.'s heading: seen from where the robot would stop, braking at a_max after
+        // one window (the horizon's end overshoots a near target at speed).
+        let stop = obs.robot.position + v * (c.window_time + v.norm() / (2.0 * obs.limits.a_max));
+        let to_target_stop = obs.target.position - stop;
+        // A robot at rest has no heading: a velocity of a few ulps must not count as one
+        // pointing at the target.
+        let moving = v.norm() > 1e-9 * obs.limits.v_max;
+        let heading = if moving && to_target_stop.norm_squared() > 0.0 {
+            v.angle(&to_target_stop)
+        } else if to_target_stop.norm_squared() > 0.0 {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            0.0
+        };
+        // Fox et al.'s `v/v_max`, against the fastest speed from which the robot can still
+        // stop at the target (else at speed it flies past the target and never turns back).
+        let d = (obs.target.position - obs.robot.position).norm();
+        let wanted = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
+        let speed = (wanted - v.norm()).abs() / obs.limits.v_max;
+        let clearance = match c.inflation {
+            // Fox et al.'s clearance is the way to the first contact; PythonRobotics' the
+            // closest approach.
+            None if c.reject == Reject::Braking => {
+                let way = if rollout.time_to_contact.is_finite() {
+                    rollout.time_to_contact * v.norm()
+                } else {
+                    c.clearance_range
+                };
+                1.0 / way.clamp(1e-3, c.clearance_range)
+            }
+            None => 1.0 / rollout.surface_distance.max(1e-3),
+            Some(i) => {
+                let d = rollout.surface_distance;
+                if d <= i.radius {
+                    252.0 * (-i.scaling * (d - obs.limits.radius).max(0.0)).exp()
+                } else {
+                    0.0
+                }
+            }
+        };
+        let mut cost = c.heading_weight * heading + c.speed_weight * speed + c.clearance_weight * clearance;
+        if c.goal_weight > 0.0 {
+            cost += c.goal_weight * to_target.norm();
+        }
+        if c.path_weight > 0.0 && !obs.path.is_empty() {
+            cost += c.path_weight * distance_to_polyline(end, obs.path);
+        }
+        cost
+    }
+
+    /// Scores the whole window and returns the choice (also kept as [`Dwa::last_choice`]).
+    pub fn choose(&mut self, obs: &Observation<'_>) -> (Choice, bool) {
+        self.step = obs.dt;
+        self.gather(obs);
+        let v0 = obs.robot.velocity;
+        let w = self.window(obs);
+        let v_max = obs.limits.v_max;
+        let n = self.config.samples;
+        let (lo, hi) = (v0.map(|x| (x - w).max(-v_max)), v0.map(|x| (x + w).min(v_max)));
+        let braking = if v0.norm() > w { v0 * (1.0 - w / v0.norm()) } else { Vec2::zeros() };
+        let mut best: Option<Choice> = None;
+        // The least bad sample when none is admissible: latest contact, then fastest
+        // separation.
+        let mut fallback = (Real::NEG_INFINITY, Real::NEG_INFINITY, Vec2::zeros());
+        let (mut samples, mut admissible) = (0, 0);
+        let step = (hi - lo) / Real::from(n - 1);
+        let grid = (0..n).flat_map(|i| (0..n).map(move |j| (i, j)));
+        let extra = [clamp_speed(v0, v_max), braking];
+        let candidates =
+            grid.map(|(i, j)| Vec2::new(lo.x + step.x * Real::from(i), lo.y + step.y * Real::from(j))).chain(extra);
+        for v in candidates {
+            if (v - v0).norm_squared() > w * w * (1.0 + 1e-9) + 1e-18 || v.norm_squared() > v_max * v_max * (1.0 + 1e-9)
+            {
+                continue;
+            }
+            samples += 1;
+            let r = self.rollout(v);
+            if self.rejects(&r, v.norm(), obs.limits.a_max) {
+                let key = (r.time_to_contact, r.separation_rate);
+                if key.0 > fallback.0 || (key.0 == fallback.0 && key.1 > fallback.1) {
+                    fallback = (key.0, key.1, v);
+                }
+                continue;
+            }
+            admissible += 1;
+            let cost = self.score(obs, v, &r);
+            if best.is_none_or(|b| cost < b.cost) {
+                best = Some(Choice { velocity: v, cost, samples: 0, admissible: 0 });
+            }
+        }
+        let found = best.is_some();
+        let mut choice =
+            best.unwrap_or(Choice { velocity: fallback.2, cost: Real::INFINITY, samples: 0, admissible: 0 });
+        choice.samples = samples;
+        choice.admissible = admissible;
+        self.last = choice;
+        (choice, found)
+    }
+}
+
+fn clamp_speed(v: Vec2, v_max: Real) -> Vec2 {
+    let s = v.norm();
+    if s > v_max {
+        v * (v_max / s)
+    } else {
+        v
+    }
+}
+
+/// The distance from `p` to the polyline through `points`.
+#[must_use]
+pub fn distance_to_polyline(p: Vec2, points: &[Vec2]) -> Real {
+    match points {
+        [] => Real::INFINITY,
+        [only] => (p - only).norm(),
+        _ => points
+            .windows(2)
+            .map(|s| {
+                let (a, b) = (s[0], s[1]);
+                let ab = b - a;
+                let l2 = ab.norm_squared();
+                let t = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
+                (a + ab * t - p).norm()
+            })
+            .fold(Real::INFINITY, Real::min),
+    }
+}
+
+impl VelocityPlanner for Dwa {
+    fn name(&self) -> &str {
+        "dwa"
+    }
+
+    fn reset(&mut self, initial: &Observation<'_>) {
+        self.near.clear();
+        self.near.reserve(initial.obstacles.len());
+        self.last = Choice::default();
+    }
+
+    fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
+        let (choice, found) = self.choose(obs);
+        let flags = if found { CommandFlags::NONE } else { flags::NO_ADMISSIBLE };
+        VelocityCommand { velocity: choice.velocity, flags }
+    }
+
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
+    }
+}

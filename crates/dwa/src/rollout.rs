@@ -1,0 +1,97 @@
+//! A rollout in closed form: the robot and an obstacle both at constant velocity, so their
+//! offset is `d(t) = d₀ + w·t` and its closest approach and first contact are exact.
+
+use world::{Real, Vec2};
+
+/// The smallest `|d₀ + w·t|` over `t ∈ [0, horizon]`.
+#[must_use]
+pub fn closest_approach(d0: Vec2, w: Vec2, horizon: Real) -> Real {
+    let ww = w.norm_squared();
+    let t = if ww > 0.0 { (-d0.dot(&w) / ww).clamp(0.0, horizon) } else { 0.0 };
+    (d0 + w * t).norm()
+}
+
+/// The first `t ∈ [0, horizon]` with `|d₀ + w·t| ≤ contact`.
+#[must_use]
+pub fn first_contact(d0: Vec2, w: Vec2, contact: Real, horizon: Real) -> Option<Real> {
+    let c = d0.norm_squared() - contact * contact;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let a = w.norm_squared();
+    let b = d0.dot(&w);
+    if a <= 0.0 || b >= 0.0 {
+        return None;
+    }
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b - disc.sqrt()) / a;
+    (t <= horizon).then_some(t.max(0.0))
+}
+
+/// What one sample's rollout met.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rollout {
+    /// The first contact within the horizon, s (infinite when none).
+    pub time_to_contact: Real,
+    /// The smallest distance from the robot's centre to an obstacle's surface, m (capped at
+    /// the clearance range).
+    pub surface_distance: Real,
+    /// Among the obstacles in contact now, the slowest rate at which the robot leaves one,
+    /// m/s (infinite when in contact with none).
+    pub separation_rate: Real,
+}
+
+impl Rollout {
+    /// Nothing met yet.
+    #[must_use]
+    pub fn clear(range: Real) -> Self {
+        Rollout { time_to_contact: Real::INFINITY, surface_distance: range, separation_rate: Real::INFINITY }
+    }
+
+    /// Adds an obstacle at offset `d0` (robot minus obstacle) closing at relative velocity
+    /// `w` (robot minus obstacle).
+    #[inline]
+    pub fn add(&mut self, d0: Vec2, w: Vec2, contact: Real, radius: Real, horizon: Real) {
+        let closest = closest_approach(d0, w, horizon);
+        self.surface_distance = self.surface_distance.min(closest - radius);
+        if closest <= contact {
+            if let Some(t) = first_contact(d0, w, contact, horizon) {
+                self.time_to_contact = self.time_to_contact.min(t);
+                if t == 0.0 {
+                    let n = d0.norm();
+                    let rate = if n > 0.0 { d0.dot(&w) / n } else { 0.0 };
+                    self.separation_rate = self.separation_rate.min(rate);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The closed forms agree with a dense sampling of the motion.
+        #[test]
+        fn closed_forms_match_sampling(dx in -3.0..3.0f64, dy in -3.0..3.0f64, wx in -2.0..2.0f64, wy in -2.0..2.0f64,
+                                       contact in 0.1..1.0f64) {
+            let (d0, w, horizon) = (Vec2::new(dx, dy), Vec2::new(wx, wy), 3.0);
+            let n = 30_000;
+            let ts = (0..=n).map(|k| horizon * k as f64 / n as f64);
+            let sampled = ts.clone().map(|t| (d0 + w * t).norm()).fold(f64::INFINITY, f64::min);
+            prop_assert!((closest_approach(d0, w, horizon) - sampled).abs() < 1e-3);
+            let first = ts.into_iter().find(|t| (d0 + w * *t).norm() <= contact);
+            match (first_contact(d0, w, contact, horizon), first) {
+                (Some(a), Some(b)) => prop_assert!((a - b).abs() < 1e-3, "{a} {b}"),
+                (None, None) => {}
+                // Grazing contacts within the sampling's resolution.
+                (a, b) => prop_assert!((closest_approach(d0, w, horizon) - contact).abs() < 1e-3, "{a:?} {b:?}"),
+            }
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! The occupancy grid of the inflated obstacles, and A* over it.
+
+use world::{ObstacleState, Real, Vec2};
+
+/// A cell, by column and row.
+pub type Cell = (i32, i32);
+
+/// Free and blocked cells over a rectangle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Grid {
+    pub origin: Vec2,
+    pub resolution: Real,
+    pub width: i32,
+    pub height: i32,
+    blocked: Vec<bool>,
+}
+
+impl Grid {
+    /// An empty grid covering `[low, high]`.
+    #[must_use]
+    pub fn covering(low: Vec2, high: Vec2, resolution: Real) -> Self {
+        let mut g = Grid::default();
+        g.reshape(low, high, resolution);
+        g
+    }
+
+    /// Re-covers `[low, high]`, keeping the memory when the size allows.
+    pub fn reshape(&mut self, low: Vec2, high: Vec2, resolution: Real) {
+        let size = (high - low) / resolution;
+        self.origin = low;
+        self.resolution = resolution;
+        self.width = (size.x.ceil() as i32).max(1);
+        self.height = (size.y.ceil() as i32).max(1);
+        self.blocked.clear();
+        self.blocked.resize((self.width * self.height) as usize, false);
+    }
+
+    #[must_use]
+    pub fn contains(&self, (i, j): Cell) -> bool {
+        i >= 0 && j >= 0 && i < self.width && j < self.height
+    }
+
+    /// Whether a cell is blocked; cells off the grid are.
+    #[must_use]
+    pub fn is_blocked(&self, c: Cell) -> bool {
+        !self.contains(c) || self.blocked[(c.1 * self.width + c.0) as usize]
+    }
+
+    #[must_use]
+    pub fn cell_of(&self, p: Vec2) -> Cell {
+        let q = (p - self.origin) / self.resolution;
+        (q.x.floor() as i32, q.y.floor() as i32)
+    }
+
+    #[must_use]
+    pub fn centre(&self, (i, j): Cell) -> Vec2 {
+        self.origin + Vec2::new(Real::from(i) + 0.5, Real::from(j) + 0.5) * self.resolution
+    }
+
+    /// Whether `p` falls in a blocked cell.
+    #[must_use]
+    pub fn blocked_at(&self, p: Vec2) -> bool {
+        self.is_blocked(self.cell_of(p))
+    }
+
+    /// Blocks every cell whose centre lies within `inflate` of an obstacle's surface.
+    pub fn mark(&mut self, obstacles: &[ObstacleState], inflate: Real) {
+        self.blocked.fill(false);
+        for o in obstacles {
+            let r = o.radius + inflate;
+            let (lo, hi) = (self.cell_of(o.position - Vec2::new(r, r)), self.cell_of(o.position + Vec2::new(r, r)));
+            for j in lo.1.max(0)..=hi.1.min(self.height - 1) {
+                for i in lo.0.max(0)..=hi.0.min(self.width - 1) {
+                    if (self.centre((i, j)) - o.position).norm_squared() <= r * r {
+                        self.blocked[(j * self.width + i) as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The nearest free cell to `c` (by rings of growing Chebyshev radius), if any.
+    #[must_use]
+    pub fn nearest_free(&self, c: Cell) -> Option<Cell> {
+        if !self.is_blocked(c) {
+            return Some(c);
+        }
+        let max = self.width.max(self.height);
+        for k in 1..=max {
+            let mut best: Option<(i64, Cell)> = None;
+            for dj in -k..=k {
+                for di in -k..=k {
+                    if di.abs() != k && dj.abs() != k {
+                        continue;
+                    }
+                    let n = (c.0 + di, c.1 + dj);
+                    if !self.is_blocked(n) {
+                        let d2 = i64::from(di * di + dj * dj);
+                        if best.is_none_or(|(b, bc)| d2 < b || (d2 == b && n < bc)) {
+                            best = Some((d2, n));
+                        }
+                    }
+                }
+            }
+            if let Some((_, n)) = best {
+                return Some(n);
+            }
+        }
+        None
+    }
+
+    /// A* from `start` to `goal` over free cells, 8-connected without corner cutting.
+    #[must_use]
+    pub fn astar(&self, start: Cell, goal: Cell) -> Option<Vec<Cell>> {
+        let successors = |&(i, j): &Cell| {
+            let mut out: [(Cell, u32); 8] = [((0, 0), 0); 8];
+            let mut n = 0;
+            for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
+                let c = (i + di, j + dj);
+                if self.is_blocked(c) {
+                    continue;
+                }
+                let diagonal = di != 0 && dj != 0;
+                if diagonal && (self.is_blocked((i + di, j)) || self.is_blocked((i, j + dj))) {
+                    continue;
+                }
+                out[n] = (c, if diagonal { 14 } else { 10 });
+                n += 1;
+            }
+            out.into_iter().take(n)
+        };
+        let heuristic = |&(i, j): &Cell| {
+            let (dx, dy) = ((i - goal.0).unsigned_abs(), (j - goal.1).unsigned_abs());
+            10 * dx.max(dy) + 4 * dx.min(dy)
+        };
+        pathfinding::directed::astar::astar(&start, successors, heuristic, |c| *c == goal).map(|(p, _)| p)
+    }
+
+    /// Whether the segment from `a` to `b` crosses only free cells (checked every quarter
+    /// cell).
+    #[must_use]
+    pub fn line_is_free(&self, a: Vec2, b: Vec2) -> bool {
+        let n = ((b - a).norm() / (0.25 * self.resolution)).ceil().max(1.0) as u32;
+        (0..=n).all(|k| !self.blocked_at(a + (b - a) * (Real::from(k) / Real::from(n))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_star_goes_round_a_wall_and_never_through_a_blocked_cell() {
+        let mut g = Grid::covering(Vec2::zeros(), Vec2::new(5.0, 5.0), 0.1);
+        let wall: Vec<ObstacleState> = (0..30)
+            .map(|k| ObstacleState {
+                position: Vec2::new(2.5, Real::from(k) * 0.1),
+                velocity: Vec2::zeros(),
+                radius: 0.05,
+            })
+            .collect();
+        g.mark(&wall, 0.1);
+        let (s, t) = (g.cell_of(Vec2::new(1.0, 1.0)), g.cell_of(Vec2::new(4.0, 1.0)));
+        let path = g.astar(s, t).expect("a way round the wall's top");
+        assert!(path.iter().all(|c| !g.is_blocked(*c)));
+        let top = path.iter().map(|c| g.centre(*c).y).fold(0.0, Real::max);
+        assert!(top > 3.0, "goes above the wall (ends at y = 2.95): {top}");
+        // Fully walled: no path.
+        let mut closed = wall.clone();
+        closed.extend((30..50).map(|k| ObstacleState {
+            position: Vec2::new(2.5, Real::from(k) * 0.1),
+            velocity: Vec2::zeros(),
+            radius: 0.05,
+        }));
+        g.mark(&closed, 0.1);
+        assert!(g.astar(s, t).is_none());
+    }
+
+    #[test]
+    fn nearest_free_cell_leaves_an_obstacle() {
+        let mut g = Grid::covering(Vec2::zeros(), Vec2::new(2.0, 2.0), 0.1);
+        g.mark(&[ObstacleState { position: Vec2::new(1.0, 1.0), velocity: Vec2::zeros(), radius: 0.3 }], 0.0);
+        let c = g.cell_of(Vec2::new(1.0, 1.0));
+        let free = g.nearest_free(c).unwrap();
+        assert!(!g.is_blocked(free));
+        assert!((g.centre(free) - Vec2::new(1.0, 1.0)).norm() < 0.45);
+    }
+}

@@ -1,0 +1,339 @@
+#![doc = include_str!("../README.md")]
+//!
+//! ```
+//! use guidance::{Guided, GuidanceConfig};
+//! use world::planner::StraightLine;
+//! use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace};
+//!
+//! // A wall across the straight line: the straight-line planner hits it, guided it goes round.
+//! let wall = (0..25).map(|k| ObstacleSpec::fixed(1.0 + 0.1 * k as f64, 2.5, 0.1)).collect();
+//! let mut scenario = Scenario::report("wall", wall);
+//! scenario.robot.v_max = 0.5;
+//! scenario.max_steps = 2000;
+//! scenario.robot.position = [2.0, 0.5];
+//! scenario.target.position = [2.0, 4.5];
+//! let plain = Simulator::run(&scenario, &mut StraightLine, SimConfig::default(), &mut Trace::new());
+//! assert_eq!(plain.outcome, Outcome::Collided);
+//! let mut guided = Guided::new(StraightLine, GuidanceConfig { look_ahead: 0.3, clearance: 0.2, ..GuidanceConfig::default() });
+//! let result = Simulator::run(&scenario, &mut guided, SimConfig::default(), &mut Trace::new());
+//! assert_eq!(result.outcome, Outcome::Reached);
+//! ```
+
+mod grid;
+
+use serde::{Deserialize, Serialize};
+use world::config::{self, ConfigError};
+use world::{Command, FlagName, Marker, Observation, Planner, Ranges, Real, TargetState, Vec2};
+
+pub use grid::{Cell, Grid};
+
+/// Guidance's constants; the crate docs give each one's reason.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GuidanceConfig {
+    pub resolution: Real,
+    pub clearance: Real,
+    pub look_ahead: Real,
+    pub stray_distance: Real,
+    pub replan_period: Real,
+    pub margin: Real,
+}
+
+impl Default for GuidanceConfig {
+    fn default() -> Self {
+        GuidanceConfig {
+            resolution: 0.1,
+            clearance: 0.05,
+            look_ahead: 1.0,
+            stray_distance: 0.5,
+            replan_period: 1.0,
+            margin: 1.0,
+        }
+    }
+}
+
+impl GuidanceConfig {
+    /// Checks every constant; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        config::within("resolution", self.resolution, 0.01, 1.0)?;
+        config::non_negative("clearance", self.clearance)?;
+        config::positive("look_ahead", self.look_ahead)?;
+        config::positive("stray_distance", self.stray_distance)?;
+        config::positive("replan_period", self.replan_period)?;
+        config::non_negative("margin", self.margin)
+    }
+}
+
+/// A polyline with its arc length at every vertex.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Path {
+    pub points: Vec<Vec2>,
+    /// `lengths[k]`: arc length from the first point to point `k`.
+    pub lengths: Vec<Real>,
+}
+
+impl Path {
+    fn clear(&mut self) {
+        self.points.clear();
+        self.lengths.clear();
+    }
+
+    fn push(&mut self, p: Vec2) {
+        let s = match (self.points.last(), self.lengths.last()) {
+            (Some(q), Some(l)) => l + (p - q).norm(),
+            _ => 0.0,
+        };
+        self.points.push(p);
+        self.lengths.push(s);
+    }
+
+    #[must_use]
+    pub fn length(&self) -> Real {
+        self.lengths.last().copied().unwrap_or(0.0)
+    }
+
+    /// The point at arc length `s` (clamped), and the segment it lies on.
+    #[must_use]
+    pub fn at(&self, s: Real) -> (Vec2, usize) {
+        let n = self.points.len();
+        if n < 2 {
+            return (self.points.first().copied().unwrap_or_default(), 0);
+        }
+        let s = s.clamp(0.0, self.length());
+        let k = self.lengths.partition_point(|l| *l <= s).clamp(1, n - 1) - 1;
+        let span = self.lengths[k + 1] - self.lengths[k];
+        let f = if span > 0.0 { (s - self.lengths[k]) / span } else { 0.0 };
+        (self.points[k] + (self.points[k + 1] - self.points[k]) * f, k)
+    }
+
+    /// The projection of `p` on segments `from..`, as far as arc length `until`: its arc
+    /// length and distance.
+    #[must_use]
+    pub fn project(&self, p: Vec2, from: usize, until: Real) -> (Real, Real) {
+        let mut best = (self.lengths.get(from).copied().unwrap_or(0.0), Real::INFINITY);
+        for k in from..self.points.len().saturating_sub(1) {
+            if self.lengths[k] > until {
+                break;
+            }
+            let (a, b) = (self.points[k], self.points[k + 1]);
+            let ab = b - a;
+            let l2 = ab.norm_squared();
+            let t = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
+            let d = (a + ab * t - p).norm();
+            if d < best.1 {
+                best = (self.lengths[k] + t * l2.sqrt(), d);
+            }
+        }
+        best
+    }
+}
+
+/// Why the guidance last planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Replans {
+    /// Plans made, and of those, how many found no path.
+    pub planned: u32,
+    pub failed: u32,
+}
+
+/// A planner guided along a global path; see the crate docs.
+#[derive(Debug, Clone)]
+pub struct Guided<P> {
+    inner: P,
+    config: GuidanceConfig,
+    name: String,
+    grid: Grid,
+    path: Path,
+    /// Arc length of the robot's progress along the path.
+    progress: Real,
+    /// When the path was last planned, s.
+    planned_at: Real,
+    moving_obstacles: bool,
+    replans: Replans,
+    cells: Vec<Vec2>,
+}
+
+impl<P: Planner> Guided<P> {
+    pub fn new(inner: P, config: GuidanceConfig) -> Self {
+        let name = format!("{}+guided", inner.name());
+        Guided {
+            inner,
+            config,
+            name,
+            grid: Grid::default(),
+            path: Path::default(),
+            progress: 0.0,
+            planned_at: 0.0,
+            moving_obstacles: false,
+            replans: Replans::default(),
+            cells: Vec::new(),
+        }
+    }
+
+    /// The path being followed now.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The robot's progress along it, m.
+    #[must_use]
+    pub fn progress(&self) -> Real {
+        self.progress
+    }
+
+    #[must_use]
+    pub fn replans(&self) -> Replans {
+        self.replans
+    }
+
+    #[must_use]
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    fn cover(&mut self, obs: &Observation<'_>) {
+        let f = obs.field;
+        let m = self.config.margin;
+        let (p, t) = (obs.robot.position, obs.target.position);
+        let low = Vec2::new(f.left.min(p.x).min(t.x) - m, f.bottom.min(p.y).min(t.y) - m);
+        let high = Vec2::new(f.right.max(p.x).max(t.x) + m, f.top.max(p.y).max(t.y) + m);
+        self.grid.reshape(low, high, self.config.resolution);
+    }
+
+    /// Marks the grid and plans from the robot to the target.
+    fn plan(&mut self, obs: &Observation<'_>) {
+        self.grid.mark(obs.obstacles, obs.limits.radius + self.config.clearance);
+        self.replans.planned += 1;
+        self.planned_at = obs.time;
+        self.progress = 0.0;
+        self.path.clear();
+        let (start, goal) = (self.grid.cell_of(obs.robot.position), self.grid.cell_of(obs.target.position));
+        let cells = match (self.grid.nearest_free(start), self.grid.nearest_free(goal)) {
+            (Some(s), Some(g)) => self.grid.astar(s, g),
+            _ => None,
+        };
+        let Some(cells) = cells else {
+            self.replans.failed += 1;
+            return;
+        };
+        self.cells.clear();
+        self.cells.push(obs.robot.position);
+        self.cells.extend(cells.iter().map(|c| self.grid.centre(*c)));
+        self.cells.push(obs.target.position);
+        self.shorten();
+    }
+
+    /// Keeps the vertices that line-of-sight cannot skip. The robot and the target may lie in
+    /// blocked cells (hugging an obstacle), so the first and last hops are always kept.
+    fn shorten(&mut self) {
+        let n = self.cells.len();
+        self.path.push(self.cells[0]);
+        let mut k = 1.min(n - 1);
+        self.path.push(self.cells[k]);
+        while k + 2 < n {
+            let mut far = k + 1;
+            while far + 2 < n && self.grid.line_is_free(self.cells[k], self.cells[far + 1]) {
+                far += 1;
+            }
+            k = far;
+            self.path.push(self.cells[k]);
+        }
+        if n > 1 && k + 1 < n {
+            self.path.push(self.cells[n - 1]);
+        }
+    }
+
+    /// Whether to plan again now.
+    fn must_replan(&mut self, obs: &Observation<'_>, distance: Real) -> bool {
+        let due = obs.time - self.planned_at >= self.config.replan_period - 1e-9;
+        if self.path.points.len() < 2 {
+            return due;
+        }
+        let end = self.path.points[self.path.points.len() - 1];
+        if distance > self.config.stray_distance || (end - obs.target.position).norm() > self.config.stray_distance {
+            return true;
+        }
+        due && self.moving_obstacles && self.blocked_ahead(obs)
+    }
+
+    /// Whether the grid of the obstacles as they are now blocks the path ahead.
+    fn blocked_ahead(&mut self, obs: &Observation<'_>) -> bool {
+        self.grid.mark(obs.obstacles, obs.limits.radius + self.config.clearance);
+        let (here, from) = self.path.at(self.progress);
+        let points = &self.path.points;
+        let next = (from + 1).min(points.len() - 1);
+        // The last hop ends at the target, which may sit in a blocked cell.
+        let last = points.len() - 1;
+        (next < last && !self.grid.line_is_free(here, points[next]))
+            || (next..last.saturating_sub(1)).any(|k| !self.grid.line_is_free(points[k], points[k + 1]))
+    }
+
+    /// The carrot and the stretch of path up to it; `None` when the real target is the one.
+    fn carrot(&mut self, obs: &Observation<'_>) -> Option<(Vec2, usize, usize)> {
+        let (_, seg) = self.path.at(self.progress);
+        let until = self.progress + self.config.look_ahead + self.config.stray_distance;
+        let (s, d) = self.path.project(obs.robot.position, seg, until);
+        if self.must_replan(obs, d) {
+            self.plan(obs);
+        } else {
+            self.progress = self.progress.max(s);
+        }
+        let ahead = self.progress + self.config.look_ahead;
+        if self.path.points.len() < 2 || ahead >= self.path.length() {
+            return None;
+        }
+        let (carrot, k) = self.path.at(ahead);
+        Some((carrot, self.path.at(self.progress).1, k))
+    }
+}
+
+impl<P: Planner> Planner for Guided<P> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn reset(&mut self, initial: &Observation<'_>) {
+        self.replans = Replans::default();
+        self.moving_obstacles = initial.obstacles.iter().any(|o| o.velocity != Vec2::zeros());
+        self.cover(initial);
+        self.plan(initial);
+        self.inner.reset(initial);
+    }
+
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        // Keyframed obstacles may start at rest.
+        self.moving_obstacles |= obs.obstacles.iter().any(|o| o.velocity != Vec2::zeros());
+        match self.carrot(obs) {
+            None => {
+                let path = if self.path.points.len() >= 2 {
+                    let (_, from) = self.path.at(self.progress);
+                    &self.path.points[from..]
+                } else {
+                    &[]
+                };
+                self.inner.command(&Observation { path, ..*obs })
+            }
+            Some((carrot, from, to)) => {
+                let target = TargetState { position: carrot, velocity: Vec2::zeros() };
+                let path = &self.path.points[from..=(to + 1).min(self.path.points.len() - 1)];
+                self.inner.command(&Observation { target, path, ..*obs })
+            }
+        }
+    }
+
+    fn ranges(&self) -> Ranges {
+        self.inner.ranges()
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        self.inner.markers(visit);
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        self.inner.flag_names()
+    }
+}
+
+#[cfg(test)]
+mod tests;

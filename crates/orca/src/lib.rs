@@ -1,0 +1,183 @@
+#![doc = include_str!("../README.md")]
+//!
+//! ```
+//! use orca::{Orca, OrcaConfig};
+//! use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace, VelocityControl};
+//!
+//! let mut scenario = Scenario::report("one obstacle", vec![ObstacleSpec::fixed(2.5, 2.4, 0.5)]);
+//! scenario.robot.position = [0.5, 0.5];
+//! scenario.target.position = [4.5, 4.5];
+//! let mut planner = VelocityControl::new(Orca::new(OrcaConfig::default()));
+//! let result = Simulator::run(&scenario, &mut planner, SimConfig::default(), &mut Trace::new());
+//! assert_eq!(result.outcome, Outcome::Reached);
+//! ```
+
+use std::borrow::Cow;
+
+use dodgy_2d::{Agent, AvoidanceOptions, Obstacle};
+use serde::{Deserialize, Serialize};
+use world::config::{self, ConfigError};
+use world::{Observation, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
+
+/// ORCA's constants; the crate docs give each one's source.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OrcaConfig {
+    /// How far ahead collisions with neighbours count, s.
+    pub time_horizon: Real,
+    /// Neighbours are obstacles whose surface is this close to the robot's, m.
+    pub neighbour_distance: Real,
+    /// At most this many (the nearest).
+    pub max_neighbours: u32,
+    /// Added to every obstacle's radius, m.
+    pub safety_margin: Real,
+}
+
+impl Default for OrcaConfig {
+    fn default() -> Self {
+        OrcaConfig { time_horizon: 5.0, neighbour_distance: 15.0, max_neighbours: 10, safety_margin: 0.0 }
+    }
+}
+
+impl OrcaConfig {
+    /// Checks every constant; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        config::positive("time_horizon", self.time_horizon)?;
+        config::positive("neighbour_distance", self.neighbour_distance)?;
+        if !(1..=1000).contains(&self.max_neighbours) {
+            return Err(ConfigError::new(
+                "max_neighbours",
+                format!("must lie in [1, 1000], got {}", self.max_neighbours),
+            ));
+        }
+        config::non_negative("safety_margin", self.safety_margin)
+    }
+}
+
+/// ORCA with the robot as the only responsive agent.
+#[derive(Debug, Clone)]
+pub struct Orca {
+    config: OrcaConfig,
+    /// Candidate neighbours: (surface distance, obstacle index).
+    candidates: Vec<(Real, u32)>,
+    neighbours: Vec<Cow<'static, Agent>>,
+}
+
+/// The velocity ORCA wants the robot to go at to reach `target` (see the crate docs).
+#[must_use]
+pub fn preferred_velocity(obs: &Observation<'_>) -> Vec2 {
+    let to = obs.target.position - obs.robot.position;
+    let d = to.norm();
+    if d <= 0.0 {
+        return obs.target.velocity;
+    }
+    let speed = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
+    to * (speed / d) + obs.target.velocity
+}
+
+fn glam(v: Vec2) -> dodgy_2d::Vec2 {
+    #[allow(clippy::cast_possible_truncation, reason = "dodgy_2d works in f32")]
+    dodgy_2d::Vec2::new(v.x as f32, v.y as f32)
+}
+
+impl Orca {
+    #[must_use]
+    pub fn new(config: OrcaConfig) -> Self {
+        Orca { config, candidates: Vec::new(), neighbours: Vec::new() }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &OrcaConfig {
+        &self.config
+    }
+
+    /// The obstacles ORCA avoids this step, as agents relative to the robot.
+    fn gather(&mut self, obs: &Observation<'_>) {
+        let c = &self.config;
+        let p = obs.robot.position;
+        let reach = obs.limits.radius;
+        self.candidates.clear();
+        for (i, o) in obs.obstacles.iter().enumerate() {
+            let surface = (o.position - p).norm() - o.radius - reach;
+            if surface <= c.neighbour_distance {
+                self.candidates.push((surface, i as u32));
+            }
+        }
+        let k = c.max_neighbours as usize;
+        if self.candidates.len() > k {
+            self.candidates.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            self.candidates.truncate(k);
+        }
+        // The order of the constraints changes the linear program's tie-breaks: fix it.
+        self.candidates.sort_unstable_by_key(|&(_, i)| i);
+        self.neighbours.clear();
+        for &(_, i) in &self.candidates {
+            let o = &obs.obstacles[i as usize];
+            let mut offset = o.position - p;
+            if offset == Vec2::zeros() && o.velocity == obs.robot.velocity {
+                // dodgy_2d would draw a random direction here.
+                offset.x = 1e-6;
+            }
+            self.neighbours.push(Cow::Owned(Agent {
+                position: glam(offset),
+                velocity: glam(o.velocity),
+                radius: (o.radius + c.safety_margin) as f32,
+                avoidance_responsibility: 0.0,
+            }));
+        }
+    }
+
+    /// ORCA's velocity for this observation.
+    pub fn avoiding_velocity(&mut self, obs: &Observation<'_>) -> Vec2 {
+        self.gather(obs);
+        let robot = Agent {
+            position: dodgy_2d::Vec2::ZERO,
+            velocity: glam(obs.robot.velocity),
+            radius: obs.limits.radius as f32,
+            avoidance_responsibility: 1.0,
+        };
+        let options = AvoidanceOptions {
+            obstacle_margin: 0.0,
+            time_horizon: self.config.time_horizon as f32,
+            obstacle_time_horizon: self.config.time_horizon as f32,
+        };
+        let no_polygons: &[Cow<'_, Obstacle>] = &[];
+        let v = robot.compute_avoiding_velocity(
+            &self.neighbours,
+            no_polygons,
+            glam(preferred_velocity(obs)),
+            obs.limits.v_max as f32,
+            obs.dt as f32,
+            &options,
+        );
+        Vec2::new(Real::from(v.x), Real::from(v.y))
+    }
+
+    /// The neighbours of the last step (relative to the robot), for tests.
+    #[must_use]
+    pub fn neighbours(&self) -> impl Iterator<Item = &Agent> {
+        self.neighbours.iter().map(|c| &**c)
+    }
+}
+
+impl VelocityPlanner for Orca {
+    fn name(&self) -> &str {
+        "orca"
+    }
+
+    fn reset(&mut self, initial: &Observation<'_>) {
+        let k = (self.config.max_neighbours as usize).min(initial.obstacles.len());
+        self.candidates.clear();
+        self.candidates.reserve(initial.obstacles.len());
+        self.neighbours.clear();
+        self.neighbours.reserve(k);
+    }
+
+    fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
+        VelocityCommand { velocity: self.avoiding_velocity(obs), flags: world::CommandFlags::NONE }
+    }
+
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+    }
+}
