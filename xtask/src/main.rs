@@ -45,7 +45,9 @@ fn update_readme() -> anyhow::Result<()> {
     let table = std::fs::read_to_string(root().join("results/chapter8/chapter8.md"))?;
     let claims = std::fs::read_to_string(root().join("results/chapter8/claims.md"))?;
     let count = claims.lines().find(|l| l.contains("judgements pass")).unwrap_or("").trim().to_string();
-    splice_readme("chapter8", &format!("{table}\n{count} (`results/chapter8/claims.md`)\n"))
+    splice_readme("chapter8", &format!("{table}\n{count} (`results/chapter8/claims.md`)\n"))?;
+    let others = std::fs::read_to_string(root().join("results/chapter8/others.md"))?;
+    splice_readme("chapter8-others", &others)
 }
 
 /// Replaces the README's text between `<!-- {marker}:begin -->` and `<!-- {marker}:end -->`.

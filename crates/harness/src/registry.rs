@@ -342,6 +342,16 @@ impl PlannerLabel {
         out
     }
 
+    /// The planner column of tables: the id, with `+guided` for a guided planner.
+    #[must_use]
+    pub fn planner_name(&self) -> std::borrow::Cow<'static, str> {
+        if self.guided {
+            format!("{}{GUIDED}", self.id).into()
+        } else {
+            self.id.as_str().into()
+        }
+    }
+
     /// The profile column of tables: `-` without one.
     #[must_use]
     pub fn profile_name(&self) -> &'static str {
@@ -497,6 +507,37 @@ mod tests {
         assert_eq!(PlannerLabel::parse("wilschut/printed").unwrap(), PlannerLabel::AS_PRINTED);
         let e = PlannerLabel::parse("mouton/fast").unwrap_err();
         assert!(e.contains("unknown planner \"mouton/fast\"") && e.contains("straight-line"), "{e}");
+        for text in PlannerLabel::known() {
+            let guided = PlannerLabel::parse(&format!("{text}+guided")).unwrap();
+            assert!(guided.guided);
+            assert_eq!(guided.to_string(), format!("{text}+guided"));
+        }
+        assert_eq!(PlannerLabel::parse("wilschut+guided").unwrap(), PlannerLabel::CORRECTED.guided());
+        assert!(PlannerLabel::parse("dwa+guidedd").is_err());
+    }
+
+    #[test]
+    fn guidance_settings_reach_the_guidance_of_guided_planners_only() {
+        let g = serde_json::json!({"guidance": {"look_ahead": 2.5}, "samples": 10});
+        let bp = PlannerLabel::DWA.guided().resolve([&g]).unwrap();
+        assert_eq!(bp.guidance().unwrap().look_ahead, 2.5);
+        assert_eq!(bp.config()["guidance"]["look_ahead"].as_f64(), Some(2.5));
+        assert_eq!(bp.config()["samples"].as_u64(), Some(10));
+        assert_eq!(bp.build().name(), "dwa+guided");
+        let e = PlannerLabel::DWA.resolve([&g]).unwrap_err();
+        assert_eq!(e.to_string(), "setting `guidance`: the planner dwa is not guided; name it dwa+guided");
+        let bad = serde_json::json!({"guidance": {"look_ahaed": 1}});
+        let e = PlannerLabel::ORCA.guided().resolve([&bad]).unwrap_err();
+        assert_eq!(e.field, "guidance.look_ahaed");
+        assert!(e.to_string().contains("known: resolution, clearance, look_ahead"), "{e}");
+        let bad = serde_json::json!({"guidance": {"resolution": 0}});
+        let e = PlannerLabel::KHATIB.guided().resolve([&bad]).unwrap_err();
+        assert_eq!(e.to_string(), "setting `guidance.resolution`: must lie in [0.01, 1], got 0");
+        for &id in PlannerId::ALL {
+            let label = PlannerLabel::parse(id.as_str()).unwrap();
+            assert!(label.resolve(std::iter::empty()).is_ok(), "{id}");
+            assert!(label.guided().resolve(std::iter::empty()).is_ok(), "{id}");
+        }
     }
 
     #[test]

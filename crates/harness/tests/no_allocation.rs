@@ -69,9 +69,17 @@ fn planner_steps_do_not_allocate() {
         ],
     );
     for s in [&scenario, &pocket] {
-        for spec in
-            [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED, PlannerLabel::STRAIGHT_LINE]
-        {
+        // ORCA is left out: `dodgy_2d` collects its constraints into a new vector on every
+        // query (see crates/orca). Guided planners allocate only when they replan; the
+        // second test below counts that.
+        for spec in [
+            PlannerLabel::MOUTON,
+            PlannerLabel::AS_PRINTED,
+            PlannerLabel::CORRECTED,
+            PlannerLabel::STRAIGHT_LINE,
+            PlannerLabel::DWA,
+            PlannerLabel::KHATIB,
+        ] {
             // Every option that keeps state between steps, on and off.
             for on in [false, true] {
                 let settings = Settings::from_json(&serde_json::json!({
@@ -102,5 +110,36 @@ fn planner_steps_do_not_allocate() {
                 );
             }
         }
+    }
+}
+
+/// A guided planner allocates in the steps where it replans (the A* search), and in no other.
+#[test]
+fn guided_steps_allocate_only_when_they_replan() {
+    let pocket = Scenario::report(
+        "pocket",
+        vec![
+            ObstacleSpec::fixed(1.5, 2.4, 0.5),
+            ObstacleSpec::fixed(2.4, 1.5, 0.5),
+            ObstacleSpec::fixed(2.3, 2.3, 0.5),
+            ObstacleSpec::moving(4.0, 0.5, 0.0, 0.5, 0.2),
+        ],
+    );
+    for spec in [PlannerLabel::DWA.guided(), PlannerLabel::KHATIB.guided(), PlannerLabel::CORRECTED.guided()] {
+        let blueprint = spec.resolve(std::iter::empty()).unwrap();
+        let mut planner = Watched(blueprint.build(), 0);
+        let mut allocating_steps = 0;
+        let mut sim = Simulator::new(&pocket, &mut planner, SimConfig::default());
+        let mut steps = 0;
+        while sim.finished().is_none() {
+            let before = planner.1;
+            sim.step(&mut planner);
+            allocating_steps += usize::from(planner.1 != before);
+            steps += 1;
+        }
+        // The moving obstacle makes the guidance look again every second (1 s = 32 steps);
+        // it replans only when the path ahead is blocked or the robot strays.
+        assert!(steps > 32, "{spec}: {steps} steps");
+        assert!(allocating_steps <= steps / 32 + 1, "{spec}: {allocating_steps} of {steps} steps allocated");
     }
 }

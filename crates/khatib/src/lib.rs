@@ -35,7 +35,7 @@ pub struct KhatibConfig {
 
 impl Default for KhatibConfig {
     fn default() -> Self {
-        KhatibConfig { position_gain: 1.0, damping: 2.0, eta: 0.1, rho_0: 1.0, min_distance: 1e-3 }
+        KhatibConfig { position_gain: 1.0, damping: 2.0, eta: 1.0, rho_0: 1.0, min_distance: 1e-3 }
     }
 }
 

@@ -4,7 +4,7 @@
 //! use orca::{Orca, OrcaConfig};
 //! use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace, VelocityControl};
 //!
-//! let mut scenario = Scenario::report("one obstacle", vec![ObstacleSpec::fixed(2.5, 2.4, 0.5)]);
+//! let mut scenario = Scenario::report("one obstacle", vec![ObstacleSpec::fixed(2.8, 2.0, 0.5)]);
 //! scenario.robot.position = [0.5, 0.5];
 //! scenario.target.position = [4.5, 4.5];
 //! let mut planner = VelocityControl::new(Orca::new(OrcaConfig::default()));

@@ -175,8 +175,10 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
 /// successful runs, mean score.
 #[must_use]
 pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
-    let mut t =
-        Table::new(title, &["planner", "variant", "worlds", "success", "collision", "timeout", "mean time s", "score"]);
+    let mut t = Table::new(
+        title,
+        &["planner", "variant", "guidance", "worlds", "success", "collision", "timeout", "mean time s", "score"],
+    );
     for (k, e) in entrants.iter().enumerate() {
         let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
         let n = mine.len() as f64;
@@ -185,6 +187,7 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
         t.push(vec![
             Cell::text(e.planner.to_string()),
             Cell::text(e.variant.clone()),
+            Cell::text(if e.planner.guided { "global path" } else { "reactive" }),
             Cell::Int(mine.len() as u64),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Reached) / n, 3),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Collided) / n, 3),

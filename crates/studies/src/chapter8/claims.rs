@@ -512,7 +512,10 @@ const SECTIONS: &[fn(&Rows<'_>) -> Vec<Claim>] = &[
 /// Judges every claim.
 #[must_use]
 pub fn evaluate(rows: &[Row]) -> Vec<Claim> {
-    let r = Rows(rows);
+    // The claims are the report's, about its two planners: the other planners' rows are
+    // not theirs to pass or fail.
+    let report: Vec<Row> = rows.iter().filter(|r| r.key.is_report()).cloned().collect();
+    let r = Rows(&report);
     SECTIONS.iter().flat_map(|section| section(&r)).collect()
 }
 

@@ -14,7 +14,7 @@ use std::path::Path;
 use harness::episode::Recording;
 use harness::error::input;
 use harness::executor::{self, Episode, Job, Jobs};
-use harness::registry::{Blueprint, PlannerLabel};
+use harness::registry::{Blueprint, PlannerId, PlannerLabel};
 use serde::Deserialize;
 use serde_json::Value;
 use world::metrics::Metrics;
@@ -32,6 +32,10 @@ pub struct StudyFile {
     pub name: String,
     #[serde(default)]
     pub description: String,
+    /// Planners beside the report's, run on every experiment as extra rows (variant `-`,
+    /// the scenario's own settings): the claims read only the report's planners.
+    #[serde(default)]
+    pub others: Vec<String>,
     pub experiments: Vec<ExperimentSpec>,
 }
 
@@ -109,6 +113,15 @@ pub struct Extra {
     pub first_ghost_step: Option<u64>,
 }
 
+impl RowKey {
+    /// Whether the row is one of the report's planners (Mouton's, Wilschut's unguided), the
+    /// rows the claims are about.
+    #[must_use]
+    pub fn is_report(&self) -> bool {
+        matches!(self.planner.id, PlannerId::Mouton | PlannerId::Wilschut) && !self.planner.guided
+    }
+}
+
 /// One row of the chapter 8 table.
 #[derive(Debug, Clone)]
 pub struct Row {
@@ -177,6 +190,12 @@ impl Study {
 
     fn plan(spec: &StudyFile, scenario_dir: &Path) -> anyhow::Result<Study> {
         let mut study = Study { scenarios: Vec::new(), rows: Vec::new() };
+        let others = spec
+            .others
+            .iter()
+            .enumerate()
+            .map(|(k, p)| PlannerLabel::parse(p).map_err(|m| input(format!("others[{k}]: {m}"))))
+            .collect::<anyhow::Result<Vec<_>>>()?;
         for (i, e) in spec.experiments.iter().enumerate() {
             let at = format!("experiments[{i}]");
             let mut scenario = bundled::load(scenario_dir, &e.scenario)?;
@@ -192,8 +211,23 @@ impl Study {
                 .map(|(k, p)| PlannerLabel::parse(p).map_err(|m| input(format!("{at}.planners[{k}]: {m}"))))
                 .collect::<anyhow::Result<Vec<_>>>()?;
             study.plan_experiment(e, &labels, &at)?;
+            study.plan_others(e, &others)?;
         }
         Ok(study)
+    }
+
+    /// The extra rows of the planners beside the report's.
+    fn plan_others(&mut self, e: &ExperimentSpec, others: &[PlannerLabel]) -> anyhow::Result<()> {
+        let index = self.scenarios.len() - 1;
+        for label in others {
+            let own = self.scenarios[index].settings.get(label.id.as_str());
+            let planner =
+                label.resolve(own).map_err(|err| input(format!("others: {label} on {}: {err}", e.scenario)))?;
+            let key =
+                RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: "-".into(), planner: *label };
+            self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner });
+        }
+        Ok(())
     }
 
     fn plan_experiment(&mut self, e: &ExperimentSpec, labels: &[PlannerLabel], at: &str) -> anyhow::Result<()> {

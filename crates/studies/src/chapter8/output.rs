@@ -26,7 +26,7 @@ pub fn table(rows: &[Row]) -> Table {
             Cell::text(&r.key.experiment),
             Cell::text(&r.key.scenario),
             Cell::text(&r.key.variant),
-            Cell::text(r.key.planner.id.as_str()),
+            Cell::text(r.key.planner.planner_name().as_ref()),
             Cell::text(r.key.planner.profile_name()),
         ];
         cells.extend(metric_cells(&r.metrics));
@@ -55,7 +55,7 @@ pub fn chapter8_table(rows: &[Row]) -> Table {
             "acceleration reversals",
         ],
     );
-    for r in rows.iter().filter(|r| r.key.experiment.starts_with('8')) {
+    for r in rows.iter().filter(|r| r.key.experiment.starts_with('8') && r.key.is_report()) {
         let m = &r.metrics;
         t.push(vec![
             Cell::text(&r.key.experiment),
@@ -70,6 +70,57 @@ pub fn chapter8_table(rows: &[Row]) -> Table {
             Cell::opt(m.min_clearance, 2),
             Cell::opt(m.sparc, 2),
             Cell::Int(u64::from(m.acceleration_reversals)),
+        ]);
+    }
+    t
+}
+
+/// Every planner over the report's chapter 8 set-ups (experiments 8.x, each set-up once,
+/// the report's planners on the variant `-` or the first one): how often it reached and
+/// collided, and its means over the set-ups it reached.
+#[must_use]
+pub fn others_table(rows: &[Row]) -> Table {
+    let mut t = Table::new(
+        "Every planner on the chapter 8 set-ups",
+        &["planner", "set-ups", "reached", "collided", "timed out", "mean time s", "mean path m", "mean SPARC"],
+    );
+    let mut labels: Vec<harness::registry::PlannerLabel> = Vec::new();
+    for r in rows {
+        if !labels.contains(&r.key.planner) {
+            labels.push(r.key.planner);
+        }
+    }
+    // The report's planners first.
+    labels.sort_by_key(|l| {
+        !(matches!(l.id, harness::registry::PlannerId::Mouton | harness::registry::PlannerId::Wilschut) && !l.guided)
+    });
+    for label in labels {
+        let mut seen: Vec<(&str, &str)> = Vec::new();
+        let mine: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.key.planner == label && r.key.experiment.starts_with('8'))
+            .filter(|r| {
+                let k = (r.key.experiment.as_str(), r.key.scenario.as_str());
+                let first = !seen.contains(&k);
+                seen.push(k);
+                first
+            })
+            .collect();
+        let reached: Vec<&&Row> = mine.iter().filter(|r| r.metrics.outcome == world::Outcome::Reached).collect();
+        let mean = |f: &dyn Fn(&Row) -> Option<f64>| {
+            let v: Vec<f64> = reached.iter().filter_map(|r| f(r)).collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let count = |o: world::Outcome| mine.iter().filter(|r| r.metrics.outcome == o).count() as u64;
+        t.push(vec![
+            Cell::text(label.to_string()),
+            Cell::Int(mine.len() as u64),
+            Cell::Int(count(world::Outcome::Reached)),
+            Cell::Int(count(world::Outcome::Collided)),
+            Cell::Int(count(world::Outcome::TimedOut)),
+            Cell::opt(mean(&|r| r.metrics.completion_time), 2),
+            Cell::opt(mean(&|r| Some(r.metrics.path_length)), 2),
+            Cell::opt(mean(&|r| r.metrics.sparc), 2),
         ]);
     }
     t
@@ -102,9 +153,13 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
     io::write_atomic(&out.join("chapter8.md"), Markdown { heading: 0 }.render(&chapter8_table(rows)).as_bytes())?;
     io::write_atomic(&out.join("claims.md"), claims::render(&claims::evaluate(rows)).as_bytes())?;
 
-    // One figure per experiment, scenario and variant, with every planner drawn.
+    if rows.iter().any(|r| !r.key.is_report()) {
+        io::write_atomic(&out.join("others.md"), Markdown { heading: 0 }.render(&others_table(rows)).as_bytes())?;
+    }
+
+    // One figure per experiment, scenario and variant, with every planner of the report drawn.
     let mut groups: Vec<Vec<&Row>> = Vec::new();
-    for r in rows {
+    for r in rows.iter().filter(|r| r.key.is_report()) {
         match groups.last_mut() {
             Some(g)
                 if (&g[0].key.experiment, &g[0].key.scenario, &g[0].key.variant)

@@ -160,7 +160,7 @@ impl Sweep {
 
     fn group_key(&self, c: &super::plan::Cell) -> Vec<String> {
         let label = self.planners[c.planner];
-        let mut key = vec![label.id.as_str().to_string(), label.profile_name().to_string()];
+        let mut key = vec![label.planner_name().into_owned(), label.profile_name().to_string()];
         key.extend(self.axes.iter().zip(&c.digits).map(|(a, d)| a.values[*d].text.clone()));
         key
     }
@@ -182,7 +182,7 @@ impl Sweep {
         buffer.clear();
         self.write_scenario_name(buffer, c);
         out.write_field(buffer.as_str())?;
-        out.write_field(label.id.as_str())?;
+        out.write_field(label.planner_name().as_ref())?;
         out.write_field(label.profile_name())?;
         for (a, d) in self.axes.iter().zip(&c.digits) {
             out.write_field(&a.values[*d].text)?;
