@@ -20,7 +20,7 @@ fn ok(out: &Output) -> String {
 #[test]
 fn the_registry_is_listed_and_configurations_print_with_settings() {
     let list = ok(&compare(&["planners"]));
-    assert_eq!(list, "mouton\nwilschut (profiles: corrected, as-printed)\nstraight-line\n");
+    assert_eq!(list, "mouton\nwilschut (profiles: corrected, as-printed)\nstraight-line\ndwa\norca\nkhatib\n");
     let config = ok(&compare(&["planners", "wilschut/as-printed", "--set", "adaptive.rate=0.2"]));
     let v: serde_json::Value = serde_json::from_str(&config).unwrap();
     assert_eq!(v["profile"], "as-printed");
@@ -64,8 +64,8 @@ fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
     let table = ok(&compare(
         &[&args[..], &["--out", bench.to_str().unwrap(), "--planner", "straight-line", "--planner", "mouton"]].concat(),
     ));
-    assert!(table.contains("| straight-line | plain   |      2 |"), "{table}");
-    assert!(table.contains("| mouton        | plain   |      2 |"), "{table}");
+    assert!(table.contains("| straight-line | plain   | reactive |      2 |"), "{table}");
+    assert!(table.contains("| mouton        | plain   | reactive |      2 |"), "{table}");
     let worlds = std::fs::read_to_string(bench.join("worlds.csv")).unwrap();
     // World 1 has a cylinder on the straight line; world 2 does not.
     assert!(worlds.contains("1,straight-line,plain,collided,0,1,"), "{worlds}");

@@ -3,23 +3,23 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use harness::registry::PlannerLabel;
 use harness::settings::Settings;
 use world::{ObstacleSpec, Planner, Scenario, SimConfig, Simulator};
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
+    // Per thread: the tests run side by side.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 // SAFETY: forwards to the system allocator; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if COUNTING.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
         }
         unsafe { System.alloc(layout) }
     }
@@ -43,9 +43,9 @@ impl<P: Planner> Planner for Watched<P> {
     }
     fn command(&mut self, obs: &world::Observation<'_>) -> world::Command {
         COUNTING.with(|c| c.set(true));
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = ALLOCATIONS.with(Cell::get);
         let c = self.0.command(obs);
-        self.1 += ALLOCATIONS.load(Ordering::Relaxed) - before;
+        self.1 += ALLOCATIONS.with(Cell::get) - before;
         COUNTING.with(|c| c.set(false));
         c
     }

@@ -12,7 +12,14 @@ use world::{Limits, Trace};
 
 fn steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
-    for spec in [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED] {
+    for spec in [
+        PlannerLabel::MOUTON,
+        PlannerLabel::AS_PRINTED,
+        PlannerLabel::CORRECTED,
+        PlannerLabel::DWA,
+        PlannerLabel::ORCA,
+        PlannerLabel::KHATIB,
+    ] {
         for n in [1usize, 10, 100, 300] {
             let mut bench = StepBench::new(spec, n);
             g.bench_with_input(BenchmarkId::new(spec.to_string(), n), &n, |b, _| b.iter(|| bench.run(1)));

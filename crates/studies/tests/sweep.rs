@@ -145,7 +145,7 @@ fn bad_sweep_files_get_clear_errors() {
         (format!(r#"{{"scenarios": {file}, "planners": ["mouton"]}}"#), "missing field `name`"),
         (r#"{"name": "x", "scenarios": [], "planners": ["mouton"]}"#.into(), "names no scenario"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": []}}"#), "names no planner"),
-        (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["dwa"]}}"#), "unknown planner \"dwa\""),
+        (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["rrt"]}}"#), "unknown planner \"rrt\""),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["wilschut"], "settings": {{"wilschut.alpah_v": 1}}}}"#), "unknown setting `alpah_v`"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["wilschut"], "axes": [{{"key": "alpha_v", "values": [-1]}}]}}"#), "must be zero or positive"),
         (format!(r#"{{"name": "x", "scenarios": {file}, "planners": ["mouton"], "axes": [{{"key": "scenario.gravity", "values": [1]}}]}}"#), "scenario parameter `scenario.gravity`: unknown variant `gravity`"),
