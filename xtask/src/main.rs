@@ -220,7 +220,7 @@ fn verdict(ok: bool) -> &'static str {
 fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     if !skip_criterion {
         let mut c = cargo();
-        c.args(["bench", "-p", "perf", "--bench", "planners"]);
+        c.args(["bench", "-p", "perf", "--bench", "planners", "--bench", "baselines"]);
         run(c)?;
     }
     let mut c = cargo();
@@ -235,6 +235,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     let mut md = String::new();
     bench_header(&mut md)?;
     bench_steps(&mut md)?;
+    bench_baselines(&mut md)?;
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
     bench_pipeline(&mut md, &ctx)?;
@@ -285,6 +286,35 @@ fn bench_header(md: &mut String) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// DWA and ORCA against the figures they are held to (`perf/benches/baselines.rs`).
+fn bench_baselines(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let us = |x: Option<f64>| x.map_or("-".to_string(), |ns| format!("{:.2} µs", ns / 1000.0));
+    writeln!(md, "## DWA and ORCA against their published figures (criterion median)\n")?;
+    // PythonRobotics' dynamic_window_approach.py: 25.6 ms a control step on this kind of machine.
+    let python_ns = 25.6e6;
+    let dwa = criterion_median("dwa/pythonrobotics-window/15");
+    let speedup = dwa.map(|d| python_ns / d);
+    writeln!(md, "DWA on PythonRobotics' window and horizon (about 320 samples, 3 s, 15 point obstacles): ours\n{} a step, PythonRobotics' 25.6 ms: {} faster (target at least 500×: {}). With our defaults\n(18 × 18 grid): {}.\n",
+        us(dwa), speedup.map_or("-".into(), |x| format!("{x:.0}×")), verdict(speedup.is_some_and(|x| x >= 500.0)), us(criterion_median("dwa/defaults/15")))?;
+    writeln!(md, "ORCA: our planner's step (neighbours gathered, converted to `f32`, the preferred velocity)\nagainst `dodgy_2d`'s bare query on the same agents, every obstacle a neighbour. Published for\n`dodgy_2d`: 1.5 µs a query at 20 obstacles, 23 µs at 300 (another scene: the count of active\nconstraints decides).\n\n| obstacles | dodgy_2d query | our step | added | target |\n|---:|---:|---:|---:|---|")?;
+    for n in [20, 300] {
+        let bare = criterion_median(&format!("orca/dodgy_2d-query/{n}"));
+        let ours = criterion_median(&format!("orca/planner-step/{n}"));
+        let added = bare.zip(ours).map(|(b, o)| o / b - 1.0);
+        writeln!(
+            md,
+            "| {n} | {} | {} | {} | under 10%: {} |",
+            us(bare),
+            us(ours),
+            added.map_or("-".into(), |a| format!("{:+.1}%", 100.0 * a)),
+            verdict(added.is_some_and(|a| a < 0.10))
+        )?;
+    }
+    writeln!(md)?;
+    Ok(())
+}
+
 /// One planner step at 1 to 300 obstacles.
 fn bench_steps(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
@@ -296,9 +326,12 @@ fn bench_steps(md: &mut String) -> anyhow::Result<()> {
     )
     .unwrap_or_default();
     for (label, dir, target10, target300) in [
-        ("wilschut/corrected", "wilschut_corrected", 150.0, Some(3000.0)),
-        ("wilschut/as-printed", "wilschut_as-printed", 300.0, None),
-        ("mouton", "mouton", 300.0, None),
+        ("wilschut/corrected", "wilschut_corrected", Some(150.0), Some(3000.0)),
+        ("wilschut/as-printed", "wilschut_as-printed", Some(300.0), None),
+        ("mouton", "mouton", Some(300.0), None),
+        ("dwa", "dwa", None, None),
+        ("orca", "orca", None, None),
+        ("khatib", "khatib", None, None),
     ] {
         let t: Vec<Option<f64>> =
             [1, 10, 100, 300].iter().map(|n| criterion_median(&format!("step/{dir}/{n}"))).collect();
@@ -308,24 +341,27 @@ fn bench_steps(md: &mut String) -> anyhow::Result<()> {
                 |ns| if ns < 1000.0 { format!("{ns:.0} ns") } else { format!("{:.2} µs", ns / 1000.0) },
             )
         };
-        let ok10 = t[1].is_some_and(|x| x <= target10);
+        let ok10 = target10.is_none_or(|tt| t[1].is_some_and(|x| x <= tt));
         let ok300 = target300.is_none_or(|tt| t[3].is_some_and(|x| x <= tt));
-        let target = match target300 {
-            Some(tt) => format!("≤ {target10:.0} ns at 10, ≤ {:.0} µs at 300", tt / 1000.0),
-            None => format!("≤ {target10:.0} ns at 10"),
+        let (target, shown) = match (target10, target300) {
+            (Some(a), Some(tt)) => {
+                (format!("≤ {a:.0} ns at 10, ≤ {:.0} µs at 300", tt / 1000.0), verdict(ok10 && ok300))
+            }
+            (Some(a), None) => (format!("≤ {a:.0} ns at 10"), verdict(ok10 && ok300)),
+            // The other planners are held to their published figures (below).
+            _ => ("-".to_string(), "-"),
         };
         writeln!(
             md,
-            "| {label} | {} | {} | {} | {} | {target} | {} |",
+            "| {label} | {} | {} | {} | {} | {target} | {shown} |",
             cell(t[0]),
             cell(t[1]),
             cell(t[2]),
-            cell(t[3]),
-            verdict(ok10 && ok300)
+            cell(t[3])
         )?;
     }
     writeln!(md, "\nInstructions per step (callgrind; the linearity test fits these):\n\n| planner | 1 | 10 | 100 | 300 | per added obstacle (100 → 300) |\n|---|---:|---:|---:|---:|---:|")?;
-    for label in ["wilschut/corrected", "wilschut/as-printed", "mouton"] {
+    for label in ["wilschut/corrected", "wilschut/as-printed", "mouton", "dwa", "orca", "khatib"] {
         let ins: Vec<Option<f64>> = [1, 10, 100, 300]
             .iter()
             .map(|n| baseline.iter().find(|m| m.name == format!("step/{label}/{n}")).map(|m| m.instructions_per_unit))

@@ -75,6 +75,21 @@ pub fn preferred_velocity(obs: &Observation<'_>) -> Vec2 {
     to * (speed / d) + obs.target.velocity
 }
 
+/// An obstacle at `offset` from the robot as a non-responsive agent.
+#[inline]
+fn agent(mut offset: Vec2, o: &world::ObstacleState, robot_velocity: Vec2, margin: Real) -> Agent {
+    if offset == Vec2::zeros() && o.velocity == robot_velocity {
+        // dodgy_2d would draw a random direction here.
+        offset.x = 1e-6;
+    }
+    Agent {
+        position: glam(offset),
+        velocity: glam(o.velocity),
+        radius: (o.radius + margin) as f32,
+        avoidance_responsibility: 0.0,
+    }
+}
+
 fn glam(v: Vec2) -> dodgy_2d::Vec2 {
     #[allow(clippy::cast_possible_truncation, reason = "dodgy_2d works in f32")]
     dodgy_2d::Vec2::new(v.x as f32, v.y as f32)
@@ -95,35 +110,37 @@ impl Orca {
     fn gather(&mut self, obs: &Observation<'_>) {
         let c = &self.config;
         let p = obs.robot.position;
-        let reach = obs.limits.radius;
+        let reach = obs.limits.radius + c.neighbour_distance;
+        let margin = c.safety_margin;
+        self.neighbours.clear();
+        // One pass: every obstacle within reach becomes an agent (squared distances, no square
+        // root); only when there are more than `max_neighbours` are the nearest picked.
+        let v = obs.robot.velocity;
+        self.neighbours.extend(obs.obstacles.iter().filter_map(|o| {
+            let offset = o.position - p;
+            let r = reach + o.radius;
+            (offset.norm_squared() <= r * r).then(|| Cow::Owned(agent(offset, o, v, margin)))
+        }));
+        let k = c.max_neighbours as usize;
+        if self.neighbours.len() <= k {
+            return;
+        }
         self.candidates.clear();
         for (i, o) in obs.obstacles.iter().enumerate() {
-            let surface = (o.position - p).norm() - o.radius - reach;
-            if surface <= c.neighbour_distance {
-                self.candidates.push((surface, i as u32));
+            let d = (o.position - p).norm();
+            if d <= reach + o.radius {
+                self.candidates.push((d - o.radius, i as u32));
             }
         }
-        let k = c.max_neighbours as usize;
-        if self.candidates.len() > k {
-            self.candidates.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            self.candidates.truncate(k);
-        }
-        // The order of the constraints changes the linear program's tie-breaks: fix it.
+        // The k nearest by surface distance, then back in index order: the order of the
+        // constraints changes the linear program's tie-breaks.
+        self.candidates.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.candidates.truncate(k);
         self.candidates.sort_unstable_by_key(|&(_, i)| i);
         self.neighbours.clear();
         for &(_, i) in &self.candidates {
             let o = &obs.obstacles[i as usize];
-            let mut offset = o.position - p;
-            if offset == Vec2::zeros() && o.velocity == obs.robot.velocity {
-                // dodgy_2d would draw a random direction here.
-                offset.x = 1e-6;
-            }
-            self.neighbours.push(Cow::Owned(Agent {
-                position: glam(offset),
-                velocity: glam(o.velocity),
-                radius: (o.radius + c.safety_margin) as f32,
-                avoidance_responsibility: 0.0,
-            }));
+            self.neighbours.push(Cow::Owned(agent(o.position - p, o, obs.robot.velocity, margin)));
         }
     }
 

@@ -42,7 +42,7 @@ pub const STEP_OBSTACLES: [usize; 4] = [1, 10, 100, 300];
 pub fn benches(scenarios: &Path) -> Vec<Bench> {
     let planners = ["mouton", "wilschut/as-printed", "wilschut/corrected"];
     let mut out = Vec::new();
-    for p in planners {
+    for p in planners.into_iter().chain(["dwa", "orca", "khatib"]) {
         for n in STEP_OBSTACLES {
             out.push(Bench {
                 name: format!("step/{p}/{n}"),

@@ -14,7 +14,7 @@ fn step_cost_is_linear_in_the_obstacle_count() {
     }
     let exe = Path::new(env!("CARGO_BIN_EXE_perf-workload"));
     let benches = perfcount::benches(Path::new(env!("CARGO_MANIFEST_DIR")));
-    for planner in ["mouton", "wilschut/as-printed", "wilschut/corrected"] {
+    for planner in ["mouton", "wilschut/as-printed", "wilschut/corrected", "dwa", "orca", "khatib"] {
         let mut points = Vec::new();
         for n in STEP_OBSTACLES {
             let b = benches.iter().find(|b| b.name == format!("step/{planner}/{n}")).expect("bench");
@@ -27,7 +27,11 @@ fn step_cost_is_linear_in_the_obstacle_count() {
             ratio > 0.8 && ratio < 1.25,
             "{planner}: the step cost is not linear in the obstacle count: {points:?}"
         );
-        // And it grows with the obstacles at all: 300 obstacles cost well over 10.
-        assert!(points[3].1 > 5.0 * points[1].1, "{planner}: {points:?}");
+        // And it grows with the obstacles at all: 300 obstacles cost well over 10. Not for
+        // ORCA, whose linear programs take the 10 nearest obstacles whatever the count; only
+        // finding them grows.
+        if planner != "orca" {
+            assert!(points[3].1 > 5.0 * points[1].1, "{planner}: {points:?}");
+        }
     }
 }
