@@ -201,9 +201,12 @@ impl Dwa {
 
     /// Rolls `v` out against the gathered obstacles.
     fn rollout(&self, v: Vec2) -> Rollout {
-        let mut r = Rollout::clear(self.config.clearance_range);
+        let c = &self.config;
+        // Fox's clearance (braking) reads the way to contact, not the closest approach.
+        let surface = c.reject == Reject::Horizon || c.inflation.is_some();
+        let mut r = Rollout::clear(c.clearance_range);
         for n in &self.near {
-            r.add(n.offset, v - n.velocity, n.contact, n.radius, self.config.horizon);
+            r.add_with(n.offset, v - n.velocity, n.contact, n.radius, c.horizon, surface);
         }
         r
     }

@@ -37,7 +37,7 @@ pub struct Rollout {
     /// The first contact within the horizon, s (infinite when none).
     pub time_to_contact: Real,
     /// The smallest distance from the robot's centre to an obstacle's surface, m (capped at
-    /// the clearance range).
+    /// the clearance range; left at the cap by [`Rollout::add_with`] without `surface`).
     pub surface_distance: Real,
     /// Among the obstacles in contact now, the slowest rate at which the robot leaves one,
     /// m/s (infinite when in contact with none).
@@ -52,12 +52,27 @@ impl Rollout {
     }
 
     /// Adds an obstacle at offset `d0` (robot minus obstacle) closing at relative velocity
-    /// `w` (robot minus obstacle).
+    /// `w` (robot minus obstacle). Distances are compared squared: the square root is taken
+    /// only for an obstacle that can lower the closest surface distance found so far.
     #[inline]
     pub fn add(&mut self, d0: Vec2, w: Vec2, contact: Real, radius: Real, horizon: Real) {
-        let closest = closest_approach(d0, w, horizon);
-        self.surface_distance = self.surface_distance.min(closest - radius);
-        if closest <= contact {
+        self.add_with(d0, w, contact, radius, horizon, true);
+    }
+
+    /// [`Rollout::add`], keeping the surface distance only when `surface` is set (the
+    /// scores that do not read it skip it).
+    #[inline]
+    pub fn add_with(&mut self, d0: Vec2, w: Vec2, contact: Real, radius: Real, horizon: Real, surface: bool) {
+        let ww = w.norm_squared();
+        let t = if ww > 0.0 { (-d0.dot(&w) / ww).clamp(0.0, horizon) } else { 0.0 };
+        let closest2 = (d0 + w * t).norm_squared();
+        if surface {
+            let lower = self.surface_distance + radius;
+            if lower > 0.0 && closest2 < lower * lower {
+                self.surface_distance = closest2.sqrt() - radius;
+            }
+        }
+        if closest2 <= contact * contact {
             if let Some(t) = first_contact(d0, w, contact, horizon) {
                 self.time_to_contact = self.time_to_contact.min(t);
                 if t == 0.0 {

@@ -13,6 +13,15 @@
 //!   the far ones' barriers swamp the Newton direction) and a stuck test for a 0.5 m/s robot
 //!   (0.5 m in 4 s instead of 1 m in 1 s, which it could never move).
 //!
+//! The guided entrants (`+guided`) follow a global path through a carrot 1 m ahead. Their
+//! `tuned` takes the unguided `tuned` constants, except Wilschut's on BARN: there `k = 0`
+//! removes what lets a guided robot pass the cylinders beside its path (Ge & Cui's `ρ_t^k`
+//! shrinks the repulsion near the target, and the carrot is always near), so only `η` is
+//! lowered, to 0.35, inside the plateau 0.25 to 0.5 (reached 100%, 100%, 99.2%; 97.6% at 0.7,
+//! 92.4% at the report's 1). Khatib's `tuned` is `ρ₀ = 0.1 m` (BARN only): reached 46% plain,
+//! 100% guided, falling steadily with `ρ₀` (0.15: 34%/64%, 0.2: 31%/53%, 1: 3.6%/3.6%); no
+//! plateau, the smallest value tried.
+//!
 //! `+swept-path` (DynaBARN only; BARN's obstacles do not move): the repulsion from the strip
 //! each moving obstacle will sweep in the next 4 s, with its defaults (see `apf-wilschut`'s
 //! "Swept paths"). `+adaptive` (report 9.1's variable weights): the attraction grows while the
