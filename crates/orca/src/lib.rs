@@ -71,7 +71,10 @@ pub fn preferred_velocity(obs: &Observation<'_>) -> Vec2 {
     if d <= 0.0 {
         return obs.target.velocity;
     }
-    let speed = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
+    let v_max = obs.limits.v_max;
+    // Far from the target (the common case) the braking speed exceeds v_max: no square root.
+    let braking2 = 2.0 * obs.limits.a_max * d;
+    let speed = if braking2 >= v_max * v_max { v_max } else { braking2.sqrt() };
     to * (speed / d) + obs.target.velocity
 }
 
