@@ -50,6 +50,40 @@ fn update_readme() -> anyhow::Result<()> {
     splice_readme("chapter8-others", &others)
 }
 
+/// The random-fields summary, with the columns that compare planners, for the README.
+fn random_fields_table(out: &str) -> anyhow::Result<String> {
+    let text = std::fs::read_to_string(root().join(out).join("summary.md"))?;
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .filter(|l| l.starts_with('|'))
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_string()).collect())
+        .collect();
+    let Some(header) = rows.first() else { bail!("{out}/summary.md holds no table") };
+    let wanted = [
+        "planner",
+        "profile",
+        "episodes",
+        "reached %",
+        "collided %",
+        "timed out %",
+        "completion time s: mean [95% CI]",
+        "path length m: mean",
+        "min clearance m: median",
+        "SPARC: mean",
+    ];
+    let index: Vec<usize> = wanted
+        .iter()
+        .map(|w| header.iter().position(|h| h == w).with_context(|| format!("summary.md has no column {w:?}")))
+        .collect::<anyhow::Result<_>>()?;
+    let pick =
+        |r: &Vec<String>| index.iter().map(|&i| r.get(i).cloned().unwrap_or_default()).collect::<Vec<_>>().join(" | ");
+    let mut md = format!("| {} |\n|{}\n", pick(header), "---|".repeat(wanted.len()));
+    for r in rows.iter().skip(2) {
+        md.push_str(&format!("| {} |\n", pick(r)));
+    }
+    Ok(md)
+}
+
 /// Replaces the README's text between `<!-- {marker}:begin -->` and `<!-- {marker}:end -->`.
 fn splice_readme(marker: &str, text: &str) -> anyhow::Result<()> {
     let readme_path = root().join("README.md");
@@ -79,6 +113,9 @@ fn sweeps() -> anyhow::Result<()> {
         let out = format!("results/sweeps/{name}");
         let spec = p.to_string_lossy().to_string();
         compare(&["sweep", &spec, "--out", &out, "--quiet"])?;
+        if name == "random_fields" {
+            splice_readme("random-fields", &random_fields_table(&out)?)?;
+        }
     }
     Ok(())
 }
