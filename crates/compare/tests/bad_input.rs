@@ -133,30 +133,6 @@ fn cases() -> Vec<Case> {
             expect: &["--set", "`profile`", "unknown variant `printedd`", "`as-printed`", "`corrected`"],
         },
         Case {
-            title: "bad DWA setting",
-            file: Some(("scenario.json", GOOD.into())),
-            args: ["run", "{file}", "--planner", "dwa", "--set", "samples=1", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--set", "`samples`", "must lie in [2, 200], got 1"],
-        },
-        Case {
-            title: "unknown ORCA setting",
-            file: Some(("scenario.json", GOOD.into())),
-            args: ["run", "{file}", "--planner", "orca", "--set", "horizon=2", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--set", "unknown setting `horizon`", "time_horizon"],
-        },
-        Case {
-            title: "guidance setting for a planner that is not guided",
-            file: Some(("scenario.json", GOOD.into())),
-            args: ["run", "{file}", "--planner", "khatib", "--set", "guidance.look_ahead=2", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--set", "`guidance`", "not guided", "khatib+guided"],
-        },
-        Case {
-            title: "bad guidance setting",
-            file: Some(("scenario.json", GOOD.into())),
-            args: ["run", "{file}", "--planner", "dwa", "--guided", "--set", "guidance.resolution=0", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--set", "`guidance.resolution`", "must lie in [0.01, 1], got 0"],
-        },
-        Case {
             title: "scenario file missing",
             file: None,
             args: ["run", "{dir}/nowhere.json", "--planner", "mouton", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
@@ -209,6 +185,63 @@ fn cases() -> Vec<Case> {
     ]
 }
 
+/// Bad settings of the planners beside the report's, and of guidance.
+fn planner_setting_cases() -> Vec<Case> {
+    vec![
+        Case {
+            title: "bad DWA setting",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "dwa", "--set", "samples=1", "--trace", "{dir}/out/trace.csv"]
+                .map(String::from)
+                .to_vec(),
+            expect: &["--set", "`samples`", "must lie in [2, 200], got 1"],
+        },
+        Case {
+            title: "unknown ORCA setting",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "orca", "--set", "horizon=2", "--trace", "{dir}/out/trace.csv"]
+                .map(String::from)
+                .to_vec(),
+            expect: &["--set", "unknown setting `horizon`", "time_horizon"],
+        },
+        Case {
+            title: "guidance setting for a planner that is not guided",
+            file: Some(("scenario.json", GOOD.into())),
+            args: [
+                "run",
+                "{file}",
+                "--planner",
+                "khatib",
+                "--set",
+                "guidance.look_ahead=2",
+                "--trace",
+                "{dir}/out/trace.csv",
+            ]
+            .map(String::from)
+            .to_vec(),
+            expect: &["--set", "`guidance`", "not guided", "khatib+guided"],
+        },
+        Case {
+            title: "bad guidance setting",
+            file: Some(("scenario.json", GOOD.into())),
+            args: [
+                "run",
+                "{file}",
+                "--planner",
+                "dwa",
+                "--guided",
+                "--set",
+                "guidance.resolution=0",
+                "--trace",
+                "{dir}/out/trace.csv",
+            ]
+            .map(String::from)
+            .to_vec(),
+            expect: &["--set", "`guidance.resolution`", "must lie in [0.01, 1], got 0"],
+        },
+    ]
+}
+
 #[test]
 fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
     let exe = env!("CARGO_BIN_EXE_compare");
@@ -221,7 +254,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
          case's folder. Regenerate with `UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input`.\n\n\
          | case | message |\n|---|---|\n",
     );
-    let all = cases();
+    let all: Vec<Case> = cases().into_iter().chain(planner_setting_cases()).collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     for (i, case) in all.iter().enumerate() {
         let dir = tmp.path().join(format!("case{i:02}"));

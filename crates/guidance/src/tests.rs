@@ -26,7 +26,10 @@ const CAUTIOUS: GuidanceConfig = GuidanceConfig {
 };
 
 /// Runs `planner` guided and records the guidance after every step.
-fn follow(scenario: &Scenario, config: GuidanceConfig) -> (Outcome, Vec<Real>, Vec<(Vec<Vec2>, Grid)>) {
+/// Every path planned in an episode, with the grid it was planned on.
+type Plans = Vec<(Vec<Vec2>, Grid)>;
+
+fn follow(scenario: &Scenario, config: GuidanceConfig) -> (Outcome, Vec<Real>, Plans) {
     let mut g = Guided::new(StraightLine, config);
     let mut sim = Simulator::new(scenario, &mut g, SimConfig::default());
     let mut progress = vec![g.progress()];

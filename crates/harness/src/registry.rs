@@ -342,6 +342,13 @@ impl PlannerLabel {
         out
     }
 
+    /// Whether this is one of the report's planners as it wrote them: Mouton's or
+    /// Wilschut's, without guidance.
+    #[must_use]
+    pub fn is_report(&self) -> bool {
+        matches!(self.id, PlannerId::Mouton | PlannerId::Wilschut) && !self.guided
+    }
+
     /// The planner column of tables: the id, with `+guided` for a guided planner.
     #[must_use]
     pub fn planner_name(&self) -> std::borrow::Cow<'static, str> {

@@ -174,7 +174,6 @@ impl Orca {
     }
 
     /// The neighbours of the last step (relative to the robot), for tests.
-    #[must_use]
     pub fn neighbours(&self) -> impl Iterator<Item = &Agent> {
         self.neighbours.iter().map(|c| &**c)
     }

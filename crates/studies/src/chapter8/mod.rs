@@ -14,7 +14,7 @@ use std::path::Path;
 use harness::episode::Recording;
 use harness::error::input;
 use harness::executor::{self, Episode, Job, Jobs};
-use harness::registry::{Blueprint, PlannerId, PlannerLabel};
+use harness::registry::{Blueprint, PlannerLabel};
 use serde::Deserialize;
 use serde_json::Value;
 use world::metrics::Metrics;
@@ -118,7 +118,7 @@ impl RowKey {
     /// rows the claims are about.
     #[must_use]
     pub fn is_report(&self) -> bool {
-        matches!(self.planner.id, PlannerId::Mouton | PlannerId::Wilschut) && !self.planner.guided
+        self.planner.is_report()
     }
 }
 

@@ -91,9 +91,7 @@ pub fn others_table(rows: &[Row]) -> Table {
         }
     }
     // The report's planners first.
-    labels.sort_by_key(|l| {
-        !(matches!(l.id, harness::registry::PlannerId::Mouton | harness::registry::PlannerId::Wilschut) && !l.guided)
-    });
+    labels.sort_by_key(|l| !l.is_report());
     for label in labels {
         let mut seen: Vec<(&str, &str)> = Vec::new();
         let mine: Vec<&Row> = rows
