@@ -327,7 +327,7 @@ fn bench_header(md: &mut String) -> anyhow::Result<()> {
 fn bench_baselines(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     let us = |x: Option<f64>| x.map_or("-".to_string(), |ns| format!("{:.2} µs", ns / 1000.0));
-    writeln!(md, "## DWA and ORCA against their published figures (criterion median)\n")?;
+    writeln!(md, "\n## DWA and ORCA against their published figures (criterion median)\n")?;
     // PythonRobotics' dynamic_window_approach.py: 25.6 ms a control step on this kind of machine.
     let python_ns = 25.6e6;
     let dwa = criterion_median("dwa/pythonrobotics-window/15");

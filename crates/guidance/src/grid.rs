@@ -79,14 +79,14 @@ impl Grid {
         }
     }
 
-    /// The nearest free cell to `c` (by rings of growing Chebyshev radius), if any.
+    /// The nearest free cell to `c` within `rings` cells (by rings of growing Chebyshev
+    /// radius), if any.
     #[must_use]
-    pub fn nearest_free(&self, c: Cell) -> Option<Cell> {
+    pub fn nearest_free(&self, c: Cell, rings: i32) -> Option<Cell> {
         if !self.is_blocked(c) {
             return Some(c);
         }
-        let max = self.width.max(self.height);
-        for k in 1..=max {
+        for k in 1..=rings.min(self.width.max(self.height)) {
             let mut best: Option<(i64, Cell)> = None;
             for dj in -k..=k {
                 for di in -k..=k {
@@ -109,12 +109,19 @@ impl Grid {
         None
     }
 
-    /// A* from `start` to `goal` over free cells, 8-connected without corner cutting.
+    /// A* from `start` to `goal` over free cells, 8-connected without corner cutting; it
+    /// gives up (no path) after expanding `budget` cells.
     #[must_use]
-    pub fn astar(&self, start: Cell, goal: Cell) -> Option<Vec<Cell>> {
+    pub fn astar(&self, start: Cell, goal: Cell, budget: u32) -> Option<Vec<Cell>> {
+        let expanded = std::cell::Cell::new(0u32);
         let successors = |&(i, j): &Cell| {
             let mut out: [(Cell, u32); 8] = [((0, 0), 0); 8];
             let mut n = 0;
+            expanded.set(expanded.get() + 1);
+            if expanded.get() > budget {
+                // Out of budget: no successors, so the search drains and fails.
+                return out.into_iter().take(0);
+            }
             for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
                 let c = (i + di, j + dj);
                 if self.is_blocked(c) {
@@ -161,7 +168,8 @@ mod tests {
             .collect();
         g.mark(&wall, 0.1);
         let (s, t) = (g.cell_of(Vec2::new(1.0, 1.0)), g.cell_of(Vec2::new(4.0, 1.0)));
-        let path = g.astar(s, t).expect("a way round the wall's top");
+        let path = g.astar(s, t, 1_000_000).expect("a way round the wall's top");
+        assert!(g.astar(s, t, 50).is_none(), "gives up beyond its budget");
         assert!(path.iter().all(|c| !g.is_blocked(*c)));
         let top = path.iter().map(|c| g.centre(*c).y).fold(0.0, Real::max);
         assert!(top > 3.0, "goes above the wall (ends at y = 2.95): {top}");
@@ -173,7 +181,7 @@ mod tests {
             radius: 0.05,
         }));
         g.mark(&closed, 0.1);
-        assert!(g.astar(s, t).is_none());
+        assert!(g.astar(s, t, 1_000_000).is_none());
     }
 
     #[test]
@@ -181,7 +189,8 @@ mod tests {
         let mut g = Grid::covering(Vec2::zeros(), Vec2::new(2.0, 2.0), 0.1);
         g.mark(&[ObstacleState { position: Vec2::new(1.0, 1.0), velocity: Vec2::zeros(), radius: 0.3 }], 0.0);
         let c = g.cell_of(Vec2::new(1.0, 1.0));
-        let free = g.nearest_free(c).unwrap();
+        let free = g.nearest_free(c, 10).unwrap();
+        assert!(g.nearest_free(c, 1).is_none(), "every cell next to the centre is blocked");
         assert!(!g.is_blocked(free));
         assert!((g.centre(free) - Vec2::new(1.0, 1.0)).norm() < 0.45);
     }

@@ -37,6 +37,8 @@ pub struct GuidanceConfig {
     pub stray_distance: Real,
     pub replan_period: Real,
     pub margin: Real,
+    /// A* gives up after expanding this many cells (no path: the real target is given).
+    pub max_expansions: u32,
 }
 
 impl Default for GuidanceConfig {
@@ -48,6 +50,7 @@ impl Default for GuidanceConfig {
             stray_distance: 0.5,
             replan_period: 1.0,
             margin: 1.0,
+            max_expansions: 250_000,
         }
     }
 }
@@ -60,7 +63,11 @@ impl GuidanceConfig {
         config::positive("look_ahead", self.look_ahead)?;
         config::positive("stray_distance", self.stray_distance)?;
         config::positive("replan_period", self.replan_period)?;
-        config::non_negative("margin", self.margin)
+        config::non_negative("margin", self.margin)?;
+        if self.max_expansions == 0 {
+            return Err(ConfigError::new("max_expansions", "must be at least 1, got 0"));
+        }
+        Ok(())
     }
 }
 
@@ -149,9 +156,15 @@ pub struct Guided<P> {
     /// When the path was last planned, s.
     planned_at: Real,
     moving_obstacles: bool,
+    /// The world could not be covered by a grid: no guidance.
+    uncovered: bool,
     replans: Replans,
     cells: Vec<Vec2>,
 }
+
+/// The most cells of a guidance grid (1 MB of flags), at most 4,096 a side; larger worlds
+/// get coarser cells.
+const MAX_CELLS: Real = 1.0e6;
 
 impl<P: Planner> Guided<P> {
     pub fn new(inner: P, config: GuidanceConfig) -> Self {
@@ -165,6 +178,7 @@ impl<P: Planner> Guided<P> {
             progress: 0.0,
             planned_at: 0.0,
             moving_obstacles: false,
+            uncovered: false,
             replans: Replans::default(),
             cells: Vec::new(),
         }
@@ -198,19 +212,42 @@ impl<P: Planner> Guided<P> {
         let (p, t) = (obs.robot.position, obs.target.position);
         let low = Vec2::new(f.left.min(p.x).min(t.x) - m, f.bottom.min(p.y).min(t.y) - m);
         let high = Vec2::new(f.right.max(p.x).max(t.x) + m, f.top.max(p.y).max(t.y) + m);
-        self.grid.reshape(low, high, self.config.resolution);
+        // A world too large for the resolution gets coarser cells, so that the grid stays
+        // within MAX_CELLS; one that cannot be covered at all gets no guidance.
+        let size = high - low;
+        let area = size.x * size.y;
+        let side = size.x.max(size.y) / 4_096.0;
+        let resolution = self.config.resolution.max((area / MAX_CELLS).sqrt()).max(side);
+        if !(resolution.is_finite() && size.x.is_finite() && size.y.is_finite()) {
+            self.grid.reshape(Vec2::zeros(), Vec2::zeros(), 1.0);
+            self.uncovered = true;
+            return;
+        }
+        self.uncovered = false;
+        self.grid.reshape(low, high, resolution);
     }
 
     /// Marks the grid and plans from the robot to the target.
     fn plan(&mut self, obs: &Observation<'_>) {
+        // A moving target (or a robot) that left the grid: cover the world again.
+        let (r, t) = (self.grid.cell_of(obs.robot.position), self.grid.cell_of(obs.target.position));
+        if !self.uncovered && !(self.grid.contains(r) && self.grid.contains(t)) {
+            self.cover(obs);
+        }
+        if self.uncovered {
+            self.path.clear();
+            return;
+        }
         self.grid.mark(obs.obstacles, obs.limits.radius + self.config.clearance);
         self.replans.planned += 1;
         self.planned_at = obs.time;
         self.progress = 0.0;
         self.path.clear();
         let (start, goal) = (self.grid.cell_of(obs.robot.position), self.grid.cell_of(obs.target.position));
-        let cells = match (self.grid.nearest_free(start), self.grid.nearest_free(goal)) {
-            (Some(s), Some(g)) => self.grid.astar(s, g),
+        // A start or goal buried deeper than a metre (or four cells) in obstacles has no path.
+        let rings = ((1.0 / self.grid.resolution).ceil() as i32).clamp(4, 64);
+        let cells = match (self.grid.nearest_free(start, rings), self.grid.nearest_free(goal, rings)) {
+            (Some(s), Some(g)) => self.grid.astar(s, g, self.config.max_expansions),
             _ => None,
         };
         let Some(cells) = cells else {

@@ -23,6 +23,7 @@ const CAUTIOUS: GuidanceConfig = GuidanceConfig {
     stray_distance: 0.5,
     replan_period: 1.0,
     margin: 1.0,
+    max_expansions: 250_000,
 };
 
 /// Runs `planner` guided and records the guidance after every step.

@@ -164,7 +164,9 @@ impl Planner for Khatib {
         let f = c.potential_force(p, obs.target.position, obs.obstacles, limits.radius, limits.v_max);
         // The servo tracks the target's velocity, so that a moving target is followed.
         let damping = (obs.robot.velocity - obs.target.velocity) * c.damping;
-        Command::force((f - damping) * limits.mass)
+        let tau = (f - damping) * limits.mass;
+        // An overflowing state (far beyond any field) gets no force rather than a NaN.
+        Command::force(if tau.x.is_finite() && tau.y.is_finite() { tau } else { Vec2::zeros() })
     }
 
     fn ranges(&self) -> Ranges {

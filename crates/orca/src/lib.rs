@@ -42,7 +42,7 @@ impl Default for OrcaConfig {
 impl OrcaConfig {
     /// Checks every constant; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        config::positive("time_horizon", self.time_horizon)?;
+        config::within("time_horizon", self.time_horizon, 1e-3, 1e3)?;
         config::positive("neighbour_distance", self.neighbour_distance)?;
         if !(1..=1000).contains(&self.max_neighbours) {
             return Err(ConfigError::new(
@@ -53,6 +53,11 @@ impl OrcaConfig {
         config::non_negative("safety_margin", self.safety_margin)
     }
 }
+
+/// The largest magnitude (m, m/s, s, and its inverse for the step) ORCA hands to `dodgy_2d`:
+/// its `f32` linear programs square these, and beyond this they overflow into NaN, on which
+/// `dodgy_2d` panics.
+pub const IN_RANGE: f64 = 1e6;
 
 /// ORCA with the robot as the only responsive agent.
 #[derive(Debug, Clone)]
@@ -147,9 +152,20 @@ impl Orca {
         }
     }
 
-    /// ORCA's velocity for this observation.
+    /// ORCA's velocity for this observation; zero (a request to stop) for a state beyond
+    /// what `dodgy_2d`'s `f32` arithmetic can take (see [`IN_RANGE`]).
     pub fn avoiding_velocity(&mut self, obs: &Observation<'_>) -> Vec2 {
         self.gather(obs);
+        let ok = |x: f64| x.is_finite() && x.abs() <= IN_RANGE;
+        let v = obs.robot.velocity;
+        let robot_ok = ok(v.x) && ok(v.y) && ok(obs.limits.v_max) && ok(obs.limits.radius) && obs.dt >= 1.0 / IN_RANGE;
+        let preferred = preferred_velocity(obs);
+        let agents_ok = self.neighbours.iter().all(|a| {
+            [a.position.x, a.position.y, a.velocity.x, a.velocity.y, a.radius].iter().all(|x| ok(f64::from(*x)))
+        });
+        if !(robot_ok && agents_ok && ok(preferred.x) && ok(preferred.y) && ok(obs.dt)) {
+            return Vec2::zeros();
+        }
         let robot = Agent {
             position: dodgy_2d::Vec2::ZERO,
             velocity: glam(obs.robot.velocity),
@@ -165,7 +181,7 @@ impl Orca {
         let v = robot.compute_avoiding_velocity(
             &self.neighbours,
             no_polygons,
-            glam(preferred_velocity(obs)),
+            glam(preferred),
             obs.limits.v_max as f32,
             obs.dt as f32,
             &options,

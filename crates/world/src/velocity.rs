@@ -13,6 +13,9 @@
 //! clamps `|τ|`, which with a body force `N ≠ 0` would turn the acceleration. The commanded
 //! velocity itself is clamped to `v_max` first, as the world would clamp the speed.
 //!
+//! A velocity that is not finite counts as a request to stop, and a force that overflows as
+//! none.
+//!
 //! Every velocity-level planner in the toolkit goes through this adapter, so that their
 //! differences are the planners' own.
 
@@ -52,6 +55,18 @@ pub trait VelocityPlanner {
 /// (at least one step), within the robot's acceleration and force limits.
 #[must_use]
 pub fn tracking_force(params: &RobotParams, velocity: Vec2, wanted: Vec2, time_constant: Real, dt: Real) -> Vec2 {
+    let tau = track(params, velocity, wanted, time_constant, dt);
+    // A state too extreme to compute in (overflow) gets no force, as the world would give.
+    if tau.x.is_finite() && tau.y.is_finite() {
+        tau
+    } else {
+        Vec2::zeros()
+    }
+}
+
+fn track(params: &RobotParams, velocity: Vec2, wanted: Vec2, time_constant: Real, dt: Real) -> Vec2 {
+    // A planner that could not compute a velocity asks to stop.
+    let wanted = if wanted.x.is_finite() && wanted.y.is_finite() { wanted } else { Vec2::zeros() };
     let wanted = clamp_norm(wanted, params.v_max);
     let t = time_constant.max(dt);
     let a = clamp_norm((wanted - velocity) / t, params.a_max);

@@ -92,4 +92,18 @@ pub fn check_planner_step(data: &[u8]) {
         let c = m.command(&obs);
         assert!(c.tau.x.is_finite() && c.tau.y.is_finite(), "mouton: {:?} at {obs:?}", c.tau);
     }
+    // The planners beside the report's, and one with guidance.
+    let mut others: Vec<(&str, Box<dyn Planner>)> = vec![
+        ("dwa", Box::new(world::VelocityControl::new(dwa::Dwa::new(dwa::DwaConfig::default())))),
+        ("orca", Box::new(world::VelocityControl::new(orca::Orca::new(orca::OrcaConfig::default())))),
+        ("khatib", Box::new(khatib::Khatib::new(khatib::KhatibConfig::default()))),
+        ("khatib+guided", Box::new(guidance::Guided::new(khatib::Khatib::new(khatib::KhatibConfig::default()), guidance::GuidanceConfig { max_expansions: 2_000, ..guidance::GuidanceConfig::default() }))),
+    ];
+    for (name, planner) in &mut others {
+        planner.reset(&obs);
+        for _ in 0..2 {
+            let c = planner.command(&obs);
+            assert!(c.tau.x.is_finite() && c.tau.y.is_finite(), "{name}: {:?} at {obs:?}", c.tau);
+        }
+    }
 }
