@@ -160,9 +160,12 @@ impl Orca {
         let v = obs.robot.velocity;
         let robot_ok = ok(v.x) && ok(v.y) && ok(obs.limits.v_max) && ok(obs.limits.radius) && obs.dt >= 1.0 / IN_RANGE;
         let preferred = preferred_velocity(obs);
-        let agents_ok = self.neighbours.iter().all(|a| {
-            [a.position.x, a.position.y, a.velocity.x, a.velocity.y, a.radius].iter().all(|x| ok(f64::from(*x)))
+        let largest = self.neighbours.iter().fold(0.0f32, |m, a| {
+            m.max(a.position.abs().max_element()).max(a.velocity.abs().max_element()).max(a.radius)
         });
+        // The world's states are finite, so an agent's numbers are finite or, past f32's
+        // range, infinite: never NaN, which `f32::max` would skip.
+        let agents_ok = f64::from(largest) <= IN_RANGE;
         if !(robot_ok && agents_ok && ok(preferred.x) && ok(preferred.y) && ok(obs.dt)) {
             return Vec2::zeros();
         }
