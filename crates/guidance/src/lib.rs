@@ -231,7 +231,8 @@ impl<P: Planner> Guided<P> {
     fn plan(&mut self, obs: &Observation<'_>) {
         // A moving target (or a robot) that left the grid: cover the world again.
         let (r, t) = (self.grid.cell_of(obs.robot.position), self.grid.cell_of(obs.target.position));
-        if !self.uncovered && !(self.grid.contains(r) && self.grid.contains(t)) {
+        let inside = self.grid.contains(r) && self.grid.contains(t);
+        if !(self.uncovered || inside) {
             self.cover(obs);
         }
         if self.uncovered {
