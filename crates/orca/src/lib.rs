@@ -115,7 +115,9 @@ impl Orca {
     }
 
     /// The obstacles ORCA avoids this step, as agents relative to the robot.
-    fn gather(&mut self, obs: &Observation<'_>) {
+    /// Returns whether every neighbour's radius and velocity lie within the range `dodgy_2d`
+    /// can take (see [`IN_RANGE`]).
+    fn gather(&mut self, obs: &Observation<'_>) -> bool {
         let c = &self.config;
         let p = obs.robot.position;
         let reach = obs.limits.radius + c.neighbour_distance;
@@ -131,7 +133,7 @@ impl Orca {
         }));
         let k = c.max_neighbours as usize;
         if self.neighbours.len() <= k {
-            return;
+            return self.neighbours_in_range();
         }
         self.candidates.clear();
         for (i, o) in obs.obstacles.iter().enumerate() {
@@ -150,22 +152,28 @@ impl Orca {
             let o = &obs.obstacles[i as usize];
             self.neighbours.push(Cow::Owned(agent(o.position - p, o, obs.robot.velocity, margin)));
         }
+        self.neighbours_in_range()
+    }
+
+    /// Whether every neighbour's radius and velocity lie within a quarter of [`IN_RANGE`]
+    /// (an infinite `f32`, from a value past its range, fails too).
+    fn neighbours_in_range(&self) -> bool {
+        let limit = (0.25 * IN_RANGE) as f32;
+        self.neighbours.iter().all(|a| a.radius <= limit && a.velocity.x.abs() <= limit && a.velocity.y.abs() <= limit)
     }
 
     /// ORCA's velocity for this observation; zero (a request to stop) for a state beyond
     /// what `dodgy_2d`'s `f32` arithmetic can take (see [`IN_RANGE`]).
     pub fn avoiding_velocity(&mut self, obs: &Observation<'_>) -> Vec2 {
-        self.gather(obs);
+        let neighbours_in_range = self.gather(obs);
         let ok = |x: f64| x.is_finite() && x.abs() <= IN_RANGE;
         let v = obs.robot.velocity;
         let robot_ok = ok(v.x) && ok(v.y) && ok(obs.limits.v_max) && ok(obs.limits.radius) && obs.dt >= 1.0 / IN_RANGE;
         let preferred = preferred_velocity(obs);
-        let largest = self.neighbours.iter().fold(0.0f32, |m, a| {
-            m.max(a.position.abs().max_element()).max(a.velocity.abs().max_element()).max(a.radius)
-        });
-        // The world's states are finite, so an agent's numbers are finite or, past f32's
-        // range, infinite: never NaN, which `f32::max` would skip.
-        let agents_ok = f64::from(largest) <= IN_RANGE;
+        // Offsets are within the reach plus a radius, so bounding the reach, the radii and the
+        // velocities bounds every number an agent holds.
+        let reach = obs.limits.radius + self.config.neighbour_distance;
+        let agents_ok = neighbours_in_range && reach <= 0.5 * IN_RANGE;
         if !(robot_ok && agents_ok && ok(preferred.x) && ok(preferred.y) && ok(obs.dt)) {
             return Vec2::zeros();
         }
