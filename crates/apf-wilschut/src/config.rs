@@ -48,6 +48,21 @@ impl std::fmt::Display for Profile {
     }
 }
 
+/// Which Hessian the corrected profile applies when `hessian` is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HessianForm {
+    /// The true 4×4 Hessian of the repulsive potential in `(p, v)`: `H̃⁻¹` rotates the
+    /// repulsive force as well as scaling it.
+    #[default]
+    Full,
+    /// The report's eq. (80) form: a 2×2 matrix in the scalar "variables" `p` and `v`, its
+    /// entries the traces of the true blocks (`tr U_pp`, `tr U_pv`, `tr U_vv`), which is the
+    /// report's scalarisation (outer products replaced by inner products) done exactly. Its
+    /// inverse only rescales `F_rep,p` and `F_rep,v`.
+    Scalarised,
+}
+
 /// How the escape force is sized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -248,6 +263,8 @@ pub struct WilschutConfig {
     /// Multiply the repulsive forces by the inverse Hessian (sections 1.6, 2.3). Off in the
     /// report's final algorithm; used only in its section 7.4.
     pub hessian: bool,
+    /// Corrected profile: the true Hessian or the report's scalarised form of it.
+    pub hessian_form: HessianForm,
     /// Margin `ε` of the Papalambros & Wilde shift: the corrected Hessian's smallest
     /// eigenvalue. 0.1 in the reconstruction of `Hessian_Local`.
     pub hessian_margin: Real,
@@ -292,6 +309,7 @@ impl Default for WilschutConfig {
             escape: EscapeConfig::default(),
             landing_limit: false,
             hessian: false,
+            hessian_form: HessianForm::Full,
             hessian_margin: 0.1,
             decay: None,
             wall_ghost: true,

@@ -16,7 +16,7 @@ use nalgebra::{Matrix2, Matrix4, SymmetricEigen, Vector4};
 use world::math::perp_cw;
 use world::{Observation, Real, Vec2};
 
-use crate::config::{EscapeWeight, WilschutConfig};
+use crate::config::{EscapeWeight, HessianForm, WilschutConfig};
 use crate::decay::DecaySlot;
 use crate::path::{PathShape, SweptPath};
 use crate::Diagnostics;
@@ -329,6 +329,24 @@ pub fn positive_definite_shift(h: Matrix4<Real>, margin: Real) -> SymmetricEigen
     eig
 }
 
+/// The report's scalarised 2×2 Hessian in `(p, v)` from the true 4×4 one (the trace of
+/// each block), shifted to positive definite with its smallest eigenvalue at `margin`, and
+/// inverted. The identity when nothing is in range (a zero matrix shifts to `margin·I`,
+/// whose inverse scales the repulsion, which is zero then anyway).
+#[must_use]
+pub fn scalarised_inverse(h: &Matrix4<Real>, margin: Real) -> Matrix2<Real> {
+    let a = h[(0, 0)] + h[(1, 1)];
+    let b = h[(0, 2)] + h[(1, 3)];
+    let d = h[(2, 2)] + h[(3, 3)];
+    // Eigenvalues of the symmetric [a b; b d].
+    let mean = 0.5 * (a + d);
+    let radius = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let lambda_min = mean - radius;
+    let shift = if lambda_min <= 0.0 { -lambda_min + margin } else { 0.0 };
+    let m = Matrix2::new(a + shift, b, b, d + shift);
+    m.try_inverse().unwrap_or_else(Matrix2::identity)
+}
+
 /// State the corrected escape force keeps between steps.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct EscapeMemory {
@@ -376,11 +394,22 @@ pub(crate) fn step(
     }
 
     let repulsive = if cfg.hessian {
-        let eig = positive_definite_shift(potential.repulsive_hessian(p, v), cfg.hessian_margin);
-        let rhs = Vector4::new(parts.rep_p.x, parts.rep_p.y, parts.rep_v.x, parts.rep_v.y);
-        let step = eig.eigenvectors * (eig.eigenvectors.transpose() * rhs).component_div(&eig.eigenvalues);
+        let h = potential.repulsive_hessian(p, v);
         // The Hessian is that of Ge & Cui's repulsion; the other terms pass unscaled.
-        Vec2::new(step[0] + step[2], step[1] + step[3]) + decaying + parts.path
+        let scaled = match cfg.hessian_form {
+            HessianForm::Full => {
+                let eig = positive_definite_shift(h, cfg.hessian_margin);
+                let rhs = Vector4::new(parts.rep_p.x, parts.rep_p.y, parts.rep_v.x, parts.rep_v.y);
+                let step = eig.eigenvectors * (eig.eigenvectors.transpose() * rhs).component_div(&eig.eigenvalues);
+                Vec2::new(step[0] + step[2], step[1] + step[3])
+            }
+            HessianForm::Scalarised => {
+                let inv = scalarised_inverse(&h, cfg.hessian_margin);
+                // Eq. (80): [1 1] · H⁻¹ · [F_rep,p; F_rep,v].
+                (inv[(0, 0)] + inv[(1, 0)]) * parts.rep_p + (inv[(0, 1)] + inv[(1, 1)]) * parts.rep_v
+            }
+        };
+        scaled + decaying + parts.path
     } else {
         diag.repulsive
     };

@@ -8,9 +8,9 @@ mod path;
 mod printed;
 
 pub use config::{
-    Adaptive, Decay, EscapeConfig, EscapeWeight, Fallback, ForceSpeed, Profile, SweptPath, WilschutConfig,
+    Adaptive, Decay, EscapeConfig, EscapeWeight, Fallback, ForceSpeed, HessianForm, Profile, SweptPath, WilschutConfig,
 };
-pub use corrected::{positive_definite_shift, ForceParts, Potential, Unavoidable};
+pub use corrected::{positive_definite_shift, scalarised_inverse, ForceParts, Potential, Unavoidable};
 
 use ghosts::{Ghost, GhostRule, PositionLog, StuckGhosts, WallGhost};
 use world::planner::{Command, CommandFlags};

@@ -279,6 +279,11 @@ struct RunArgs {
     /// Drive on through obstacles instead of ending the episode at the first contact.
     #[arg(long)]
     no_stop_on_collision: bool,
+    /// Run on for this many seconds past the arrival, judging contacts in the window (the
+    /// report watches its chapter 7 runs past arrival); time, path and smoothness stay those
+    /// of the task, up to the arrival.
+    #[arg(long, value_name = "SECONDS")]
+    settle: Option<f64>,
     /// Write the per-step trace here, as CSV.
     #[arg(long, value_name = "FILE.csv")]
     trace: Option<PathBuf>,
@@ -323,10 +328,18 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }
+    let settle_steps = match args.settle {
+        Some(t) if !(t.is_finite() && t >= 0.0) => {
+            return Err(input(format!("--settle: must be a non-negative number of seconds, got {t}")))
+        }
+        Some(t) => (t / scenario.dt).round() as u64,
+        None => 0,
+    };
     let config = SimConfig {
         stop_on_collision: !args.no_stop_on_collision,
         max_steps: args.max_steps,
         completion: blueprint.completion(),
+        settle_steps,
     };
     let rec = episode::record_episode(&scenario, &mut blueprint.build(), config);
 

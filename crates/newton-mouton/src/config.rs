@@ -24,6 +24,18 @@ pub enum VelocityCap {
     Off,
 }
 
+/// What "within a one meter radius of the robot" (report 3, criterion 3) measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProximityMeasure {
+    /// From the robot's centre to the surface of the inflated obstacle: an obstacle is within
+    /// the radius when any part of it is (the default).
+    #[default]
+    Surface,
+    /// From the robot's centre to the obstacle's centre.
+    Centre,
+}
+
 /// Every constant of the baseline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -36,11 +48,18 @@ pub struct MoutonConfig {
     /// an obstacle within ±30° of the direction to the target (or of the relative velocity)
     /// is in the way.
     pub critical_angle: Real,
-    /// Replace the fixed `θ_c` by each obstacle's collision cone `asin(R/ρ_s)`.
+    /// Replace the fixed `θ_c` by each obstacle's collision cone `asin(R/ρ_s)`, in both
+    /// criteria.
     pub collision_cone: bool,
+    /// Criterion (15) only: the collision cone `asin(R/ρ_s)` instead of the `θ_c` of (14).
+    /// The report names one "critical collision angle" for (14) and says nothing of the
+    /// angle of (15); reusing it is a reading.
+    pub risk_cone: bool,
     /// Criterion 3: obstacles whose surface is within this distance are significant, m.
     /// Report: 1 m ("trial and error").
     pub proximity_range: Real,
+    /// What the proximity range is measured to.
+    pub proximity_measure: ProximityMeasure,
     /// `κ` of the penalty factor `exp(−κ·clearance)` (eq. 16), 1/m. Reconstructed: 1, so that
     /// the factor is 1 at contact and 0.37 at the 1 m proximity range.
     pub penalty_sharpness: Real,
@@ -49,6 +68,9 @@ pub struct MoutonConfig {
     /// `ε` of the Papalambros & Wilde shift: the corrected Hessian's smallest eigenvalue.
     /// Reconstructed: 0.1, as in the reconstruction of the report's `Hessian_Local`.
     pub hessian_margin: Real,
+    /// The barrier's shape: the appendix's inverse form, or the exponential of the report's
+    /// remark in 3.1.
+    pub barrier: crate::field::BarrierShape,
     pub velocity_cap: VelocityCap,
     /// Local-minimum ghosts (report 3.1).
     pub ghosts: bool,
@@ -66,8 +88,13 @@ pub struct MoutonConfig {
     /// No new ghost within this distance of a live one or of the robot, m. Reconstructed:
     /// 0.25 m, a few ghost radii.
     pub ghost_spacing: Real,
-    /// Most ghosts alive at once (the oldest is replaced). Reconstructed: 16.
+    /// Most ghosts alive at once (the oldest is replaced). Reconstructed: 16; 1 is the
+    /// literal reading of "a ghost obstacle will be created in its old position".
     pub max_ghosts: usize,
+    /// Rate each local-minimum ghost by the criteria (14)-(15) and proximity like a real
+    /// obstacle, its weight times the penalty factor (16), instead of its full weight at
+    /// any range. No decay memory: a ghost that meets no criterion weighs nothing.
+    pub ghost_penalty: bool,
     /// Mouton's wall ghost (appendix `FieldGhosts`, followed exactly).
     pub wall_ghost: bool,
     /// Virtual obstacles for moving obstacles (report 3.3).
@@ -86,10 +113,13 @@ impl Default for MoutonConfig {
             target_weight_exponent: 1.0,
             critical_angle: std::f64::consts::FRAC_PI_6,
             collision_cone: false,
+            risk_cone: false,
             proximity_range: 1.0,
+            proximity_measure: ProximityMeasure::Surface,
             penalty_sharpness: 1.0,
             penalty_decay: 0.1,
             hessian_margin: 0.1,
+            barrier: crate::field::BarrierShape::Inverse,
             velocity_cap: VelocityCap::StoppingDistance,
             ghosts: true,
             stuck_window: 1.0,
@@ -99,6 +129,7 @@ impl Default for MoutonConfig {
             ghost_decay: 0.05,
             ghost_spacing: 0.25,
             max_ghosts: 16,
+            ghost_penalty: false,
             wall_ghost: true,
             virtual_obstacles: true,
             virtual_fraction: 0.5,

@@ -3,16 +3,52 @@
 
 use world::{Mat2, Real, Vec2};
 
-/// A weighted inverse barrier around a disc of radius `reach` (obstacle radius plus the
-/// robot's): `B = weight / (|p − c|² − reach²)`, infinite inside.
+/// The shape of a barrier in `s = |p − c|² − R²` (m²), which is positive outside.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BarrierShape {
+    /// `B = w / s`: the classical inverse barrier, the form of the appendix's `AddObs`
+    /// (`PenaltyFactor/(−Boundary)`, infinite inside).
+    #[default]
+    Inverse,
+    /// `B = w · (exp(1/s) − 1)`, `s` in m²: the report's remark (3.1) that the barrier
+    /// functions "increase exponentially". Far from the disc it is the inverse barrier to
+    /// first order; at the surface it grows as `e^{1/s}`.
+    Exponential,
+}
+
+impl BarrierShape {
+    /// `φ(s)`, `φ'(s)`, `φ''(s)` for `s > 0`; not finite where `e^{1/s}` overflows.
+    #[inline]
+    fn derivatives(self, s: Real) -> (Real, Real, Real) {
+        let s2 = s * s;
+        match self {
+            BarrierShape::Inverse => (1.0 / s, -1.0 / s2, 2.0 / (s2 * s)),
+            BarrierShape::Exponential => {
+                let e = (1.0 / s).exp();
+                (e - 1.0, -e / s2, e * (1.0 / (s2 * s2) + 2.0 / (s2 * s)))
+            }
+        }
+    }
+}
+
+/// A weighted barrier around a disc of radius `reach` (obstacle radius plus the robot's):
+/// `B = weight · φ(|p − c|² − reach²)`, infinite inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Barrier {
     pub centre: Vec2,
     pub reach: Real,
     pub weight: Real,
+    pub shape: BarrierShape,
 }
 
 impl Barrier {
+    /// An inverse barrier (the default shape).
+    #[must_use]
+    pub fn inverse(centre: Vec2, reach: Real, weight: Real) -> Self {
+        Barrier { centre, reach, weight, shape: BarrierShape::Inverse }
+    }
+
     /// `s = |p − c|² − R²`, positive outside.
     #[inline]
     #[must_use]
@@ -27,11 +63,13 @@ impl Barrier {
         if s <= 0.0 {
             Real::INFINITY
         } else {
-            self.weight / s
+            self.weight * self.shape.derivatives(s).0
         }
     }
 
-    /// `∇B = −2w(p − c)/s²` and `∇²B = w(−2I/s² + 8(p − c)(p − c)ᵀ/s³)`; `None` inside.
+    /// `∇B = w φ'(s) ∇s` and `∇²B = w (φ''(s) ∇s ∇sᵀ + 2 φ'(s) I)` with `∇s = 2(p − c)`;
+    /// `None` inside, or so close to the surface that they overflow (the robot is then
+    /// treated as inside: the direction is straight out).
     #[must_use]
     pub fn gradient_hessian(&self, p: Vec2) -> Option<(Vec2, Mat2)> {
         let r = p - self.centre;
@@ -39,9 +77,19 @@ impl Barrier {
         if s <= 0.0 {
             return None;
         }
-        let s2 = s * s;
-        let g = (-2.0 * self.weight / s2) * r;
-        let h = self.weight * (Mat2::identity() * (-2.0 / s2) + (r * r.transpose()) * (8.0 / (s2 * s)));
+        if self.shape == BarrierShape::Inverse {
+            // Written out, in the order of operations the results were blessed with.
+            let s2 = s * s;
+            let g = (-2.0 * self.weight / s2) * r;
+            let h = self.weight * (Mat2::identity() * (-2.0 / s2) + (r * r.transpose()) * (8.0 / (s2 * s)));
+            return Some((g, h));
+        }
+        let (_, d1, d2) = self.shape.derivatives(s);
+        if !(d1.is_finite() && d2.is_finite()) {
+            return None;
+        }
+        let g = (2.0 * self.weight * d1) * r;
+        let h = self.weight * (Mat2::identity() * (2.0 * d1) + (r * r.transpose()) * (4.0 * d2));
         Some((g, h))
     }
 }
@@ -149,7 +197,20 @@ mod tests {
 
     #[test]
     fn barrier_derivatives_match_finite_differences() {
-        let b = Barrier { centre: vec2(1.0, 2.0), reach: 0.6, weight: 0.7 };
+        for shape in [BarrierShape::Inverse, BarrierShape::Exponential] {
+            barrier_derivatives_of(Barrier { centre: vec2(1.0, 2.0), reach: 0.6, weight: 0.7, shape });
+        }
+        // The inverse barrier's closed form, as `AddObs` writes it.
+        let b = Barrier::inverse(vec2(1.0, 2.0), 0.6, 0.7);
+        let p = vec2(0.0, 0.5);
+        assert!((b.value(p) - 0.7 / ((p - b.centre).norm_squared() - 0.36)).abs() < 1e-15);
+        // Right at the surface the exponential barrier overflows and counts as inside.
+        let e = Barrier { shape: BarrierShape::Exponential, ..b };
+        assert!(e.gradient_hessian(vec2(1.0, 2.6 + 1e-6)).is_none());
+        assert!(b.gradient_hessian(vec2(1.0, 2.6 + 1e-6)).is_some());
+    }
+
+    fn barrier_derivatives_of(b: Barrier) {
         let h = 1e-5;
         for p in [vec2(0.0, 0.0), vec2(1.9, 2.4), vec2(1.0, 2.8), vec2(-0.4, 3.1)] {
             let (g, hess) = b.gradient_hessian(p).unwrap();

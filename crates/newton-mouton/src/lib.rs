@@ -5,8 +5,10 @@ mod field;
 mod ghosts;
 mod velocity;
 
-pub use config::{MoutonConfig, VelocityCap};
-pub use field::{is_positive_definite, newton_direction, positive_definite_correction, Barrier, TargetFunction};
+pub use config::{MoutonConfig, ProximityMeasure, VelocityCap};
+pub use field::{
+    is_positive_definite, newton_direction, positive_definite_correction, Barrier, BarrierShape, TargetFunction,
+};
 pub use ghosts::virtual_obstacle;
 pub use velocity::{velocity_change, VelocityCase};
 
@@ -109,13 +111,7 @@ impl Mouton {
     /// this step is rated insignificant. Returns the sum of the penalty factors and the
     /// surface clearance of the nearest significant obstacle.
     fn update_penalties(&mut self, obs: &Observation<'_>) -> (Real, Real) {
-        let c = &self.config;
         let p = obs.robot.position;
-        let v = obs.robot.velocity;
-        let to_target = obs.target.position - p;
-        let rho_t = to_target.norm();
-        let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
-        let fixed_cos = self.critical_cos;
         let (mut total, mut nearest) = (0.0, Real::INFINITY);
         for ((penalty, virt), o) in self.penalties.iter_mut().zip(&self.virtuals).zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
@@ -123,53 +119,50 @@ impl Mouton {
                 *penalty = 0.0;
                 continue;
             }
-            let d = o.position - p;
-            let rho_s = d.norm();
-            let n_ro = if rho_s > 0.0 { d / rho_s } else { Vec2::zeros() };
-            // cos(asin(x)) = √(1 − x²).
-            let cos_c = if c.collision_cone {
-                let x = reach / rho_s.max(reach);
-                (1.0 - x * x).sqrt()
-            } else {
-                fixed_cos
-            };
-            let obstruction = n_ro.dot(&n_rt) > cos_c && rho_s < rho_t;
-            let rel = v - o.velocity;
-            let rel_speed = rel.norm();
-            let collision_risk = rel_speed > 0.0 && rel.dot(&n_ro) / rel_speed > cos_c;
-            let clearance = rho_s - reach;
-            let proximity = clearance < c.proximity_range;
-            if obstruction || collision_risk || proximity {
-                *penalty = (-c.penalty_sharpness * clearance.max(0.0)).exp();
-            } else {
-                *penalty = (*penalty - c.penalty_decay).max(0.0);
+            match relevance(&self.config, self.critical_cos, obs, o.position, o.velocity, reach) {
+                Some(factor) => *penalty = factor,
+                None => *penalty = (*penalty - self.config.penalty_decay).max(0.0),
             }
             if *penalty > 0.0 {
                 total += *penalty;
-                nearest = nearest.min(clearance);
+                nearest = nearest.min((o.position - p).norm() - reach);
             }
         }
         (total, nearest)
     }
 
     /// Each barrier of the total field (17): significant real obstacles, virtual obstacles,
-    /// the local-minimum ghost and the wall ghost.
+    /// the local-minimum ghosts and the wall ghost.
     fn for_each_barrier(&self, obs: &Observation<'_>, mut f: impl FnMut(Barrier)) {
         let r = obs.limits.radius;
+        let shape = self.config.barrier;
         for (penalty, o) in self.penalties.iter().zip(obs.obstacles) {
             if *penalty > 0.0 {
-                f(Barrier { centre: o.position, reach: o.radius + r, weight: *penalty });
+                f(Barrier { centre: o.position, reach: o.radius + r, weight: *penalty, shape });
             }
         }
         for (virt, o) in self.virtuals.iter().zip(obs.obstacles) {
             if let Some(c) = virt {
-                f(Barrier { centre: *c, reach: o.radius + r, weight: 1.0 });
+                f(Barrier { centre: *c, reach: o.radius + r, weight: 1.0, shape });
             }
         }
-        for g in self.stuck_ghosts.ghosts.iter().chain(std::iter::once(&self.wall_ghost.ghost)) {
+        for g in &self.stuck_ghosts.ghosts {
             if g.weight > 0.0 && g.is_placed() {
-                f(Barrier { centre: g.position, reach: g.radius + r, weight: g.weight });
+                let reach = g.radius + r;
+                let weight = if self.config.ghost_penalty {
+                    let rated = relevance(&self.config, self.critical_cos, obs, g.position, Vec2::zeros(), reach);
+                    g.weight * rated.unwrap_or(0.0)
+                } else {
+                    g.weight
+                };
+                if weight > 0.0 {
+                    f(Barrier { centre: g.position, reach, weight, shape });
+                }
             }
+        }
+        let g = &self.wall_ghost.ghost;
+        if g.weight > 0.0 && g.is_placed() {
+            f(Barrier { centre: g.position, reach: g.radius + r, weight: g.weight, shape });
         }
     }
 
@@ -234,6 +227,42 @@ impl Mouton {
             }
         }
     }
+}
+
+/// The relevance criteria (14), (15) and proximity for a disc at `centre` moving at
+/// `velocity`: its penalty factor (16) when one holds, `None` when none does.
+fn relevance(
+    c: &MoutonConfig,
+    critical_cos: Real,
+    obs: &Observation<'_>,
+    centre: Vec2,
+    velocity: Vec2,
+    reach: Real,
+) -> Option<Real> {
+    let p = obs.robot.position;
+    let to_target = obs.target.position - p;
+    let rho_t = to_target.norm();
+    let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
+    let d = centre - p;
+    let rho_s = d.norm();
+    let n_ro = if rho_s > 0.0 { d / rho_s } else { Vec2::zeros() };
+    // cos(asin(x)) = √(1 − x²).
+    let cone_cos = || {
+        let x = reach / rho_s.max(reach);
+        (1.0 - x * x).sqrt()
+    };
+    let obstruction_cos = if c.collision_cone { cone_cos() } else { critical_cos };
+    let risk_cos = if c.collision_cone || c.risk_cone { cone_cos() } else { critical_cos };
+    let obstruction = n_ro.dot(&n_rt) > obstruction_cos && rho_s < rho_t;
+    let rel = obs.robot.velocity - velocity;
+    let rel_speed = rel.norm();
+    let collision_risk = rel_speed > 0.0 && rel.dot(&n_ro) / rel_speed > risk_cos;
+    let clearance = rho_s - reach;
+    let proximity = match c.proximity_measure {
+        ProximityMeasure::Surface => clearance < c.proximity_range,
+        ProximityMeasure::Centre => rho_s < c.proximity_range,
+    };
+    (obstruction || collision_risk || proximity).then(|| (-c.penalty_sharpness * clearance.max(0.0)).exp())
 }
 
 fn symmetrise(h: Mat2) -> Mat2 {

@@ -175,14 +175,18 @@ impl MetricsWorkspace {
         Some(-arc)
     }
 
-    /// Metrics of a finished episode.
+    /// Metrics of a finished episode. The task's measures (time, path, speeds, smoothness)
+    /// run from the start to the arrival, when the episode ran on past it for a settling
+    /// window ([`crate::SimConfig::settle_steps`]); the outcome, collision, clearance and
+    /// time outside the field cover the whole episode.
     pub fn metrics(&mut self, trace: &Trace, result: &EpisodeResult, limits: &RobotParams) -> Metrics {
         let dt = trace.dt;
-        let recs = &trace.records;
+        let task_steps = result.arrival_step.unwrap_or(result.steps);
+        let recs = &trace.records[..trace.records.len().min(task_steps as usize + 1)];
         let path_length: Real = recs.windows(2).map(|w| (w[1].position - w[0].position).norm()).sum();
-        let elapsed = result.steps as Real * dt;
+        let elapsed = task_steps as Real * dt;
         self.speeds.clear();
-        self.speeds.extend(trace.speeds());
+        self.speeds.extend(recs.iter().map(|r| r.velocity.norm()));
         let speeds = std::mem::take(&mut self.speeds);
         let sparc = self.sparc(&speeds, 1.0 / dt);
         let ldlj = log_dimensionless_jerk(&speeds, 1.0 / dt);

@@ -51,11 +51,15 @@ pub struct SimConfig {
     pub completion: CompletionRule,
     /// Overrides the scenario's step limit.
     pub max_steps: Option<u64>,
+    /// Steps the episode runs on after the robot first arrives (0: it ends on arrival, the
+    /// chapter 8 rule). The report watches its chapter 7 runs past arrival; a contact in the
+    /// window makes the outcome `Collided`. The step limit still applies.
+    pub settle_steps: u64,
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig { stop_on_collision: true, completion: CompletionRule::AfterStep, max_steps: None }
+        SimConfig { stop_on_collision: true, completion: CompletionRule::AfterStep, max_steps: None, settle_steps: 0 }
     }
 }
 
@@ -116,6 +120,9 @@ pub struct EpisodeResult {
     /// Commands that were not finite and were replaced by zero force.
     pub invalid_commands: u64,
     pub final_distance: Real,
+    /// The step at which the robot first came within the completion tolerance: the end of
+    /// the task, which is `steps` unless the episode ran on for a settling window.
+    pub arrival_step: Option<u64>,
 }
 
 /// An upper bound of how far an obstacle moves in one step (continuous motion).
@@ -155,6 +162,7 @@ pub struct Simulator<'s> {
     step: u64,
     finished: Option<Outcome>,
     reached: bool,
+    arrival_step: Option<u64>,
     first_collision_step: Option<u64>,
     min_clearance: Option<Real>,
     outside_steps: u64,
@@ -184,6 +192,7 @@ impl<'s> Simulator<'s> {
             step: 0,
             finished: None,
             reached: false,
+            arrival_step: None,
             first_collision_step: None,
             min_clearance: None,
             outside_steps: 0,
@@ -195,7 +204,10 @@ impl<'s> Simulator<'s> {
         sim.min_clearance = sim.clearance();
         if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
             sim.reached = true;
-            sim.finished = Some(Outcome::Reached);
+            sim.arrival_step = Some(0);
+            if config.settle_steps == 0 {
+                sim.finished = Some(Outcome::Reached);
+            }
         }
         if sim.min_clearance.is_some_and(|c| c < 0.0) {
             sim.first_collision_step = Some(0);
@@ -363,10 +375,14 @@ impl<'s> Simulator<'s> {
             CompletionRule::AfterStep => record.distance_to_target <= self.scenario.completion_tolerance,
             CompletionRule::BeforeStep => pre_distance <= self.scenario.completion_tolerance,
         };
+        if done_reaching && !self.reached {
+            self.reached = true;
+            self.arrival_step = Some(self.step);
+        }
+        let settled = self.arrival_step.is_some_and(|a| self.step >= a.saturating_add(self.config.settle_steps));
         if self.first_collision_step.is_some() && self.config.stop_on_collision {
             self.finished = Some(Outcome::Collided);
-        } else if done_reaching {
-            self.reached = true;
+        } else if settled || (self.reached && self.step >= self.limit) {
             self.finished =
                 Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::Reached });
         } else if self.step >= self.limit {
@@ -389,6 +405,7 @@ impl<'s> Simulator<'s> {
             time_outside_field: self.outside_steps as Real * self.scenario.dt,
             invalid_commands: self.invalid_commands,
             final_distance: self.distance_to_target(),
+            arrival_step: self.arrival_step,
         }
     }
 

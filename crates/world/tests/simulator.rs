@@ -176,3 +176,33 @@ fn a_moving_target_and_obstacles_advance_by_v_dt() {
     assert!((sim.obstacles()[0].position - vec2(3.0 - t, 1.0 + 0.5 * t)).norm() < 1e-12);
     assert_eq!(sim.finished(), Some(Outcome::TimedOut));
 }
+
+#[test]
+fn a_settling_window_runs_on_past_arrival_and_judges_contacts_in_it() {
+    // An obstacle just beyond the target, in the straight-line planner's overshoot.
+    let mut s = Scenario::report("settle", vec![ObstacleSpec::fixed(4.45, 4.45, 0.2)]);
+    s.max_steps = 2000;
+    let mut trace = Trace::new();
+    let ends = Simulator::run(&s, &mut StraightLine, SimConfig::default(), &mut trace);
+    assert_eq!(ends.outcome, Outcome::Reached);
+    assert_eq!(ends.arrival_step, Some(ends.steps));
+    let task = world::metrics::MetricsWorkspace::new().metrics(&trace, &ends, &s.robot.params());
+
+    let cfg = SimConfig { settle_steps: 64, ..SimConfig::default() };
+    let on = Simulator::run(&s, &mut StraightLine, cfg, &mut trace);
+    assert!(on.reached && on.collided, "{on:?}");
+    assert_eq!(on.outcome, Outcome::Collided);
+    assert_eq!(on.arrival_step, ends.arrival_step);
+    assert!(on.steps > ends.steps && on.steps <= ends.steps + 64);
+    // The task's measures stop at the arrival; the clearance covers the window.
+    let m = world::metrics::MetricsWorkspace::new().metrics(&trace, &on, &s.robot.params());
+    assert_eq!(m.completion_time, task.completion_time);
+    assert_eq!(m.path_length, task.path_length);
+    assert!(m.min_clearance.unwrap() < 0.0 && task.min_clearance.unwrap() > 0.0);
+
+    // With nothing in the way, the window runs out and the outcome is `Reached`.
+    let open = Scenario { max_steps: 2000, ..Scenario::report("open", vec![]) };
+    let r = Simulator::run(&open, &mut StraightLine, cfg, &mut trace);
+    assert_eq!(r.outcome, Outcome::Reached);
+    assert_eq!(r.steps, r.arrival_step.unwrap() + 64);
+}
