@@ -43,8 +43,12 @@ fn planner_for(s: &Scenario) -> Wilschut {
 fn run(s: &Scenario, max_steps: u64) -> (world::EpisodeResult, Trace) {
     let mut planner = planner_for(s);
     let mut trace = Trace::new();
-    let cfg =
-        SimConfig { stop_on_collision: false, completion: CompletionRule::BeforeStep, max_steps: Some(max_steps), settle_steps: 0 };
+    let cfg = SimConfig {
+        stop_on_collision: false,
+        completion: CompletionRule::BeforeStep,
+        max_steps: Some(max_steps),
+        settle_steps: 0,
+    };
     let r = Simulator::run(s, &mut planner, cfg, &mut trace);
     (r, trace)
 }

@@ -225,18 +225,29 @@ struct ReproduceArgs {
     /// Do not print the table.
     #[arg(long)]
     quiet: bool,
+    /// Skip judging the claims under every reading of Mouton's reconstruction (the study
+    /// file's `readings`): `claims.md` then has no sensitivity table.
+    #[arg(long)]
+    no_readings: bool,
 }
 
 fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
     let file = args.study.clone().unwrap_or_else(|| chapter8::default_file(&args.scenarios));
-    let study = chapter8::Study::load(&file, &args.scenarios)?;
+    let (study, spec) = chapter8::Study::load_with_spec(&file, &args.scenarios)?;
     io::prepare_output_dir(&args.out)?;
     let options = harness::executor::Options {
         progress: (!args.quiet).then(|| "chapter 8".to_string()),
         ..harness::executor::Options::default()
     };
     let rows = study.run(&options)?;
-    let md = chapter8::write(&rows, &args.out, &args.scenarios)?;
+    let readings = match (&spec.readings, args.no_readings) {
+        (Some(r), false) => Some(
+            chapter8::readings::run(&spec, r, &args.scenarios, &rows, &options)
+                .map_err(|e| harness::error::input_in(&file, format!("{e:#}")))?,
+        ),
+        _ => None,
+    };
+    let md = chapter8::write(&rows, readings.as_ref(), &args.out, &args.scenarios)?;
     if !args.quiet {
         print!("{md}");
         let (passed, total) = claims::tally(&claims::evaluate(&rows));

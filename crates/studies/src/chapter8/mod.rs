@@ -6,7 +6,9 @@
 //! runs them, and [`claims`] judges each claim of the report on the measured rows.
 
 pub mod claims;
+pub mod measures;
 mod output;
+pub mod readings;
 
 use std::borrow::Cow;
 use std::path::Path;
@@ -20,7 +22,8 @@ use serde_json::Value;
 use world::metrics::Metrics;
 use world::{Scenario, SimConfig, Vec2};
 
-pub use output::{chapter8_table, table, write};
+pub use measures::Extra;
+pub use output::{chapter8_table, summary, table, write};
 
 use crate::bundled;
 use crate::spec::{read_json, settings_of, Extends};
@@ -37,6 +40,10 @@ pub struct StudyFile {
     #[serde(default)]
     pub others: Vec<String>,
     pub experiments: Vec<ExperimentSpec>,
+    /// Readings of the reconstructed Mouton planner to judge the claims under: every
+    /// combination of the values of each setting (`readings::Readings`).
+    #[serde(default)]
+    pub readings: Option<readings::ReadingsSpec>,
 }
 
 /// One experiment: a bundled scenario, the planners to compare, the variants.
@@ -54,6 +61,11 @@ pub struct ExperimentSpec {
     /// Observe the whole episode: never complete (tolerance 0), this many steps.
     #[serde(default)]
     pub observe_steps: Option<u64>,
+    /// Run on this many seconds past the arrival and judge contacts over the window (the
+    /// report watches its chapter 7 runs after arrival). Time, path and smoothness stay
+    /// those of the task.
+    #[serde(default)]
+    pub settle_seconds: Option<f64>,
 }
 
 fn default_planners() -> Vec<String> {
@@ -96,23 +108,6 @@ pub struct RowKey {
     pub planner: PlannerLabel,
 }
 
-/// Measures beyond [`Metrics`] that some claims need.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Extra {
-    /// How far the robot passes the target along the start-target line, m.
-    pub overshoot: f64,
-    /// When the robot comes within 0.1 m of the target for good, s.
-    pub settle_time: Option<f64>,
-    /// Largest distance to the target over the last 2 s, m.
-    pub final_swing: f64,
-    /// Largest speed over the second half of the episode, m/s: the amplitude of the velocity
-    /// oscillation around the target once the approach is over.
-    pub late_speed: f64,
-    /// Steps with a ghost (Mouton) and the first of them.
-    pub ghost_steps: u32,
-    pub first_ghost_step: Option<u64>,
-}
-
 impl RowKey {
     /// Whether the row is one of the report's planners (Mouton's, Wilschut's unguided), the
     /// rows the claims are about.
@@ -130,26 +125,10 @@ pub struct Row {
     pub metrics: Metrics,
     pub extra: Extra,
     pub recording: Recording,
-    /// The scenario's step and speed limit, for claims that speak of steps and `v_max`.
+    /// The scenario's step and limits, for claims that speak of steps, `v_max` and `a_max`.
     pub dt: f64,
     pub v_max: f64,
-}
-
-fn extra_of(rec: &Recording, start: Vec2) -> Extra {
-    let records = &rec.trace.records;
-    let two_seconds = (2.0 / rec.trace.dt).round() as usize;
-    let target = *rec.target.last().expect("the initial state is recorded");
-    let axis = (target - start).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
-    let overshoot = records.iter().map(|r| (r.position - target).dot(&axis)).fold(0.0, f64::max);
-    let settle_time =
-        records.iter().rposition(|r| r.distance_to_target > 0.1).and_then(|i| records.get(i + 1)).map(|r| r.t);
-    let tail = records.len().saturating_sub(two_seconds);
-    let final_swing = records[tail..].iter().map(|r| r.distance_to_target).fold(0.0, f64::max);
-    let t_end = records.last().map_or(0.0, |r| r.t);
-    let late_speed = records.iter().filter(|r| r.t >= t_end / 2.0).map(|r| r.velocity.norm()).fold(0.0, f64::max);
-    let ghost_steps = rec.flagged("ghost").count() as u32;
-    let first_ghost_step = rec.flagged("ghost").next().map(|r| r.step);
-    Extra { overshoot, settle_time, final_swing, late_speed, ghost_steps, first_ghost_step }
+    pub a_max: f64,
 }
 
 /// One planned row: its key, its scenario (shared by the experiment's rows) and planner.
@@ -159,6 +138,7 @@ struct Planned {
     title: String,
     scenario: usize,
     planner: Blueprint,
+    sim: SimConfig,
 }
 
 /// The experiments laid out as jobs, in table order.
@@ -166,6 +146,8 @@ struct Planned {
 pub struct Study {
     scenarios: Vec<Scenario>,
     rows: Vec<Planned>,
+    /// The simulator options of each experiment (a settling window or none).
+    sims: Vec<SimConfig>,
 }
 
 impl Jobs for Study {
@@ -176,7 +158,7 @@ impl Jobs for Study {
     fn job(&self, index: u64) -> anyhow::Result<Job<'_>> {
         let r = &self.rows[index as usize];
         let scenario = Cow::Borrowed(&self.scenarios[r.scenario]);
-        Ok(Job { scenario, planner: Cow::Borrowed(&r.planner), sim: SimConfig::default(), record: true })
+        Ok(Job { scenario, planner: Cow::Borrowed(&r.planner), sim: r.sim, record: true })
     }
 }
 
@@ -185,11 +167,25 @@ impl Study {
     /// every planner and setting.
     pub fn load(file: &Path, scenario_dir: &Path) -> anyhow::Result<Study> {
         let spec: StudyFile = read_json(file)?;
-        Study::plan(&spec, scenario_dir).map_err(|e| harness::error::input_in(file, format!("{e:#}")))
+        Study::plan(&spec, scenario_dir, None).map_err(|e| harness::error::input_in(file, format!("{e:#}")))
     }
 
-    fn plan(spec: &StudyFile, scenario_dir: &Path) -> anyhow::Result<Study> {
-        let mut study = Study { scenarios: Vec::new(), rows: Vec::new() };
+    /// Reads the study file, also returning it (for its readings).
+    pub fn load_with_spec(file: &Path, scenario_dir: &Path) -> anyhow::Result<(Study, StudyFile)> {
+        let spec: StudyFile = read_json(file)?;
+        let study =
+            Study::plan(&spec, scenario_dir, None).map_err(|e| harness::error::input_in(file, format!("{e:#}")))?;
+        Ok((study, spec))
+    }
+
+    /// Lays the study out; `only` keeps just one planner's rows, with `overlay` on its
+    /// settings (a reading of the reconstruction).
+    pub(crate) fn plan(
+        spec: &StudyFile,
+        scenario_dir: &Path,
+        only: Option<(PlannerLabel, &Value)>,
+    ) -> anyhow::Result<Study> {
+        let mut study = Study { scenarios: Vec::new(), rows: Vec::new(), sims: Vec::new() };
         let others = spec
             .others
             .iter()
@@ -203,6 +199,14 @@ impl Study {
                 scenario.max_steps = n;
                 scenario.completion_tolerance = f64::MIN_POSITIVE;
             }
+            let settle_steps = match e.settle_seconds {
+                Some(t) if !(t.is_finite() && t >= 0.0) => {
+                    return Err(input(format!("{at}.settle_seconds: must be a non-negative number, got {t}")))
+                }
+                Some(t) => (t / scenario.dt).round() as u64,
+                None => 0,
+            };
+            study.sims.push(SimConfig { settle_steps, ..SimConfig::default() });
             study.scenarios.push(scenario);
             let labels = e
                 .planners
@@ -210,8 +214,16 @@ impl Study {
                 .enumerate()
                 .map(|(k, p)| PlannerLabel::parse(p).map_err(|m| input(format!("{at}.planners[{k}]: {m}"))))
                 .collect::<anyhow::Result<Vec<_>>>()?;
-            study.plan_experiment(e, &labels, &at)?;
-            study.plan_others(e, &others)?;
+            match only {
+                None => {
+                    study.plan_experiment(e, &labels, &at, None)?;
+                    study.plan_others(e, &others)?;
+                }
+                Some((label, overlay)) => {
+                    let labels: Vec<PlannerLabel> = labels.into_iter().filter(|l| *l == label).collect();
+                    study.plan_experiment(e, &labels, &at, Some(overlay))?;
+                }
+            }
         }
         Ok(study)
     }
@@ -225,12 +237,18 @@ impl Study {
                 label.resolve(own).map_err(|err| input(format!("others: {label} on {}: {err}", e.scenario)))?;
             let key =
                 RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: "-".into(), planner: *label };
-            self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner });
+            self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner, sim: self.sims[index] });
         }
         Ok(())
     }
 
-    fn plan_experiment(&mut self, e: &ExperimentSpec, labels: &[PlannerLabel], at: &str) -> anyhow::Result<()> {
+    fn plan_experiment(
+        &mut self,
+        e: &ExperimentSpec,
+        labels: &[PlannerLabel],
+        at: &str,
+        overlay: Option<&Value>,
+    ) -> anyhow::Result<()> {
         let index = self.scenarios.len() - 1;
         let variants = format!("{at}.variants");
         let settings: Vec<_> =
@@ -248,11 +266,12 @@ impl Study {
                 let scenario = &self.scenarios[index];
                 let own = scenario.settings.get(label.id.as_str());
                 let planner = label
-                    .resolve(own.into_iter().chain(settings[v].overlays(label.id)))
+                    .resolve(own.into_iter().chain(settings[v].overlays(label.id)).chain(overlay))
                     .map_err(|err| input(format!("{variants}[{v}] ({}) for {label}: {err}", variant.label)))?;
                 let key =
                     RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: name, planner: *label };
-                self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner });
+                let sim = self.sims[index];
+                self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner, sim });
             }
         }
         Ok(())
@@ -273,12 +292,29 @@ impl Study {
             key: planned.key.clone(),
             title: planned.title.clone(),
             metrics: e.metrics,
-            extra: extra_of(&recording, Vec2::from(scenario.robot.position)),
+            extra: measures::extra_of(
+                &recording,
+                Vec2::from(scenario.robot.position),
+                scenario.robot.a_max,
+                scenario.robot.params().tau0,
+            ),
             recording,
             dt: scenario.dt,
             v_max: scenario.robot.v_max,
+            a_max: scenario.robot.a_max,
         }
     }
+}
+
+/// The file name of a row's figure (one per experiment, scenario and variant).
+#[must_use]
+pub fn figure_name(key: &RowKey) -> String {
+    let v = if key.variant == "-" {
+        String::new()
+    } else {
+        format!("__{}", key.variant.replace([' ', ','], "_").replace("__", "_"))
+    };
+    format!("{}_{}{}.svg", key.experiment.replace('.', "_"), key.scenario, v)
 }
 
 /// The study file of the report's chapters 7 and 8 in a folder of bundled scenarios.

@@ -12,7 +12,8 @@ use world::Scenario;
 use harness::episode::Recording;
 use harness::io;
 
-use super::{claims, Row};
+use super::readings::Readings;
+use super::{claims, figure_name, Row};
 use crate::bundled;
 
 /// The chapter 8 table.
@@ -124,17 +125,9 @@ pub fn others_table(rows: &[Row]) -> Table {
     t
 }
 
-fn figure_name(r: &Row) -> String {
-    let v = if r.key.variant == "-" {
-        String::new()
-    } else {
-        format!("__{}", r.key.variant.replace([' ', ','], "_").replace("__", "_"))
-    };
-    format!("{}_{}{}.svg", r.key.experiment.replace('.', "_"), r.key.scenario, v)
-}
-
-/// Writes everything into `out` and returns the table as Markdown.
-pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<String> {
+/// Writes everything into `out` and returns the table as Markdown. `readings`, when run,
+/// adds the sensitivity table to `claims.md`.
+pub fn write(rows: &[Row], readings: Option<&Readings>, out: &Path, scenario_dir: &Path) -> anyhow::Result<String> {
     let figures = out.join("figures");
     io::prepare_output_dir(&figures)?;
     let t = table(rows);
@@ -144,12 +137,22 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
         appendix code) and Wilschut's corrected, on the bundled scenarios (`bench-scenarios/`),\n\
         1000 steps of 1/32 s, completion within 0.1 m, an episode ends at the first contact.\n\
         Chapter 8's fairness setting is in the scenarios (Wilschut undamped, no landing limit).\n\
-        Experiment 7.3 observes 10 s and never completes. `-`: no value (not reached, no obstacle).\n\
+        Experiment 7.3 observes 10 s and never completes; the other chapter 7 experiments run on\n\
+        2 s past the arrival (contacts and time outside the field count over it; time, path and\n\
+        smoothness are those of the task, from the start to the arrival). SPARC and LDLJ are of\n\
+        the speed from the start (at rest) to the arrival (within 0.1 m, often still moving): not\n\
+        rest to rest. `-`: no value (not reached, no obstacle).\n\
         Claims: `claims.md`. Figures: `figures/`.\n\n";
     io::write_atomic(&out.join("table.md"), format!("{preamble}{md}").as_bytes())?;
     io::write_atomic(&out.join("table.csv"), Csv.render(&t).as_bytes())?;
     io::write_atomic(&out.join("chapter8.md"), Markdown { heading: 0 }.render(&chapter8_table(rows)).as_bytes())?;
-    io::write_atomic(&out.join("claims.md"), claims::render(&claims::evaluate(rows)).as_bytes())?;
+    let mut judged = claims::evaluate(rows);
+    if let Some(r) = readings {
+        claims::settle_readings(&mut judged, |id, who| r.share(id, who));
+    }
+    let sensitivity = readings.map(Readings::render);
+    io::write_atomic(&out.join("claims.md"), claims::render(&judged, sensitivity.as_deref()).as_bytes())?;
+    io::write_atomic(&out.join("summary.md"), summary(&judged, readings).as_bytes())?;
 
     if rows.iter().any(|r| !r.key.is_report()) {
         io::write_atomic(&out.join("others.md"), Markdown { heading: 0 }.render(&others_table(rows)).as_bytes())?;
@@ -181,7 +184,7 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
             } else {
                 format!("{} {} ({})", k.experiment, g[0].title, k.variant)
             };
-            Ok((figure_name(g[0]), plot::episode_figure(&scenario, &runs, &title)?))
+            Ok((figure_name(&g[0].key), plot::episode_figure(&scenario, &runs, &title)?))
         })
         .collect();
     for r in rendered {
@@ -189,4 +192,55 @@ pub fn write(rows: &[Row], out: &Path, scenario_dir: &Path) -> anyhow::Result<St
         io::write_atomic(&figures.join(name), svg.as_bytes())?;
     }
     Ok(md)
+}
+
+/// The README's summary of the claims: findings, reconstruction-dependent verdicts and
+/// set-up gaps, each with its numbers.
+#[must_use]
+pub fn summary(judged: &[claims::Claim], readings: Option<&Readings>) -> String {
+    use claims::{fails_by_reading, tally, ReadingKind, Verdict};
+    use std::fmt::Write as _;
+    let (passed, total) = tally(judged);
+    let mut out = String::new();
+    let _ = writeln!(out, "{passed} of {total} judgements pass (`results/chapter8/claims.md`).\n");
+    let line = |out: &mut String, c: &claims::Claim, j: &claims::Judgement| {
+        let share = readings
+            .and_then(|r| r.share(c.id, &j.who))
+            .map_or(String::new(), |(p, n)| format!(" Passes under {p} of {n} readings of Mouton."));
+        let why = j.reading.map_or("", |r| r.why);
+        let _ = writeln!(out, "- {} `{}`, {}: {} ({}).{share}", c.section, c.id, j.who, j.evidence, why);
+    };
+    let heads = [
+        (ReadingKind::Finding, "**Findings**: the report's sentence does not hold for the code."),
+        (ReadingKind::Reconstruction, "**Depends on the reconstruction** of Mouton's lost planner."),
+        (ReadingKind::SetUp, "**Set-up gaps**: the report gives too little to rebuild the set-up."),
+    ];
+    for (kind, head) in heads {
+        let fails = fails_by_reading(judged, kind);
+        let _ = writeln!(out, "{head} {} FAIL{}:\n", fails.len(), if fails.len() == 1 { "" } else { "s" });
+        for (c, j) in fails {
+            line(&mut out, c, j);
+        }
+        let _ = writeln!(out);
+    }
+    if let Some(r) = readings {
+        // Mouton-dependent PASSes that some reading overturns.
+        let fragile: Vec<String> = r
+            .rows
+            .iter()
+            .filter(|s| s.default == Verdict::Pass)
+            .filter_map(|s| {
+                let (p, n) = r.share(s.id, &s.who)?;
+                (p < n).then(|| format!("`{}` ({}): {p} of {n}", s.id, s.who))
+            })
+            .collect();
+        if !fragile.is_empty() {
+            let _ = writeln!(
+                out,
+                "Mouton-dependent PASSes that other readings overturn (share of readings that pass): {}.\n",
+                fragile.join("; ")
+            );
+        }
+    }
+    out
 }
