@@ -46,6 +46,8 @@ fn update_readme() -> anyhow::Result<()> {
     let claims = std::fs::read_to_string(root().join("results/chapter8/claims.md"))?;
     let count = claims.lines().find(|l| l.contains("judgements pass")).unwrap_or("").trim().to_string();
     splice_readme("chapter8", &format!("{table}\n{count} (`results/chapter8/claims.md`)\n"))?;
+    let summary = std::fs::read_to_string(root().join("results/chapter8/summary.md"))?;
+    splice_readme("chapter8-summary", &summary)?;
     let others = std::fs::read_to_string(root().join("results/chapter8/others.md"))?;
     splice_readme("chapter8-others", &others)
 }

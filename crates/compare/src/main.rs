@@ -332,13 +332,6 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     if args.max_steps == Some(0) {
         return Err(input("--max-steps: must be at least 1"));
     }
-    // Every output place is checked before the episode runs, so that a bad one leaves nothing.
-    if let Some(path) = &args.trace {
-        io::check_output_file(path)?;
-    }
-    if let Some(dir) = &args.plot {
-        io::prepare_output_dir(dir)?;
-    }
     let settle_steps = match args.settle {
         Some(t) if !(t.is_finite() && t >= 0.0) => {
             return Err(input(format!("--settle: must be a non-negative number of seconds, got {t}")))
@@ -346,6 +339,13 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         Some(t) => (t / scenario.dt).round() as u64,
         None => 0,
     };
+    // Every output place is checked before the episode runs, so that a bad one leaves nothing.
+    if let Some(path) = &args.trace {
+        io::check_output_file(path)?;
+    }
+    if let Some(dir) = &args.plot {
+        io::prepare_output_dir(dir)?;
+    }
     let config = SimConfig {
         stop_on_collision: !args.no_stop_on_collision,
         max_steps: args.max_steps,

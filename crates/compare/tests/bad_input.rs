@@ -56,6 +56,22 @@ fn scenario_case(title: &'static str, body: String, expect: &'static [&'static s
     }
 }
 
+/// The bundled chapter 8 study, edited, run by `compare reproduce` on the bundled scenarios.
+fn study_case(title: &'static str, f: impl FnOnce(&mut serde_json::Value), expect: &'static [&'static str]) -> Case {
+    let text = std::fs::read_to_string(root().join("bench-scenarios/studies/chapter8.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    f(&mut v);
+    let scenarios = root().join("bench-scenarios").display().to_string();
+    Case {
+        title,
+        file: Some(("chapter8.json", serde_json::to_string_pretty(&v).unwrap())),
+        args: ["reproduce", "--study", "{file}", "--scenarios", &scenarios, "--quiet", "--out", "{dir}/out"]
+            .map(String::from)
+            .to_vec(),
+        expect,
+    }
+}
+
 fn sweep_case(title: &'static str, body: String, expect: &'static [&'static str]) -> Case {
     Case {
         title,
@@ -120,6 +136,14 @@ fn cases() -> Vec<Case> {
         scenario_case("a step limit of 10^12", edit(|v| v["max_steps"] = 1_000_000_000_000u64.into()), &["scenario.json", "`max_steps`", "exceeds the limit of 10000000", "--max-steps-limit"]),
         scenario_case("appendix style, short Robot array", r#"{"Robot": [0, 0, 0], "Obstacles": []}"#.into(), &["scenario.json", "`Robot`", "invalid length 3"]),
         scenario_case("bad planner setting in the file", edit(|v| v["settings"] = serde_json::json!({"wilschut": {"alpha_v": -1}})), &["scenario.json", "settings.wilschut", "`alpha_v`", "zero or positive"]),
+        Case {
+            title: "negative --settle",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "mouton", "--settle=-1", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
+            expect: &["--settle", "non-negative number of seconds", "-1"],
+        },
+        study_case("a study's negative settling window", |v| v["experiments"][0]["settle_seconds"] = (-2).into(), &["chapter8.json", "experiments[0].settle_seconds", "non-negative"]),
+        study_case("a reading whose first value is not the default", |v| v["readings"]["choices"][0]["values"] = serde_json::json!(["exponential", "inverse"]), &["chapter8.json", "readings.choices[0] (barrier)", "the first value must be the default reading, \"inverse\""]),
         Case {
             title: "unknown --set key",
             file: Some(("scenario.json", GOOD.into())),

@@ -15,8 +15,8 @@ fn root() -> PathBuf {
 
 #[test]
 fn claims_and_table_match_the_committed_results() {
-    let rows = reproduce::run_all(&root().join("bench-scenarios")).unwrap();
-    let claims_now = claims::render(&claims::evaluate(&rows));
+    let (rows, readings) = reproduce::run_all_with_readings(&root().join("bench-scenarios")).unwrap();
+    let claims_now = reproduce::claims_markdown(&reproduce::judge(&rows, readings.as_ref()), readings.as_ref());
     let committed = std::fs::read_to_string(root().join("results/chapter8/claims.md")).unwrap();
     if claims_now != committed {
         let diff: Vec<String> = claims_now
@@ -39,21 +39,30 @@ fn the_key_claims_hold() {
     // regression in either planner is caught with a readable message.
     let rows = reproduce::run_all(&root().join("bench-scenarios")).unwrap();
     let all = claims::evaluate(&rows);
-    let verdict = |fragment: &str, who: &str| {
-        let c = all.iter().find(|c| c.statement.contains(fragment)).unwrap_or_else(|| panic!("no claim {fragment:?}"));
+    let verdict = |id: &str, who: &str| {
+        let c = all.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("no claim {id:?}"));
         c.judgements.iter().find(|j| j.who == who).unwrap_or_else(|| panic!("no judgement for {who}")).verdict
     };
     for who in ["wilschut/as-printed", "wilschut/corrected"] {
-        assert_eq!(verdict("completes the task faster", who), Verdict::Pass);
-        assert_eq!(verdict("leaves the two-obstacle minimum faster", who), Verdict::Pass);
-        assert_eq!(verdict("low escape weight", who), Verdict::Pass);
-        assert_eq!(verdict("higher escape weight", who), Verdict::Pass);
-        assert_eq!(verdict("over four times as long", who), Verdict::Pass);
-        assert_eq!(verdict("head-on obstacle at maximum speed is avoided", who), Verdict::Pass);
-        assert_eq!(verdict("inside an obstacle's influence zone", who), Verdict::Pass);
-        assert_eq!(verdict("does not overshoot", who), Verdict::Pass);
+        for id in [
+            "8.1-faster",
+            "8.2.1-faster",
+            "8.2.2-trapped",
+            "8.2.2-escapes",
+            "8.2.2-mouton-4x",
+            "7.6-head-on",
+            "8.4-reaches",
+            "7.3-no-overshoot",
+            "8.5-time",
+        ] {
+            assert_eq!(verdict(id, who), Verdict::Pass, "{id} for {who}");
+        }
     }
-    assert_eq!(verdict("head-on collision", "mouton"), Verdict::Pass);
-    assert_eq!(verdict("exactly between robot and target", "mouton"), Verdict::Pass);
-    assert_eq!(verdict("about 140 steps", "wilschut/as-printed"), Verdict::Pass);
+    assert_eq!(verdict("8.3-mouton-head-on", "mouton"), Verdict::Pass);
+    assert_eq!(verdict("8.1-mouton-on-line", "mouton"), Verdict::Pass);
+    assert_eq!(verdict("7.4-hessian", "wilschut/as-printed"), Verdict::Pass);
+    // The findings: the chaser collides with the printed code only; the exact Hessians collide.
+    assert_eq!(verdict("7.6-chaser", "wilschut/as-printed"), Verdict::Pass);
+    assert_eq!(verdict("7.6-chaser", "wilschut/corrected"), Verdict::Fail);
+    assert_eq!(verdict("7.4-full-hessian", "wilschut/corrected"), Verdict::Fail);
 }

@@ -723,7 +723,19 @@ fn section_8_2_1(r: &Rows<'_>) -> Vec<Claim> {
 
 /// The escape-weight range of 8.2.2, lowest first: `(variant, base, gain)`.
 fn weight_range<'a>(r: &Rows<'a>, w: PlannerLabel) -> Vec<&'a Row> {
-    r.variants("8.2.2", S8_2_2, w).into_iter().filter(|x| x.key.variant.starts_with("weight ")).collect()
+    let base = |x: &Row| -> f64 {
+        x.key
+            .variant
+            .trim_start_matches("weight ")
+            .split(',')
+            .next()
+            .and_then(|b| b.trim().parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let mut xs: Vec<&Row> =
+        r.variants("8.2.2", S8_2_2, w).into_iter().filter(|x| x.key.variant.starts_with("weight ")).collect();
+    xs.sort_by(|a, b| base(a).total_cmp(&base(b)));
+    xs
 }
 
 /// The printed code's escape weight (base 100, gain 1.5), at which Mouton is compared.

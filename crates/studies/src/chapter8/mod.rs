@@ -23,7 +23,7 @@ use world::metrics::Metrics;
 use world::{Scenario, SimConfig, Vec2};
 
 pub use measures::Extra;
-pub use output::{chapter8_table, summary, table, write};
+pub use output::{chapter8_table, claims_markdown, judge, summary, table, write};
 
 use crate::bundled;
 use crate::spec::{read_json, settings_of, Extends};
@@ -173,8 +173,13 @@ impl Study {
     /// Reads the study file, also returning it (for its readings).
     pub fn load_with_spec(file: &Path, scenario_dir: &Path) -> anyhow::Result<(Study, StudyFile)> {
         let spec: StudyFile = read_json(file)?;
-        let study =
-            Study::plan(&spec, scenario_dir, None).map_err(|e| harness::error::input_in(file, format!("{e:#}")))?;
+        let plan = || -> anyhow::Result<Study> {
+            if let Some(r) = &spec.readings {
+                readings::check(r)?;
+            }
+            Study::plan(&spec, scenario_dir, None)
+        };
+        let study = plan().map_err(|e| harness::error::input_in(file, format!("{e:#}")))?;
         Ok((study, spec))
     }
 
@@ -326,4 +331,18 @@ pub fn default_file(scenario_dir: &Path) -> std::path::PathBuf {
 /// Loads and runs the bundled chapter 7 and 8 study.
 pub fn run_all(scenario_dir: &Path) -> anyhow::Result<Vec<Row>> {
     Study::load(&default_file(scenario_dir), scenario_dir)?.run(&executor::Options::default())
+}
+
+/// Loads and runs the bundled study and judges it under every reading of Mouton's
+/// reconstruction it lists.
+pub fn run_all_with_readings(scenario_dir: &Path) -> anyhow::Result<(Vec<Row>, Option<readings::Readings>)> {
+    let file = default_file(scenario_dir);
+    let (study, spec) = Study::load_with_spec(&file, scenario_dir)?;
+    let options = executor::Options::default();
+    let rows = study.run(&options)?;
+    let readings = match &spec.readings {
+        Some(r) => Some(readings::run(&spec, r, scenario_dir, &rows, &options)?),
+        None => None,
+    };
+    Ok((rows, readings))
 }

@@ -36,7 +36,15 @@ pub fn table(rows: &[Row]) -> Table {
     t
 }
 
-/// The chapter 8 rows only, with the columns that carry the comparison, for the README.
+/// The set-ups on which the report compares the planners: chapter 8's, and the moving
+/// obstacles and moving target of 7.6 and 7.7 that its section 8.3 draws on.
+#[must_use]
+pub fn is_comparison(experiment: &str) -> bool {
+    experiment.starts_with('8') || experiment == "7.6" || experiment == "7.7"
+}
+
+/// The comparison rows, each planner on each set-up's first variant, with the columns that
+/// carry the comparison, for the README.
 #[must_use]
 pub fn chapter8_table(rows: &[Row]) -> Table {
     let mut t = Table::new(
@@ -52,11 +60,18 @@ pub fn chapter8_table(rows: &[Row]) -> Table {
             "path length m",
             "average speed m/s",
             "min clearance m",
-            "SPARC",
+            "SPARC to arrival",
+            "speed kinks",
             "acceleration reversals",
         ],
     );
-    for r in rows.iter().filter(|r| r.key.experiment.starts_with('8') && r.key.is_report()) {
+    let mut seen: Vec<(&str, &str, harness::registry::PlannerLabel)> = Vec::new();
+    for r in rows.iter().filter(|r| is_comparison(&r.key.experiment) && r.key.is_report()) {
+        let k = (r.key.experiment.as_str(), r.key.scenario.as_str(), r.key.planner);
+        if seen.contains(&k) {
+            continue;
+        }
+        seen.push(k);
         let m = &r.metrics;
         t.push(vec![
             Cell::text(&r.key.experiment),
@@ -70,19 +85,20 @@ pub fn chapter8_table(rows: &[Row]) -> Table {
             Cell::real(m.average_speed, 2),
             Cell::opt(m.min_clearance, 2),
             Cell::opt(m.sparc, 2),
+            Cell::Int(u64::from(r.extra.speed_kinks)),
             Cell::Int(u64::from(m.acceleration_reversals)),
         ]);
     }
     t
 }
 
-/// Every planner over the report's chapter 8 set-ups (experiments 8.x, each set-up once,
-/// the report's planners on the variant `-` or the first one): how often it reached and
+/// Every planner over the comparison set-ups ([`is_comparison`], each set-up once, the
+/// report's planners on the variant `-` or the first one): how often it reached and
 /// collided, and its means over the set-ups it reached.
 #[must_use]
 pub fn others_table(rows: &[Row]) -> Table {
     let mut t = Table::new(
-        "Every planner on the chapter 8 set-ups",
+        "Every planner on the comparison set-ups",
         &["planner", "set-ups", "reached", "collided", "timed out", "mean time s", "mean path m", "mean SPARC"],
     );
     let mut labels: Vec<harness::registry::PlannerLabel> = Vec::new();
@@ -97,7 +113,7 @@ pub fn others_table(rows: &[Row]) -> Table {
         let mut seen: Vec<(&str, &str)> = Vec::new();
         let mine: Vec<&Row> = rows
             .iter()
-            .filter(|r| r.key.planner == label && r.key.experiment.starts_with('8'))
+            .filter(|r| r.key.planner == label && is_comparison(&r.key.experiment))
             .filter(|r| {
                 let k = (r.key.experiment.as_str(), r.key.scenario.as_str());
                 let first = !seen.contains(&k);
@@ -125,6 +141,22 @@ pub fn others_table(rows: &[Row]) -> Table {
     t
 }
 
+/// The claims judged on `rows`, their readings settled by Mouton's readings when run.
+#[must_use]
+pub fn judge(rows: &[Row], readings: Option<&Readings>) -> Vec<claims::Claim> {
+    let mut judged = claims::evaluate(rows);
+    if let Some(r) = readings {
+        claims::settle_readings(&mut judged, |id, who| r.share(id, who));
+    }
+    judged
+}
+
+/// `claims.md`: the claims and, when run, the table of Mouton's readings.
+#[must_use]
+pub fn claims_markdown(judged: &[claims::Claim], readings: Option<&Readings>) -> String {
+    claims::render(judged, readings.map(Readings::render).as_deref())
+}
+
 /// Writes everything into `out` and returns the table as Markdown. `readings`, when run,
 /// adds the sensitivity table to `claims.md`.
 pub fn write(rows: &[Row], readings: Option<&Readings>, out: &Path, scenario_dir: &Path) -> anyhow::Result<String> {
@@ -146,12 +178,8 @@ pub fn write(rows: &[Row], readings: Option<&Readings>, out: &Path, scenario_dir
     io::write_atomic(&out.join("table.md"), format!("{preamble}{md}").as_bytes())?;
     io::write_atomic(&out.join("table.csv"), Csv.render(&t).as_bytes())?;
     io::write_atomic(&out.join("chapter8.md"), Markdown { heading: 0 }.render(&chapter8_table(rows)).as_bytes())?;
-    let mut judged = claims::evaluate(rows);
-    if let Some(r) = readings {
-        claims::settle_readings(&mut judged, |id, who| r.share(id, who));
-    }
-    let sensitivity = readings.map(Readings::render);
-    io::write_atomic(&out.join("claims.md"), claims::render(&judged, sensitivity.as_deref()).as_bytes())?;
+    let judged = judge(rows, readings);
+    io::write_atomic(&out.join("claims.md"), claims_markdown(&judged, readings).as_bytes())?;
     io::write_atomic(&out.join("summary.md"), summary(&judged, readings).as_bytes())?;
 
     if rows.iter().any(|r| !r.key.is_report()) {
@@ -187,9 +215,19 @@ pub fn write(rows: &[Row], readings: Option<&Readings>, out: &Path, scenario_dir
             Ok((figure_name(&g[0].key), plot::episode_figure(&scenario, &runs, &title)?))
         })
         .collect();
+    let mut written = Vec::new();
     for r in rendered {
         let (name, svg) = r?;
-        io::write_atomic(&figures.join(name), svg.as_bytes())?;
+        io::write_atomic(&figures.join(&name), svg.as_bytes())?;
+        written.push(name);
+    }
+    // Figures of experiments the study no longer runs would mislead: they go.
+    for entry in std::fs::read_dir(&figures)? {
+        let path = entry?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        if name.ends_with(".svg") && !written.contains(&name) {
+            std::fs::remove_file(&path)?;
+        }
     }
     Ok(md)
 }

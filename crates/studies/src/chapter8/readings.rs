@@ -76,7 +76,7 @@ fn overlay(spec: &ReadingsSpec, combo: &[usize]) -> Value {
 
 /// Checks the readings: a known planner, values that its configuration accepts, and the
 /// default reading first.
-fn check(spec: &ReadingsSpec) -> anyhow::Result<PlannerLabel> {
+pub(crate) fn check(spec: &ReadingsSpec) -> anyhow::Result<PlannerLabel> {
     let label = PlannerLabel::parse(&spec.planner).map_err(|m| input(format!("readings.planner: {m}")))?;
     let defaults = label.id.default_config();
     for (k, c) in spec.choices.iter().enumerate() {
