@@ -137,14 +137,6 @@ fn cases() -> Vec<Case> {
         scenario_case("appendix style, short Robot array", r#"{"Robot": [0, 0, 0], "Obstacles": []}"#.into(), &["scenario.json", "`Robot`", "invalid length 3"]),
         scenario_case("bad planner setting in the file", edit(|v| v["settings"] = serde_json::json!({"wilschut": {"alpha_v": -1}})), &["scenario.json", "settings.wilschut", "`alpha_v`", "zero or positive"]),
         Case {
-            title: "negative --settle",
-            file: Some(("scenario.json", GOOD.into())),
-            args: ["run", "{file}", "--planner", "mouton", "--settle=-1", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
-            expect: &["--settle", "non-negative number of seconds", "-1"],
-        },
-        study_case("a study's negative settling window", |v| v["experiments"][0]["settle_seconds"] = (-2).into(), &["chapter8.json", "experiments[0].settle_seconds", "non-negative"]),
-        study_case("a reading whose first value is not the default", |v| v["readings"]["choices"][0]["values"] = serde_json::json!(["exponential", "inverse"]), &["chapter8.json", "readings.choices[0] (barrier)", "the first value must be the default reading, \"inverse\""]),
-        Case {
             title: "unknown --set key",
             file: Some(("scenario.json", GOOD.into())),
             args: ["run", "{file}", "--planner", "mouton", "--set", "speed=3", "--trace", "{dir}/out/trace.csv"].map(String::from).to_vec(),
@@ -210,6 +202,34 @@ fn cases() -> Vec<Case> {
 }
 
 /// Bad settings of the planners beside the report's, and of guidance.
+/// The settling window and the readings of Mouton's reconstruction.
+fn settle_and_readings_cases() -> Vec<Case> {
+    vec![
+        Case {
+            title: "negative --settle",
+            file: Some(("scenario.json", GOOD.into())),
+            args: ["run", "{file}", "--planner", "mouton", "--settle=-1", "--trace", "{dir}/out/trace.csv"]
+                .map(String::from)
+                .to_vec(),
+            expect: &["--settle", "non-negative number of seconds", "-1"],
+        },
+        study_case(
+            "a study's negative settling window",
+            |v| v["experiments"][0]["settle_seconds"] = (-2).into(),
+            &["chapter8.json", "experiments[0].settle_seconds", "non-negative"],
+        ),
+        study_case(
+            "a reading whose first value is not the default",
+            |v| v["readings"]["choices"][0]["values"] = serde_json::json!(["exponential", "inverse"]),
+            &[
+                "chapter8.json",
+                "readings.choices[0] (barrier)",
+                "the first value must be the default reading, \"inverse\"",
+            ],
+        ),
+    ]
+}
+
 fn planner_setting_cases() -> Vec<Case> {
     vec![
         Case {
@@ -278,7 +298,8 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
          case's folder. Regenerate with `UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input`.\n\n\
          | case | message |\n|---|---|\n",
     );
-    let all: Vec<Case> = cases().into_iter().chain(planner_setting_cases()).collect();
+    let all: Vec<Case> =
+        cases().into_iter().chain(settle_and_readings_cases()).chain(planner_setting_cases()).collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     for (i, case) in all.iter().enumerate() {
         let dir = tmp.path().join(format!("case{i:02}"));
