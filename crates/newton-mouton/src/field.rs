@@ -70,6 +70,7 @@ impl Barrier {
     /// `∇B = w φ'(s) ∇s` and `∇²B = w (φ''(s) ∇s ∇sᵀ + 2 φ'(s) I)` with `∇s = 2(p − c)`;
     /// `None` inside, or so close to the surface that they overflow (the robot is then
     /// treated as inside: the direction is straight out).
+    #[inline]
     #[must_use]
     pub fn gradient_hessian(&self, p: Vec2) -> Option<(Vec2, Mat2)> {
         let r = p - self.centre;
@@ -84,6 +85,12 @@ impl Barrier {
             let h = self.weight * (Mat2::identity() * (-2.0 / s2) + (r * r.transpose()) * (8.0 / (s2 * s)));
             return Some((g, h));
         }
+        self.shaped_gradient_hessian(r, s)
+    }
+
+    /// The other shapes' derivatives, through `φ'` and `φ''`; `s > 0`.
+    #[inline(never)]
+    fn shaped_gradient_hessian(&self, r: Vec2, s: Real) -> Option<(Vec2, Mat2)> {
         let (_, d1, d2) = self.shape.derivatives(s);
         if !(d1.is_finite() && d2.is_finite()) {
             return None;

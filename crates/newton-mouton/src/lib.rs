@@ -111,7 +111,7 @@ impl Mouton {
     /// this step is rated insignificant. Returns the sum of the penalty factors and the
     /// surface clearance of the nearest significant obstacle.
     fn update_penalties(&mut self, obs: &Observation<'_>) -> (Real, Real) {
-        let p = obs.robot.position;
+        let frame = Frame::of(obs);
         let (mut total, mut nearest) = (0.0, Real::INFINITY);
         for ((penalty, virt), o) in self.penalties.iter_mut().zip(&self.virtuals).zip(obs.obstacles) {
             let reach = o.radius + obs.limits.radius;
@@ -119,13 +119,13 @@ impl Mouton {
                 *penalty = 0.0;
                 continue;
             }
-            match relevance(&self.config, self.critical_cos, obs, o.position, o.velocity, reach) {
+            match relevance(&self.config, self.critical_cos, &frame, o.position, o.velocity, reach) {
                 Some(factor) => *penalty = factor,
                 None => *penalty = (*penalty - self.config.penalty_decay).max(0.0),
             }
             if *penalty > 0.0 {
                 total += *penalty;
-                nearest = nearest.min((o.position - p).norm() - reach);
+                nearest = nearest.min((o.position - frame.p).norm() - reach);
             }
         }
         (total, nearest)
@@ -150,7 +150,8 @@ impl Mouton {
             if g.weight > 0.0 && g.is_placed() {
                 let reach = g.radius + r;
                 let weight = if self.config.ghost_penalty {
-                    let rated = relevance(&self.config, self.critical_cos, obs, g.position, Vec2::zeros(), reach);
+                    let frame = Frame::of(obs);
+                    let rated = relevance(&self.config, self.critical_cos, &frame, g.position, Vec2::zeros(), reach);
                     g.weight * rated.unwrap_or(0.0)
                 } else {
                     g.weight
@@ -229,21 +230,37 @@ impl Mouton {
     }
 }
 
+/// What the relevance criteria need of the robot, computed once per step.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    p: Vec2,
+    v: Vec2,
+    rho_t: Real,
+    n_rt: Vec2,
+}
+
+impl Frame {
+    fn of(obs: &Observation<'_>) -> Frame {
+        let p = obs.robot.position;
+        let to_target = obs.target.position - p;
+        let rho_t = to_target.norm();
+        let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
+        Frame { p, v: obs.robot.velocity, rho_t, n_rt }
+    }
+}
+
 /// The relevance criteria (14), (15) and proximity for a disc at `centre` moving at
 /// `velocity`: its penalty factor (16) when one holds, `None` when none does.
+#[inline]
 fn relevance(
     c: &MoutonConfig,
     critical_cos: Real,
-    obs: &Observation<'_>,
+    f: &Frame,
     centre: Vec2,
     velocity: Vec2,
     reach: Real,
 ) -> Option<Real> {
-    let p = obs.robot.position;
-    let to_target = obs.target.position - p;
-    let rho_t = to_target.norm();
-    let n_rt = if rho_t > 0.0 { to_target / rho_t } else { Vec2::zeros() };
-    let d = centre - p;
+    let d = centre - f.p;
     let rho_s = d.norm();
     let n_ro = if rho_s > 0.0 { d / rho_s } else { Vec2::zeros() };
     // cos(asin(x)) = √(1 − x²).
@@ -252,17 +269,19 @@ fn relevance(
         (1.0 - x * x).sqrt()
     };
     let obstruction_cos = if c.collision_cone { cone_cos() } else { critical_cos };
-    let risk_cos = if c.collision_cone || c.risk_cone { cone_cos() } else { critical_cos };
-    let obstruction = n_ro.dot(&n_rt) > obstruction_cos && rho_s < rho_t;
-    let rel = obs.robot.velocity - velocity;
-    let rel_speed = rel.norm();
-    let collision_risk = rel_speed > 0.0 && rel.dot(&n_ro) / rel_speed > risk_cos;
+    let obstruction = n_ro.dot(&f.n_rt) > obstruction_cos && rho_s < f.rho_t;
     let clearance = rho_s - reach;
     let proximity = match c.proximity_measure {
         ProximityMeasure::Surface => clearance < c.proximity_range,
         ProximityMeasure::Centre => rho_s < c.proximity_range,
     };
-    (obstruction || collision_risk || proximity).then(|| (-c.penalty_sharpness * clearance.max(0.0)).exp())
+    let relevant = obstruction || proximity || {
+        let risk_cos = if c.collision_cone || c.risk_cone { cone_cos() } else { critical_cos };
+        let rel = f.v - velocity;
+        let rel_speed = rel.norm();
+        rel_speed > 0.0 && rel.dot(&n_ro) / rel_speed > risk_cos
+    };
+    relevant.then(|| (-c.penalty_sharpness * clearance.max(0.0)).exp())
 }
 
 fn symmetrise(h: Mat2) -> Mat2 {
