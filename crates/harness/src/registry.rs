@@ -20,6 +20,7 @@ use guidance::{GuidanceConfig, Guided};
 use khatib::{Khatib, KhatibConfig};
 use newton_mouton::{Mouton, MoutonConfig};
 use orca::{Orca, OrcaConfig};
+use safety::{Safe, SafetyConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -284,18 +285,21 @@ pub struct PlannerLabel {
     pub profile: Option<&'static str>,
     /// Guided along a global path (`+guided`, the `guidance` crate).
     pub guided: bool,
+    /// Behind the safety filter (`+safe`, the `safety` crate).
+    pub safe: bool,
 }
 
 impl PlannerLabel {
-    pub const MOUTON: PlannerLabel = PlannerLabel { id: PlannerId::Mouton, profile: None, guided: false };
+    pub const MOUTON: PlannerLabel = PlannerLabel { id: PlannerId::Mouton, profile: None, guided: false, safe: false };
     pub const AS_PRINTED: PlannerLabel =
-        PlannerLabel { id: PlannerId::Wilschut, profile: Some("as-printed"), guided: false };
+        PlannerLabel { id: PlannerId::Wilschut, profile: Some("as-printed"), guided: false, safe: false };
     pub const CORRECTED: PlannerLabel =
-        PlannerLabel { id: PlannerId::Wilschut, profile: Some("corrected"), guided: false };
-    pub const STRAIGHT_LINE: PlannerLabel = PlannerLabel { id: PlannerId::StraightLine, profile: None, guided: false };
-    pub const DWA: PlannerLabel = PlannerLabel { id: PlannerId::Dwa, profile: None, guided: false };
-    pub const ORCA: PlannerLabel = PlannerLabel { id: PlannerId::Orca, profile: None, guided: false };
-    pub const KHATIB: PlannerLabel = PlannerLabel { id: PlannerId::Khatib, profile: None, guided: false };
+        PlannerLabel { id: PlannerId::Wilschut, profile: Some("corrected"), guided: false, safe: false };
+    pub const STRAIGHT_LINE: PlannerLabel =
+        PlannerLabel { id: PlannerId::StraightLine, profile: None, guided: false, safe: false };
+    pub const DWA: PlannerLabel = PlannerLabel { id: PlannerId::Dwa, profile: None, guided: false, safe: false };
+    pub const ORCA: PlannerLabel = PlannerLabel { id: PlannerId::Orca, profile: None, guided: false, safe: false };
+    pub const KHATIB: PlannerLabel = PlannerLabel { id: PlannerId::Khatib, profile: None, guided: false, safe: false };
 
     /// The same planner with global guidance.
     #[must_use]
@@ -303,18 +307,35 @@ impl PlannerLabel {
         PlannerLabel { guided: true, ..self }
     }
 
-    /// Reads a label; the error lists what is known.
+    /// The same planner behind the safety filter.
+    #[must_use]
+    pub fn safe(self) -> PlannerLabel {
+        PlannerLabel { safe: true, ..self }
+    }
+
+    /// Reads a label; the error lists what is known. The suffixes `+guided` and `+safe` may
+    /// come in either order.
     pub fn parse(text: &str) -> Result<PlannerLabel, String> {
-        let (plain, guided) = match text.strip_suffix(GUIDED) {
-            Some(p) => (p, true),
-            None => (text, false),
-        };
+        let (mut plain, mut guided, mut safe) = (text, false, false);
+        loop {
+            if let Some(p) = plain.strip_suffix(GUIDED).filter(|_| !guided) {
+                (plain, guided) = (p, true);
+            } else if let Some(p) = plain.strip_suffix(SAFE).filter(|_| !safe) {
+                (plain, safe) = (p, true);
+            } else {
+                break;
+            }
+        }
         let (id_text, profile) = match plain.split_once('/') {
             Some((i, p)) => (i, Some(p)),
             None => (plain, None),
         };
-        let unknown =
-            || format!("unknown planner {text:?} (known: {}; each also {GUIDED})", PlannerLabel::known().join(", "));
+        let unknown = || {
+            format!(
+                "unknown planner {text:?} (known: {}; each also {GUIDED} and {SAFE})",
+                PlannerLabel::known().join(", ")
+            )
+        };
         let id = PlannerId::parse(id_text).ok_or_else(unknown)?;
         let profiles = id.profiles();
         let profile = match profile {
@@ -324,7 +345,7 @@ impl PlannerLabel {
                 Some(*profiles.iter().find(|q| **q == p).ok_or_else(unknown)?)
             }
         };
-        Ok(PlannerLabel { id, profile, guided })
+        Ok(PlannerLabel { id, profile, guided, safe })
     }
 
     /// Every label with its profile spelt out.
@@ -343,19 +364,28 @@ impl PlannerLabel {
     }
 
     /// Whether this is one of the report's planners as it wrote them: Mouton's or
-    /// Wilschut's, without guidance.
+    /// Wilschut's, without guidance or the safety filter.
     #[must_use]
     pub fn is_report(&self) -> bool {
-        matches!(self.id, PlannerId::Mouton | PlannerId::Wilschut) && !self.guided
+        matches!(self.id, PlannerId::Mouton | PlannerId::Wilschut) && !self.guided && !self.safe
     }
 
-    /// The planner column of tables: the id, with `+guided` for a guided planner.
+    /// The planner column of tables: the id, with `+guided` and `+safe` as they apply.
     #[must_use]
     pub fn planner_name(&self) -> std::borrow::Cow<'static, str> {
-        if self.guided {
-            format!("{}{GUIDED}", self.id).into()
+        if self.guided || self.safe {
+            format!("{}{}", self.id, self.suffixes()).into()
         } else {
             self.id.as_str().into()
+        }
+    }
+
+    fn suffixes(&self) -> &'static str {
+        match (self.guided, self.safe) {
+            (false, false) => "",
+            (true, false) => GUIDED,
+            (false, true) => SAFE,
+            (true, true) => "+guided+safe",
         }
     }
 
@@ -376,6 +406,7 @@ impl PlannerLabel {
             merge(&mut config, o);
         }
         let guidance = self.guidance(config.as_object_mut().and_then(|m| m.remove("guidance")))?;
+        let safety = self.safety(config.as_object_mut().and_then(|m| m.remove("safety")))?;
         if let Some(p) = self.profile {
             let named = serde_json::json!({ "profile": p });
             if profile_set && config["profile"] != named["profile"] {
@@ -391,7 +422,7 @@ impl PlannerLabel {
             merge(&mut config, &named);
         }
         let resolved = self.id.entry().resolve(config)?;
-        Ok(Blueprint { label: *self, resolved, guidance })
+        Ok(Blueprint { label: *self, resolved, guidance, safety })
     }
 
     /// The guidance settings, checked; an error for a planner that is not guided.
@@ -419,8 +450,36 @@ impl PlannerLabel {
     }
 }
 
+impl PlannerLabel {
+    /// The safety filter's settings, checked; an error for a planner without the filter.
+    fn safety(&self, given: Option<Value>) -> Result<Option<SafetyConfig>, SettingsError> {
+        if !self.safe {
+            return match given {
+                None => Ok(None),
+                Some(_) => Err(SettingsError::invalid(
+                    "safety".into(),
+                    &format!("the planner {self} has no safety filter; name it {self}{SAFE}"),
+                )),
+            };
+        }
+        let mut json = serde_json::to_value(SafetyConfig::default()).expect("a configuration serialises");
+        if let Some(g) = given {
+            merge(&mut json, &g);
+        }
+        let c: SafetyConfig = serde_path_to_error::deserialize(json).map_err(|e| {
+            let path = e.path().to_string();
+            let path = if path == "." { "safety".to_string() } else { format!("safety.{path}") };
+            SettingsError::from_serde(&path, &e.into_inner().to_string())
+        })?;
+        c.validate().map_err(|e| SettingsError::invalid(format!("safety.{}", e.field), &e.problem))?;
+        Ok(Some(c))
+    }
+}
+
 /// The suffix of a guided planner's label.
 pub const GUIDED: &str = "+guided";
+/// The suffix of a planner behind the safety filter.
+pub const SAFE: &str = "+safe";
 
 impl fmt::Display for PlannerLabel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -428,10 +487,7 @@ impl fmt::Display for PlannerLabel {
             Some(p) => write!(f, "{}/{p}", self.id)?,
             None => f.write_str(self.id.as_str())?,
         }
-        if self.guided {
-            f.write_str(GUIDED)?;
-        }
-        Ok(())
+        f.write_str(self.suffixes())
     }
 }
 
@@ -449,6 +505,7 @@ pub struct Blueprint {
     label: PlannerLabel,
     resolved: Arc<dyn Resolved>,
     guidance: Option<GuidanceConfig>,
+    safety: Option<SafetyConfig>,
 }
 
 impl Blueprint {
@@ -467,10 +524,21 @@ impl Blueprint {
     #[must_use]
     pub fn build(&self) -> Box<dyn Planner + Send> {
         let planner = self.resolved.build();
-        match self.guidance {
+        let planner: Box<dyn Planner + Send> = match self.guidance {
             Some(g) => Box::new(Guided::new(planner, g)),
             None => planner,
+        };
+        // The filter is outermost: it judges the command the (guided) planner gives.
+        match self.safety {
+            Some(c) => Box::new(Safe::new(planner, c)),
+            None => planner,
         }
+    }
+
+    /// The safety filter's settings, for a `+safe` planner.
+    #[must_use]
+    pub fn safety(&self) -> Option<&SafetyConfig> {
+        self.safety.as_ref()
     }
 
     /// The guidance, for a `+guided` planner.
@@ -497,6 +565,9 @@ impl Blueprint {
         if let (Some(g), Value::Object(m)) = (self.guidance, &mut json) {
             m.insert("guidance".into(), serde_json::to_value(g).expect("a configuration serialises"));
         }
+        if let (Some(c), Value::Object(m)) = (self.safety, &mut json) {
+            m.insert("safety".into(), serde_json::to_value(c).expect("a configuration serialises"));
+        }
         json
     }
 }
@@ -521,6 +592,26 @@ mod tests {
         }
         assert_eq!(PlannerLabel::parse("wilschut+guided").unwrap(), PlannerLabel::CORRECTED.guided());
         assert!(PlannerLabel::parse("dwa+guidedd").is_err());
+    }
+
+    #[test]
+    fn safe_labels_read_in_either_order_and_take_safety_settings_only_when_safe() {
+        let l = PlannerLabel::parse("dwa+safe+guided").unwrap();
+        assert!(l.safe && l.guided);
+        assert_eq!(l.to_string(), "dwa+guided+safe");
+        assert_eq!(PlannerLabel::parse(&l.to_string()).unwrap(), l);
+        assert_eq!(PlannerLabel::parse("wilschut+safe").unwrap(), PlannerLabel::CORRECTED.safe());
+        assert!(PlannerLabel::parse("dwa+safe+safe").is_err());
+        let bp = PlannerLabel::ORCA.safe().resolve([&serde_json::json!({"safety": {"gamma": 3}})]).unwrap();
+        assert_eq!(bp.safety().unwrap().gamma, 3.0);
+        assert_eq!(bp.build().name(), "orca+safe");
+        assert_eq!(bp.config()["safety"]["gamma"].as_f64(), Some(3.0));
+        let e = PlannerLabel::ORCA.resolve([&serde_json::json!({"safety": {"gamma": 3}})]).unwrap_err();
+        assert_eq!(e.to_string(), "setting `safety`: the planner orca has no safety filter; name it orca+safe");
+        let e = PlannerLabel::KHATIB.safe().resolve([&serde_json::json!({"safety": {"gama": 3}})]).unwrap_err();
+        assert_eq!(e.field, "safety.gama");
+        let e = PlannerLabel::KHATIB.safe().resolve([&serde_json::json!({"safety": {"gamma": -1}})]).unwrap_err();
+        assert_eq!(e.field, "safety.gamma");
     }
 
     #[test]

@@ -79,6 +79,8 @@ fn planner_steps_do_not_allocate() {
             PlannerLabel::STRAIGHT_LINE,
             PlannerLabel::DWA,
             PlannerLabel::KHATIB,
+            PlannerLabel::KHATIB.safe(),
+            PlannerLabel::CORRECTED.safe(),
         ] {
             // Every option that keeps state between steps, on and off.
             for on in [false, true] {

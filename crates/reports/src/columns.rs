@@ -23,6 +23,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "speed peaks",
     "acceleration reversals",
     "time outside s",
+    "infeasible safety steps",
 ];
 
 /// The cells for [`METRIC_COLUMNS`].
@@ -77,6 +78,7 @@ pub struct MetricRow {
     pub speed_peaks: u64,
     pub acceleration_reversals: u64,
     pub time_outside: Option<f64>,
+    pub infeasible_steps: u64,
 }
 
 fn finite(x: Option<f64>) -> Option<f64> {
@@ -99,6 +101,7 @@ impl From<&Metrics> for MetricRow {
             speed_peaks: u64::from(m.speed_peaks),
             acceleration_reversals: u64::from(m.acceleration_reversals),
             time_outside: finite(Some(m.time_outside_field)),
+            infeasible_steps: u64::from(m.infeasible_steps),
         }
     }
 }
@@ -121,6 +124,7 @@ impl MetricRow {
             Cell::Int(self.speed_peaks),
             Cell::Int(self.acceleration_reversals),
             Cell::opt(self.time_outside, 3),
+            Cell::Int(self.infeasible_steps),
         ]
     }
 
@@ -148,6 +152,7 @@ impl MetricRow {
             F::Int(self.speed_peaks),
             F::Int(self.acceleration_reversals),
             F::Real(self.time_outside),
+            F::Int(self.infeasible_steps),
         ];
         for f in fields {
             buffer.clear();
@@ -203,6 +208,7 @@ impl MetricRow {
             speed_peaks: int(10)?,
             acceleration_reversals: int(11)?,
             time_outside: real(12)?,
+            infeasible_steps: int(13)?,
         })
     }
 }
@@ -227,6 +233,7 @@ mod tests {
             speed_peaks: 2,
             acceleration_reversals: 5,
             time_outside: Some(0.0),
+            infeasible_steps: 3,
         };
         let raw: Vec<String> = row.cells().iter().map(Cell::raw).collect();
         assert_eq!(MetricRow::parse(raw.iter().map(String::as_str)).unwrap(), row);

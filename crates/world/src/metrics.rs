@@ -43,6 +43,9 @@ pub struct Metrics {
     pub mean_abs_acceleration: Real,
     pub rms_jerk: Real,
     pub acceleration_reversals: u32,
+    /// Steps on which a safety filter found no command that keeps every barrier
+    /// ([`crate::CommandFlags::SAFETY_INFEASIBLE`]), over the whole episode.
+    pub infeasible_steps: u32,
 }
 
 /// Knobs of the smoothness measures, with the published defaults.
@@ -242,6 +245,11 @@ impl MetricsWorkspace {
             mean_abs_acceleration,
             rms_jerk,
             acceleration_reversals,
+            infeasible_steps: trace
+                .records
+                .iter()
+                .filter(|r| r.flags.contains(crate::planner::CommandFlags::SAFETY_INFEASIBLE))
+                .count() as u32,
         }
     }
 }

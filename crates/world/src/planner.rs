@@ -26,12 +26,23 @@ pub struct Observation<'a> {
 }
 
 /// What happened inside the planner this step, for the trace: a bit set whose bits each
-/// planner defines and names itself ([`Planner::flag_names`]). The world gives them no meaning.
+/// planner defines and names itself ([`Planner::flag_names`]). The world gives meaning to two
+/// bits only, reserved for a safety filter wrapped round any planner:
+/// [`CommandFlags::SAFETY_ACTIVE`] and [`CommandFlags::SAFETY_INFEASIBLE`], which the metrics
+/// count; planners use the lower six.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub struct CommandFlags(pub u8);
 
 impl CommandFlags {
     pub const NONE: CommandFlags = CommandFlags(0);
+    /// A safety filter changed the planner's command this step.
+    pub const SAFETY_ACTIVE: CommandFlags = CommandFlags(64);
+    /// A safety filter found no command that keeps every barrier this step, and applied the
+    /// least-violating one.
+    pub const SAFETY_INFEASIBLE: CommandFlags = CommandFlags(128);
+    /// The names of the safety filter's flags.
+    pub const SAFETY_NAMES: [FlagName; 2] =
+        [(CommandFlags::SAFETY_ACTIVE, "safety-active"), (CommandFlags::SAFETY_INFEASIBLE, "safety-infeasible")];
 
     #[must_use]
     pub fn contains(self, other: CommandFlags) -> bool {

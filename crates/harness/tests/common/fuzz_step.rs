@@ -98,6 +98,7 @@ pub fn check_planner_step(data: &[u8]) {
         ("orca", Box::new(world::VelocityControl::new(orca::Orca::new(orca::OrcaConfig::default())))),
         ("khatib", Box::new(khatib::Khatib::new(khatib::KhatibConfig::default()))),
         ("khatib+guided", Box::new(guidance::Guided::new(khatib::Khatib::new(khatib::KhatibConfig::default()), guidance::GuidanceConfig { max_expansions: 2_000, ..guidance::GuidanceConfig::default() }))),
+        ("khatib+safe", Box::new(safety::Safe::new(khatib::Khatib::new(khatib::KhatibConfig::default()), safety::SafetyConfig::default()))),
     ];
     for (name, planner) in &mut others {
         planner.reset(&obs);

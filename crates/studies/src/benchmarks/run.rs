@@ -150,6 +150,7 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             "score",
             "path length m",
             "min clearance m",
+            "infeasible safety steps",
         ],
     );
     for r in runs {
@@ -166,6 +167,7 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             Cell::real(r.score, 4),
             Cell::real(r.metrics.path_length, 2),
             Cell::opt(r.metrics.min_clearance, 3),
+            Cell::Int(u64::from(r.metrics.infeasible_steps)),
         ]);
     }
     t
@@ -177,7 +179,19 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
 pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
     let mut t = Table::new(
         title,
-        &["planner", "variant", "guidance", "worlds", "success", "collision", "timeout", "mean time s", "score"],
+        &[
+            "planner",
+            "variant",
+            "guidance",
+            "worlds",
+            "success",
+            "collision",
+            "timeout",
+            "infeasible safety",
+            "feasible collision",
+            "mean time s",
+            "score",
+        ],
     );
     for (k, e) in entrants.iter().enumerate() {
         let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
@@ -192,6 +206,8 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Reached) / n, 3),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Collided) / n, 3),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::TimedOut) / n, 3),
+            Cell::real(count(&|r| r.metrics.infeasible_steps > 0) / n, 3),
+            Cell::real(count(&|r| r.metrics.collided && r.metrics.infeasible_steps == 0) / n, 3),
             Cell::opt((!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64), 2),
             Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
         ]);

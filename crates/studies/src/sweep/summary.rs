@@ -42,6 +42,10 @@ struct Group {
     reached: u64,
     collided: u64,
     timed_out: u64,
+    /// Episodes with a step on which the safety filter was infeasible.
+    infeasible: u64,
+    /// Collisions in episodes without such a step: what a safety filter must not allow.
+    collided_feasible: u64,
     metrics: Vec<Summary>,
 }
 
@@ -99,6 +103,8 @@ impl SummaryBuilder {
                     reached: 0,
                     collided: 0,
                     timed_out: 0,
+                    infeasible: 0,
+                    collided_feasible: 0,
                     metrics: (0..SUMMARISED.len()).map(|m| Summary::new(seed * 64 + m as u64)).collect(),
                 });
                 self.lookup.insert(key, self.groups.len() - 1);
@@ -115,6 +121,8 @@ impl SummaryBuilder {
             world::Outcome::Collided => g.collided += 1,
             world::Outcome::TimedOut => g.timed_out += 1,
         }
+        g.infeasible += u64::from(metrics.infeasible_steps > 0);
+        g.collided_feasible += u64::from(metrics.collided && metrics.infeasible_steps == 0);
         for (s, (_, value)) in g.metrics.iter_mut().zip(SUMMARISED) {
             s.push_opt(value(metrics));
         }
@@ -124,7 +132,17 @@ impl SummaryBuilder {
     #[must_use]
     pub fn table(&self) -> Table {
         let mut cols: Vec<String> = self.key_columns.clone();
-        cols.extend(["episodes", "success rate", "collision rate", "timeout rate"].map(String::from));
+        cols.extend(
+            [
+                "episodes",
+                "success rate",
+                "collision rate",
+                "timeout rate",
+                "infeasible rate",
+                "feasible collision rate",
+            ]
+            .map(String::from),
+        );
         for (m, _) in SUMMARISED {
             for s in ["n", "mean", "median", "ci95 low", "ci95 high"] {
                 cols.push(format!("{m} {s}"));
@@ -136,7 +154,13 @@ impl SummaryBuilder {
             let mut row: Vec<Cell> = g.key.iter().map(|k| Cell::text(k.clone())).collect();
             row.push(Cell::Int(g.episodes));
             let rate = |k: u64| Cell::real(k as f64 / g.episodes as f64, 4);
-            row.extend([rate(g.reached), rate(g.collided), rate(g.timed_out)]);
+            row.extend([
+                rate(g.reached),
+                rate(g.collided),
+                rate(g.timed_out),
+                rate(g.infeasible),
+                rate(g.collided_feasible),
+            ]);
             for s in &g.metrics {
                 match s.stats() {
                     Some(Stats { n, mean, median, ci_low, ci_high }) => row.extend([
@@ -164,6 +188,8 @@ impl SummaryBuilder {
                 "reached %",
                 "collided %",
                 "timed out %",
+                "infeasible safety %",
+                "collided, always feasible %",
                 "completion time s: mean [95% CI]",
                 "median",
                 "path length m: mean",
@@ -180,7 +206,13 @@ impl SummaryBuilder {
             let mut row: Vec<Cell> = g.key.iter().map(|k| Cell::text(k.clone())).collect();
             row.push(Cell::Int(g.episodes));
             let pct = |k: u64| Cell::real(100.0 * k as f64 / g.episodes as f64, 1);
-            row.extend([pct(g.reached), pct(g.collided), pct(g.timed_out)]);
+            row.extend([
+                pct(g.reached),
+                pct(g.collided),
+                pct(g.timed_out),
+                pct(g.infeasible),
+                pct(g.collided_feasible),
+            ]);
             let st = |k: usize| g.metrics[k].stats();
             row.push(match st(0) {
                 Some(s) => Cell::text(format!("{:.3} [{:.3}, {:.3}]", s.mean, s.ci_low, s.ci_high)),

@@ -1,0 +1,241 @@
+#![doc = include_str!("../README.md")]
+
+pub mod barrier;
+pub mod qp;
+
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+use world::config::{self, ConfigError};
+use world::math::clamp_norm;
+use world::planner::{Command, CommandFlags};
+use world::{FlagName, Marker, Mat2, Observation, Planner, Ranges, Real, Vec2};
+
+use crate::qp::HalfPlane;
+
+/// The filter's constants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SafetyConfig {
+    /// `γ` of the barrier condition `ḣ ≥ −γ h`, 1/s: how fast the robot may use up its
+    /// braking margin. Larger lets it pass closer; it must stay well below `1/dt`.
+    pub gamma: Real,
+    /// The safety distance beyond contact, m. `None`: the sampled-data margin
+    /// `(v_max + v_obstacle) dt + ½ a_max dt²` (crate README), with the fastest obstacle seen
+    /// so far.
+    pub margin: Option<Real>,
+    /// The share of `a_max` the barrier counts on for braking. The rest is kept in hand:
+    /// it absorbs what the held acceleration does between samples, and leaves the robot
+    /// room to steer while it brakes.
+    pub braking_share: Real,
+    /// At most this many binding constraints are solved exactly, the tightest first.
+    pub max_constraints: usize,
+}
+
+impl Default for SafetyConfig {
+    fn default() -> Self {
+        SafetyConfig { gamma: 8.0, margin: None, braking_share: 0.8, max_constraints: 24 }
+    }
+}
+
+impl SafetyConfig {
+    /// Checks every constant; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        config::positive("gamma", self.gamma)?;
+        config::within("braking_share", self.braking_share, 0.01, 1.0)?;
+        if let Some(m) = self.margin {
+            config::non_negative("margin", m)?;
+        }
+        if !(1..=256).contains(&self.max_constraints) {
+            return Err(ConfigError::new(
+                "max_constraints",
+                format!("must be between 1 and 256, got {}", self.max_constraints),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What the filter did in its last step, for tests and plots.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Obstacles whose constraint could bind this step.
+    pub binding: usize,
+    /// The smallest barrier value over the obstacles, m/s.
+    pub min_barrier: Real,
+    pub feasible: bool,
+    pub active: bool,
+}
+
+/// Any planner behind the safety filter (`+safe`).
+#[derive(Debug, Clone)]
+pub struct Safe<P> {
+    inner: P,
+    config: SafetyConfig,
+    name: String,
+    planes: Vec<HalfPlane>,
+    /// The fastest obstacle seen this episode, m/s (for the sampled-data margin).
+    fastest: Real,
+    inverse_inertia: Mat2,
+    /// The radius of the disc of accelerations the force limit allows in every direction.
+    reach: Real,
+    flag_names: &'static [FlagName],
+    diagnostics: Diagnostics,
+    /// 1; −1 plants the defect the tests must catch (the barrier's sign flipped).
+    sign: Real,
+}
+
+impl<P: Planner> Safe<P> {
+    pub fn new(inner: P, config: SafetyConfig) -> Self {
+        let name = format!("{}+safe", inner.name());
+        let flag_names = with_safety_names(inner.flag_names());
+        Safe {
+            inner,
+            config,
+            name,
+            planes: Vec::new(),
+            fastest: 0.0,
+            inverse_inertia: Mat2::identity(),
+            reach: 0.0,
+            flag_names,
+            diagnostics: Diagnostics::default(),
+            sign: 1.0,
+        }
+    }
+
+    #[must_use]
+    pub fn inner(&self) -> &P {
+        &self.inner
+    }
+
+    #[must_use]
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.diagnostics
+    }
+
+    /// Flips the barrier's sign: a planted defect, for tests that must catch it.
+    #[doc(hidden)]
+    pub fn plant_sign_defect(&mut self) {
+        self.sign = -1.0;
+    }
+
+    /// The safety distance beyond the combined radius, m.
+    fn margin(&self, obs: &Observation<'_>) -> Real {
+        self.config
+            .margin
+            .unwrap_or_else(|| (obs.limits.v_max + self.fastest) * obs.dt + 0.5 * obs.limits.a_max * obs.dt * obs.dt)
+    }
+
+    /// The acceleration the world would give the inner command (its force limit, inertia and
+    /// acceleration limit), zero for a non-finite command.
+    fn nominal(&self, obs: &Observation<'_>, tau: Vec2) -> Vec2 {
+        if !(tau.x.is_finite() && tau.y.is_finite()) {
+            return Vec2::zeros();
+        }
+        let tau = clamp_norm(tau, obs.limits.tau0);
+        clamp_norm(self.inverse_inertia * (tau - obs.limits.body_force), obs.limits.a_max)
+    }
+
+    /// Collects the constraints that can bind, the tightest `max_constraints` of them.
+    fn gather(&mut self, obs: &Observation<'_>, a0: Vec2) -> Real {
+        self.planes.clear();
+        for o in obs.obstacles {
+            self.fastest = self.fastest.max(o.velocity.norm());
+        }
+        let margin = self.margin(obs);
+        let (p, v) = (obs.robot.position, obs.robot.velocity);
+        let braking = self.config.braking_share * obs.limits.a_max;
+        let mut min_h = Real::INFINITY;
+        for o in obs.obstacles {
+            let distance = o.radius + obs.limits.radius + margin;
+            let Some((h, plane)) = barrier::constraint(p, v, o, distance, braking, self.config.gamma, self.sign) else {
+                continue;
+            };
+            min_h = min_h.min(h);
+            if !barrier::slack_everywhere(&plane, self.reach) {
+                self.planes.push(plane);
+            }
+        }
+        let k = self.config.max_constraints;
+        if self.planes.len() > k {
+            self.planes.select_nth_unstable_by(k - 1, |a, b| a.slack(a0).total_cmp(&b.slack(a0)));
+            self.planes.truncate(k);
+        }
+        min_h
+    }
+}
+
+/// The inner planner's flag names with the filter's, made once per distinct list.
+fn with_safety_names(inner: &'static [FlagName]) -> &'static [FlagName] {
+    type Cache = Vec<(usize, &'static [FlagName])>;
+    static CACHE: Mutex<Cache> = Mutex::new(Vec::new());
+    let mut cache = CACHE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let key = inner.as_ptr() as usize;
+    if let Some((_, names)) = cache.iter().find(|(k, _)| *k == key) {
+        return names;
+    }
+    let mut names: Vec<FlagName> = inner.to_vec();
+    names.extend(CommandFlags::SAFETY_NAMES);
+    // One small list per planner kind, for the life of the program.
+    let names: &'static [FlagName] = Box::leak(names.into_boxed_slice());
+    cache.push((key, names));
+    names
+}
+
+impl<P: Planner> Planner for Safe<P> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn reset(&mut self, initial: &Observation<'_>) {
+        self.inner.reset(initial);
+        self.planes.clear();
+        self.planes.reserve(initial.obstacles.len());
+        self.fastest = 0.0;
+        let m = initial.limits.inertia;
+        self.inverse_inertia = m.try_inverse().unwrap_or_else(Mat2::identity);
+        let largest = m.singular_values().max();
+        let force = (initial.limits.tau0 - initial.limits.body_force.norm()).max(0.0);
+        self.reach = if largest > 0.0 { initial.limits.a_max.min(force / largest) } else { 0.0 };
+        self.diagnostics = Diagnostics::default();
+    }
+
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        let command = self.inner.command(obs);
+        let a0 = self.nominal(obs, command.tau);
+        let min_barrier = self.gather(obs, a0);
+        if self.planes.is_empty() {
+            self.diagnostics = Diagnostics { binding: 0, min_barrier, feasible: true, active: false };
+            return command;
+        }
+        let solution = qp::solve(a0, self.reach, &self.planes);
+        let mut flags = command.flags;
+        let active = (solution.acceleration - a0).norm() > 1e-12;
+        if active {
+            flags.insert(CommandFlags::SAFETY_ACTIVE);
+        }
+        if !solution.feasible {
+            flags.insert(CommandFlags::SAFETY_INFEASIBLE);
+        }
+        self.diagnostics = Diagnostics { binding: self.planes.len(), min_barrier, feasible: solution.feasible, active };
+        if !active {
+            return Command { tau: command.tau, flags };
+        }
+        Command { tau: obs.limits.inertia * solution.acceleration + obs.limits.body_force, flags }
+    }
+
+    fn ranges(&self) -> Ranges {
+        self.inner.ranges()
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        self.inner.markers(visit);
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        self.flag_names
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,103 @@
+use proptest::prelude::*;
+use world::planner::StraightLine;
+use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Simulator, Trace};
+
+use super::*;
+
+/// A field of moving and static obstacles between the report's start and target.
+fn field(seed: u64, count: usize) -> Scenario {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1);
+    let mut rnd = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut obstacles = Vec::new();
+    while obstacles.len() < count {
+        let (x, y, r) = (0.5 + 4.0 * rnd(), 0.5 + 4.0 * rnd(), 0.2 + 0.4 * rnd());
+        // Not on the start or the target.
+        if x.hypot(y) < r + 1.0 || (x - 4.0).hypot(y - 4.0) < r + 0.3 {
+            continue;
+        }
+        let speed = if rnd() < 0.5 { 0.0 } else { 2.0 * rnd() };
+        let angle = std::f64::consts::TAU * rnd();
+        obstacles.push(ObstacleSpec::moving(x, y, speed * angle.cos(), speed * angle.sin(), r));
+    }
+    let mut s = Scenario::report(&format!("field {seed}"), obstacles);
+    s.max_steps = 400;
+    s
+}
+
+fn run(s: &Scenario, planted: bool) -> (Outcome, u32, bool) {
+    let mut p = Safe::new(StraightLine, SafetyConfig::default());
+    if planted {
+        p.plant_sign_defect();
+    }
+    let mut trace = Trace::new();
+    let r = Simulator::run(s, &mut p, SimConfig::default(), &mut trace);
+    let infeasible = trace.records.iter().filter(|x| x.flags.contains(CommandFlags::SAFETY_INFEASIBLE)).count() as u32;
+    let active = trace.records.iter().any(|x| x.flags.contains(CommandFlags::SAFETY_ACTIVE));
+    (r.outcome, infeasible, active)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// With the filter on and every step feasible, the straight-line planner (which aims at
+    /// the target through everything) never touches an obstacle: the simulator's swept check
+    /// is the judge.
+    #[test]
+    fn feasible_at_every_step_means_no_collision(seed in 0u64..1_000_000, count in 1usize..10) {
+        let s = field(seed, count);
+        let (outcome, infeasible, _) = run(&s, false);
+        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {}", s.name);
+    }
+}
+
+#[test]
+fn the_planted_sign_defect_is_caught() {
+    // The same property with the barrier's sign flipped: it must fail somewhere.
+    let broken = (0..200u64).find(|&seed| {
+        let (outcome, infeasible, _) = run(&field(seed, 6), true);
+        outcome == Outcome::Collided && infeasible == 0
+    });
+    assert!(broken.is_some(), "a flipped barrier went unnoticed over 200 fields");
+}
+
+#[test]
+fn far_from_obstacles_the_filter_changes_nothing() {
+    // An open field: the wrapped planner's trace is the plain planner's, bit for bit.
+    let s = Scenario::report("open", vec![ObstacleSpec::fixed(4.5, 0.5, 0.2)]);
+    let mut a = Trace::new();
+    let mut b = Trace::new();
+    Simulator::run(&s, &mut StraightLine, SimConfig::default(), &mut a);
+    Simulator::run(&s, &mut Safe::new(StraightLine, SafetyConfig::default()), SimConfig::default(), &mut b);
+    assert_eq!(a.records.len(), b.records.len());
+    for (x, y) in a.records.iter().zip(&b.records) {
+        assert_eq!((x.position, x.velocity), (y.position, y.velocity));
+    }
+}
+
+#[test]
+fn the_filter_steers_the_straight_line_planner_round_an_obstacle_in_its_way() {
+    let s = Scenario::report("on the line", vec![ObstacleSpec::fixed(2.0, 2.0, 0.5)]);
+    let mut trace = Trace::new();
+    let plain = Simulator::run(&s, &mut StraightLine, SimConfig::default(), &mut trace);
+    assert_eq!(plain.outcome, Outcome::Collided);
+    let (outcome, infeasible, active) = run(&s, false);
+    assert!(active);
+    assert_eq!(infeasible, 0);
+    assert_ne!(outcome, Outcome::Collided);
+    let names: Vec<&str> =
+        Safe::new(StraightLine, SafetyConfig::default()).flag_names().iter().map(|(_, n)| *n).collect();
+    assert!(names.contains(&"safety-infeasible"));
+}
+
+#[test]
+fn validate_names_the_field() {
+    let c = SafetyConfig { gamma: 0.0, ..SafetyConfig::default() };
+    assert_eq!(c.validate().unwrap_err().field, "gamma");
+    let c = SafetyConfig { max_constraints: 0, ..SafetyConfig::default() };
+    assert_eq!(c.validate().unwrap_err().field, "max_constraints");
+    let c: SafetyConfig = serde_json::from_str(r#"{"gamma": 3, "margin": 0.1}"#).unwrap();
+    assert_eq!((c.gamma, c.margin), (3.0, Some(0.1)));
+    assert!(serde_json::from_str::<SafetyConfig>(r#"{"gama": 3}"#).is_err());
+}
