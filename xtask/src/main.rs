@@ -53,7 +53,7 @@ fn update_readme() -> anyhow::Result<()> {
 }
 
 /// The random-fields summary, with the columns that compare planners, for the README.
-fn random_fields_table(out: &str) -> anyhow::Result<String> {
+fn random_fields_table(out: &str, safety: bool) -> anyhow::Result<String> {
     let text = std::fs::read_to_string(root().join(out).join("summary.md"))?;
     let rows: Vec<Vec<String>> = text
         .lines()
@@ -68,11 +68,15 @@ fn random_fields_table(out: &str) -> anyhow::Result<String> {
         "reached %",
         "collided %",
         "timed out %",
+        "infeasible safety %",
+        "collided, always feasible %",
         "completion time s: mean [95% CI]",
         "path length m: mean",
         "min clearance m: median",
         "SPARC: mean",
     ];
+    // The safety columns only where a filter ran.
+    let wanted: Vec<&str> = wanted.into_iter().filter(|w| safety || !w.contains("feasible")).collect();
     let index: Vec<usize> = wanted
         .iter()
         .map(|w| header.iter().position(|h| h == w).with_context(|| format!("summary.md has no column {w:?}")))
@@ -115,8 +119,10 @@ fn sweeps() -> anyhow::Result<()> {
         let out = format!("results/sweeps/{name}");
         let spec = p.to_string_lossy().to_string();
         compare(&["sweep", &spec, "--out", &out, "--quiet"])?;
-        if name == "random_fields" {
-            splice_readme("random-fields", &random_fields_table(&out)?)?;
+        match name.as_str() {
+            "random_fields" => splice_readme("random-fields", &random_fields_table(&out, false)?)?,
+            "random_fields_safe" => splice_readme("random-fields-safe", &random_fields_table(&out, true)?)?,
+            _ => {}
         }
     }
     Ok(())

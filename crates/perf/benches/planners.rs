@@ -28,6 +28,19 @@ fn steps(c: &mut Criterion) {
     g.finish();
 }
 
+/// The safety filter's cost: the straight-line planner plain and behind the filter, among
+/// 10 and 300 obstacles (the difference is the filter).
+fn safety(c: &mut Criterion) {
+    let mut g = c.benchmark_group("safety");
+    for spec in [PlannerLabel::STRAIGHT_LINE, PlannerLabel::STRAIGHT_LINE.safe(), PlannerLabel::CORRECTED.safe()] {
+        for n in [10usize, 300] {
+            let mut bench = StepBench::new(spec, n);
+            g.bench_with_input(BenchmarkId::new(spec.to_string(), n), &n, |b, _| b.iter(|| bench.run(1)));
+        }
+    }
+    g.finish();
+}
+
 fn episodes(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenarios");
     let mut g = c.benchmark_group("episode");
@@ -80,5 +93,5 @@ fn sweeps(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&tmp);
 }
 
-criterion_group!(benches, steps, episodes, sweeps);
+criterion_group!(benches, steps, safety, episodes, sweeps);
 criterion_main!(benches);
