@@ -280,6 +280,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     let mut md = String::new();
     bench_header(&mut md)?;
     bench_steps(&mut md)?;
+    bench_safety(&mut md)?;
     bench_baselines(&mut md)?;
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
@@ -357,6 +358,36 @@ fn bench_baselines(md: &mut String) -> anyhow::Result<()> {
         )?;
     }
     writeln!(md)?;
+    Ok(())
+}
+
+/// The safety filter's cost per step: the straight-line planner behind it against plain.
+fn bench_safety(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    writeln!(md, "\n## The safety filter (criterion median)\n\nOne step among `n` obstacles of the same crowded scenario; the filter's cost is the\ndifference between the straight-line planner behind it and plain.\n")?;
+    writeln!(md, "| n | straight-line | straight-line+safe | the filter | wilschut/corrected+safe | target | |\n|---:|---:|---:|---:|---:|---|---|")?;
+    for (n, target) in [(10, 5_000.0), (300, 50_000.0)] {
+        let plain = criterion_median(&format!("safety/straight-line/{n}"));
+        let safe = criterion_median(&format!("safety/straight-line+safe/{n}"));
+        let wilschut = criterion_median(&format!("safety/wilschut_corrected+safe/{n}"));
+        let filter = safe.zip(plain).map(|(a, b)| a - b);
+        let cell = |x: Option<f64>| {
+            x.map_or(
+                "-".into(),
+                |ns| if ns < 1000.0 { format!("{ns:.0} ns") } else { format!("{:.2} µs", ns / 1000.0) },
+            )
+        };
+        writeln!(
+            md,
+            "| {n} | {} | {} | {} | {} | ≤ {:.0} µs | {} |",
+            cell(plain),
+            cell(safe),
+            cell(filter),
+            cell(wilschut),
+            target / 1000.0,
+            verdict(filter.is_some_and(|f| f <= target))
+        )?;
+    }
     Ok(())
 }
 
