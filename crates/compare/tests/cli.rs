@@ -36,7 +36,8 @@ fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
     let tmp = tempfile::tempdir().unwrap();
     // run: through the obstacle of 8.1, which it does not avoid.
     let table = ok(&compare(&["run", "bench-scenarios/ch8_1_one_obstacle.json", "--planner", "straight-line"]));
-    assert!(table.contains("| outcome                | collided |"), "{table}");
+    assert!(table.lines().any(|l| l.starts_with("| outcome ") && l.contains("| collided |")), "{table}");
+    assert!(table.lines().any(|l| l.starts_with("| infeasible safety steps ")), "{table}");
     // A sweep beside Wilschut's planner.
     let spec = tmp.path().join("sweep.json");
     let scenario = root().join("bench-scenarios/s7_3_target_approach.json");

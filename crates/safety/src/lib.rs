@@ -121,9 +121,8 @@ impl<P: Planner> Safe<P> {
 
     /// The safety distance beyond the combined radius, m.
     fn margin(&self, obs: &Observation<'_>) -> Real {
-        self.config
-            .margin
-            .unwrap_or_else(|| (obs.limits.v_max + self.fastest) * obs.dt + 0.5 * obs.limits.a_max * obs.dt * obs.dt)
+        let sampled = (obs.limits.v_max + self.fastest) * obs.dt + 0.5 * obs.limits.a_max * obs.dt * obs.dt;
+        self.config.margin.unwrap_or(sampled)
     }
 
     /// The acceleration the world would give the inner command (its force limit, inertia and
