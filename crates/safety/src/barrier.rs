@@ -55,6 +55,56 @@ pub fn constraint(
     Some((h, HalfPlane { normal: n, bound }))
 }
 
+/// The collision-cone barrier (Tayal et al., *Control barrier functions in dynamic UAVs for
+/// kinematic obstacle avoidance: a collision cone approach*, ACC 2024): with the cone of
+/// half-angle `φ`, `cos φ = √(d² − D²)/d`,
+///
+/// `h = ΔpᵀΔv + d |Δv| cos φ = ΔpᵀΔv + √(d² − D²) |Δv|`
+///
+/// is non-negative exactly when the relative velocity points outside the cone: at constant
+/// velocities the robot misses the obstacle, whatever their speeds. The robot can dodge an
+/// obstacle faster than itself, which braking cannot. Its derivative is affine in `a` with
+/// coefficient `c = Δp + √(d² − D²) Δv/|Δv|`; the half-plane is `cᵀa ≥ −γh − |Δv|² −
+/// ΔpᵀΔv |Δv|/√(d² − D²)`, scaled to a unit normal. Obstacles whose closest approach lies more
+/// than `horizon` seconds ahead, or behind, give no constraint. Inside the safety distance it
+/// falls back to the braking barrier's `h = v_n`.
+#[allow(clippy::too_many_arguments)] // The geometry, the limits and the two gains, each used once.
+#[inline]
+#[must_use]
+pub fn cone_constraint(
+    p: Vec2,
+    v: Vec2,
+    o: &ObstacleState,
+    safety_distance: Real,
+    braking: Real,
+    gamma: Real,
+    horizon: Real,
+    sign: Real,
+) -> Option<(Real, HalfPlane)> {
+    let dp = p - o.position;
+    let d = dp.norm();
+    let dv = sign * (v - o.velocity);
+    let speed = dv.norm();
+    let inside = d * d - safety_distance * safety_distance;
+    if inside <= 0.0 || speed < 1e-9 || !d.is_finite() {
+        return constraint(p, v, o, safety_distance, braking, gamma, sign);
+    }
+    // Time of the closest approach at constant velocities.
+    let t_closest = -dp.dot(&dv) / (speed * speed);
+    if !(0.0..=horizon).contains(&t_closest) {
+        return Some((Real::INFINITY, HalfPlane { normal: Vec2::new(1.0, 0.0), bound: Real::NEG_INFINITY }));
+    }
+    let root = inside.sqrt();
+    let h = dp.dot(&dv) + root * speed;
+    let c = dp + dv * (root / speed);
+    let norm = c.norm();
+    if norm <= 0.0 {
+        return None;
+    }
+    let rest = -gamma * h - speed * speed - dp.dot(&dv) * speed / root;
+    Some((h, HalfPlane { normal: c / norm, bound: rest / norm }))
+}
+
 /// The half-plane holds for every acceleration of the disc `|a| ≤ r`: the obstacle cannot
 /// matter this step.
 #[inline]
@@ -92,6 +142,31 @@ mod tests {
             let slack = plane.slack(a);
             assert!((slack - (h_dot + 4.0 * h)).abs() < 1e-4, "a {a:?}: slack {slack} vs ḣ+γh {}", h_dot + 4.0 * h);
         }
+    }
+
+    #[test]
+    fn the_cone_half_plane_is_its_barrier_condition_by_finite_differences() {
+        let o = obstacle(2.0, 1.0, -1.5, 0.3);
+        let (p, v) = (vec2(0.0, 0.2), vec2(0.5, 1.1));
+        let cone = |p: Vec2, v: Vec2, o: &ObstacleState| cone_constraint(p, v, o, 0.6, 5.0, 4.0, 10.0, 1.0).unwrap();
+        let (h, plane) = cone(p, v, &o);
+        assert!(h < 0.0, "heading into the cone: h {h}");
+        // The ratio is the same |c| for every a: check two.
+        let ratio = |a: Vec2| {
+            let e = 1e-6;
+            let moved = ObstacleState { position: o.position + o.velocity * e, ..o };
+            let h1 = cone(p + v * e + a * (0.5 * e * e), v + a * e, &moved).0;
+            ((h1 - h) / e + 4.0 * h) / plane.slack(a)
+        };
+        // (ḣ + γh) is |c| times the unit half-plane's slack, for any a.
+        let r = ratio(vec2(1.0, 2.0));
+        assert!(r > 0.0, "{r}");
+        for a in [vec2(0.0, 0.0), vec2(-3.0, 0.5), vec2(2.0, -4.0)] {
+            assert!((ratio(a) - r).abs() < 1e-3 * r, "a {a:?}: {} vs {r}", ratio(a));
+        }
+        // Receding, or meeting beyond the horizon: no constraint.
+        let behind = obstacle(-2.0, 0.0, -1.0, 0.0);
+        assert!(slack_everywhere(&cone(vec2(0.0, 0.0), vec2(1.0, 0.0), &behind).1, 5.0));
     }
 
     #[test]

@@ -13,10 +13,29 @@ use world::{FlagName, Marker, Mat2, Observation, Planner, Ranges, Real, Vec2};
 
 use crate::qp::HalfPlane;
 
+/// Which barrier each obstacle gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BarrierKind {
+    /// The braking-distance barrier for every obstacle.
+    #[default]
+    Braking,
+    /// The collision-cone barrier for every obstacle.
+    CollisionCone,
+    /// The braking barrier for obstacles at rest, the collision cone for moving ones (which
+    /// the robot may have to dodge rather than outrun).
+    Mixed,
+}
+
 /// The filter's constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SafetyConfig {
+    /// The barrier (crate README).
+    pub barrier: BarrierKind,
+    /// Collision-cone barrier: obstacles whose closest approach is further ahead than this
+    /// give no constraint, s.
+    pub horizon: Real,
     /// `γ` of the barrier condition `ḣ ≥ −γ h`, 1/s: how fast the robot may use up its
     /// braking margin. Larger lets it pass closer; it must stay well below `1/dt`.
     pub gamma: Real,
@@ -34,7 +53,14 @@ pub struct SafetyConfig {
 
 impl Default for SafetyConfig {
     fn default() -> Self {
-        SafetyConfig { gamma: 8.0, margin: None, braking_share: 0.8, max_constraints: 24 }
+        SafetyConfig {
+            barrier: BarrierKind::Braking,
+            horizon: 3.0,
+            gamma: 8.0,
+            margin: None,
+            braking_share: 0.8,
+            max_constraints: 24,
+        }
     }
 }
 
@@ -42,6 +68,7 @@ impl SafetyConfig {
     /// Checks every constant; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         config::positive("gamma", self.gamma)?;
+        config::positive("horizon", self.horizon)?;
         config::within("braking_share", self.braking_share, 0.01, 1.0)?;
         if let Some(m) = self.margin {
             config::non_negative("margin", m)?;
@@ -147,7 +174,18 @@ impl<P: Planner> Safe<P> {
         let mut min_h = Real::INFINITY;
         for o in obs.obstacles {
             let distance = o.radius + obs.limits.radius + margin;
-            let Some((h, plane)) = barrier::constraint(p, v, o, distance, braking, self.config.gamma, self.sign) else {
+            let cone = match self.config.barrier {
+                BarrierKind::Braking => false,
+                BarrierKind::CollisionCone => true,
+                BarrierKind::Mixed => o.velocity != Vec2::zeros(),
+            };
+            let (gamma, sign) = (self.config.gamma, self.sign);
+            let constraint = if cone {
+                barrier::cone_constraint(p, v, o, distance, braking, gamma, self.config.horizon, sign)
+            } else {
+                barrier::constraint(p, v, o, distance, braking, gamma, sign)
+            };
+            let Some((h, plane)) = constraint else {
                 continue;
             };
             min_h = min_h.min(h);

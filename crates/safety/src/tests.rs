@@ -28,7 +28,11 @@ fn field(seed: u64, count: usize) -> Scenario {
 }
 
 fn run(s: &Scenario, planted: bool) -> (Outcome, u32, bool) {
-    let mut p = Safe::new(StraightLine, SafetyConfig::default());
+    run_with(s, planted, SafetyConfig::default())
+}
+
+fn run_with(s: &Scenario, planted: bool, config: SafetyConfig) -> (Outcome, u32, bool) {
+    let mut p = Safe::new(StraightLine, config);
     if planted {
         p.plant_sign_defect();
     }
@@ -50,6 +54,15 @@ proptest! {
         let (outcome, infeasible, _) = run(&s, false);
         prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {}", s.name);
     }
+
+    /// The same for the collision-cone and mixed barriers.
+    #[test]
+    fn feasible_at_every_step_means_no_collision_with_the_cone(seed in 0u64..1_000_000, count in 1usize..10, mixed in any::<bool>()) {
+        let s = field(seed, count);
+        let barrier = if mixed { BarrierKind::Mixed } else { BarrierKind::CollisionCone };
+        let (outcome, infeasible, _) = run_with(&s, false, SafetyConfig { barrier, ..SafetyConfig::default() });
+        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {} ({barrier:?})", s.name);
+    }
 }
 
 #[test]
@@ -60,6 +73,16 @@ fn the_planted_sign_defect_is_caught() {
         outcome == Outcome::Collided && infeasible == 0
     });
     assert!(broken.is_some(), "a flipped barrier went unnoticed over 200 fields");
+}
+
+#[test]
+fn the_planted_sign_defect_is_caught_with_the_cone() {
+    let config = SafetyConfig { barrier: BarrierKind::CollisionCone, ..SafetyConfig::default() };
+    let broken = (0..200u64).find(|&seed| {
+        let (outcome, infeasible, _) = run_with(&field(seed, 6), true, config);
+        outcome == Outcome::Collided && infeasible == 0
+    });
+    assert!(broken.is_some(), "a flipped cone barrier went unnoticed over 200 fields");
 }
 
 #[test]
