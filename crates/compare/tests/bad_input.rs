@@ -202,9 +202,22 @@ fn cases() -> Vec<Case> {
 }
 
 /// Bad settings of the planners beside the report's, and of guidance.
-/// The settling window and the readings of Mouton's reconstruction.
+/// The settling window, the readings of Mouton's reconstruction, and merges of the wrong shards.
 fn settle_and_readings_cases() -> Vec<Case> {
+    let finished = r#"{"format": 1, "version": "0.1.0", "sweep": "x", "digest": "0", "shard": {"index": 1, "count": 2}, "cells": 10, "done": 10, "bytes": 100, "complete": true}"#;
     vec![
+        Case {
+            title: "merge of the same shard twice",
+            file: Some(("manifest.json", finished.into())),
+            args: ["merge", "--out", "{dir}/out", "{dir}", "{dir}"].map(String::from).to_vec(),
+            expect: &["is shard 1/2 again", "holds it too"],
+        },
+        Case {
+            title: "merge with a shard missing",
+            file: Some(("manifest.json", finished.into())),
+            args: ["merge", "--out", "{dir}/out", "{dir}"].map(String::from).to_vec(),
+            expect: &["shard 2/2 missing", "exactly once"],
+        },
         Case {
             title: "negative --settle",
             file: Some(("scenario.json", GOOD.into())),

@@ -173,3 +173,46 @@ fn bad_sweep_files_get_clear_errors() {
         assert!(text.contains(expect), "expected {expect:?} in: {text}");
     }
 }
+
+#[test]
+fn merging_the_wrong_shards_names_the_folder_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = Sweep::load(&small_spec(tmp.path()), &SweepLimits::default()).unwrap();
+    let shard = |k: u64, name: &str| {
+        let d = tmp.path().join(name);
+        run_into(&sweep, &d, 1, Shard { index: k, count: 2 }, 64);
+        d
+    };
+    let (one, two) = (shard(1, "one"), shard(2, "two"));
+    let check = |dirs: &[PathBuf], expect: &[&str]| {
+        let out = tmp.path().join("merged");
+        let e = merge(&out, dirs).unwrap_err();
+        let text = format!("{e:#}");
+        for x in expect {
+            assert!(text.contains(x), "{text:?} lacks {x:?}");
+        }
+        assert!(harness::error::is_input_error(&e), "{text}");
+        assert!(!out.exists(), "no merged output after {text}");
+    };
+    // The same shard twice, and a missing one.
+    check(&[one.clone(), one.clone()], &["one", "is shard 1/2 again", "holds it too"]);
+    check(std::slice::from_ref(&one), &["shard 2/2 missing"]);
+    // A shard of another sweep.
+    let other_spec = tmp.path().join("other");
+    std::fs::create_dir_all(&other_spec).unwrap();
+    let text = std::fs::read_to_string(small_spec(tmp.path())).unwrap().replace("\"seed\": 5", "\"seed\": 6");
+    let other = Sweep::load(&write_spec(&other_spec, &text), &SweepLimits::default()).unwrap();
+    let foreign = tmp.path().join("foreign");
+    run_into(&other, &foreign, 1, Shard { index: 2, count: 2 }, 64);
+    check(
+        &[one.clone(), foreign.clone()],
+        &["foreign", "holds shard 2/2 of sweep `small`", "merge shards of one sweep"],
+    );
+    // A shard written by another version of the program.
+    let manifest = two.join("manifest.json");
+    let edited = std::fs::read_to_string(&manifest)
+        .unwrap()
+        .replace(&format!("\"version\": \"{}\"", studies::sweep::VERSION), "\"version\": \"0.0.1\"");
+    std::fs::write(&manifest, edited).unwrap();
+    check(&[one.clone(), two.clone()], &["two", "version 0.0.1", "run every shard with one version"]);
+}

@@ -18,7 +18,7 @@ mod plan;
 pub mod spec;
 mod summary;
 
-pub use output::{merge, run, Manifest, Outcome, RunOptions, Shard};
+pub use output::{merge, run, Manifest, Outcome, RunOptions, Shard, VERSION};
 pub use plan::{ShardJobs, Sweep, SweepLimits};
 pub use spec::{AxisSpec, RandomSpec, RangeSpec, ScenarioParameter, ScenarioSource, SweepSpec};
 pub use summary::{SummaryBuilder, SweepRow};

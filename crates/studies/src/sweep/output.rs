@@ -61,6 +61,10 @@ impl Shard {
 #[serde(deny_unknown_fields)]
 pub struct Manifest {
     pub format: u32,
+    /// The version of the program that wrote it (empty in manifests from before it was
+    /// recorded): shards of different versions may not give the same rows.
+    #[serde(default)]
+    pub version: String,
     pub sweep: String,
     /// Digest of the sweep's definition (scenarios, planners, settings, axes).
     pub digest: String,
@@ -127,6 +131,15 @@ pub struct Outcome {
 }
 
 const PARTIAL: &str = "episodes.csv.partial";
+
+/// The program version a manifest records.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// What to do when a write fails part way (a full disk, a quota): the rows written so far
+/// are kept, and `--resume` continues from them.
+fn write_failed(path: &Path) -> String {
+    format!("{}: cannot write; free space and run the same command again with --resume to continue", path.display())
+}
 
 fn csv_writer() -> csv::Writer<Vec<u8>> {
     csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new())
@@ -269,11 +282,12 @@ impl Sink for SweepSink<'_> {
         let chunk = std::mem::replace(&mut self.buffer, csv_writer())
             .into_inner()
             .map_err(|e| anyhow::anyhow!("buffering rows: {e}"))?;
-        self.file.write_all(&chunk)?;
-        self.file.sync_data()?;
+        let partial = self.out.join(PARTIAL);
+        self.file.write_all(&chunk).with_context(|| write_failed(&partial))?;
+        self.file.sync_data().with_context(|| write_failed(&partial))?;
         self.manifest.done = done;
         self.manifest.bytes += chunk.len() as u64;
-        self.manifest.write(self.out)
+        self.manifest.write(self.out).with_context(|| write_failed(&self.out.join("manifest.json")))
     }
 }
 
@@ -288,6 +302,7 @@ fn start(sweep: &Sweep, opts: &RunOptions, total: u64, partial: &Path) -> anyhow
     let digest = format!("{:016x}", sweep.digest);
     let fresh = Manifest {
         format: 1,
+        version: VERSION.to_string(),
         sweep: sweep.name.clone(),
         digest: digest.clone(),
         shard: opts.shard,
@@ -381,8 +396,9 @@ fn finish(
     manifest: &mut Manifest,
 ) -> anyhow::Result<()> {
     let readable = Markdown { heading: 1 }.render(&summary.readable(&format!("Sweep `{name}`")));
-    io::write_atomic(&out.join("summary.md"), readable.as_bytes())?;
-    io::write_atomic(&out.join("summary.csv"), Csv.render(&summary.table()).as_bytes())?;
+    let (md, csv) = (out.join("summary.md"), out.join("summary.csv"));
+    io::write_atomic(&md, readable.as_bytes()).with_context(|| write_failed(&md))?;
+    io::write_atomic(&csv, Csv.render(&summary.table()).as_bytes()).with_context(|| write_failed(&csv))?;
     let f = fs::File::open(partial)?;
     f.sync_all()?;
     fs::rename(partial, out.join("episodes.csv")).with_context(|| format!("{}: cannot rename", partial.display()))?;
@@ -405,14 +421,56 @@ fn shard_manifests(shard_dirs: &[PathBuf]) -> anyhow::Result<Vec<Manifest>> {
         }
         manifests.push(m);
     }
-    let n = manifests[0].shard.count;
-    if manifests.iter().any(|m| m.digest != manifests[0].digest || m.shard.count != n) {
-        return Err(input("merge: the folders hold different sweeps or shard counts"));
+    let (first, n) = (&manifests[0], manifests[0].shard.count);
+    for (m, d) in manifests.iter().zip(shard_dirs).skip(1) {
+        if m.digest != first.digest || m.sweep != first.sweep {
+            return Err(input_in(
+                d,
+                format!(
+                    "holds shard {}/{} of sweep `{}` (definition {}), but {} holds sweep `{}` (definition {}): merge shards of one sweep",
+                    m.shard.index, m.shard.count, m.sweep, m.digest, shard_dirs[0].display(), first.sweep, first.digest
+                ),
+            ));
+        }
+        if m.version != first.version {
+            let v = |x: &str| if x.is_empty() { "an unrecorded version".to_string() } else { format!("version {x}") };
+            return Err(input_in(
+                d,
+                format!(
+                    "was written by {} of the program, but {} by {}: run every shard with one version",
+                    v(&m.version),
+                    shard_dirs[0].display(),
+                    v(&first.version)
+                ),
+            ));
+        }
+        if m.shard.count != n {
+            return Err(input_in(
+                d,
+                format!(
+                    "is shard {}/{}, but {} is one of {n}: merge shards of one count",
+                    m.shard.index,
+                    m.shard.count,
+                    shard_dirs[0].display()
+                ),
+            ));
+        }
     }
-    let mut seen: Vec<u64> = manifests.iter().map(|m| m.shard.index).collect();
-    seen.sort_unstable();
-    if seen != (1..=n).collect::<Vec<_>>() {
-        return Err(input(format!("merge: need each of the shards 1/{n} .. {n}/{n} exactly once, got {seen:?}")));
+    for (i, (m, d)) in manifests.iter().zip(shard_dirs).enumerate() {
+        if let Some(other) = manifests[..i].iter().zip(shard_dirs).find(|(o, _)| o.shard.index == m.shard.index) {
+            return Err(input_in(
+                d,
+                format!("is shard {}/{n} again: {} holds it too", m.shard.index, other.1.display()),
+            ));
+        }
+    }
+    let missing: Vec<String> =
+        (1..=n).filter(|k| !manifests.iter().any(|m| m.shard.index == *k)).map(|k| format!("{k}/{n}")).collect();
+    if !missing.is_empty() {
+        return Err(input(format!(
+            "merge: shard {} missing: need each of the shards 1/{n} .. {n}/{n} exactly once",
+            missing.join(", ")
+        )));
     }
     Ok(manifests)
 }
@@ -464,6 +522,7 @@ pub fn merge(out: &Path, shard_dirs: &[PathBuf]) -> anyhow::Result<u64> {
     let m0 = &manifests[0];
     let mut manifest = Manifest {
         format: 1,
+        version: m0.version.clone(),
         sweep: m0.sweep.clone(),
         digest: m0.digest.clone(),
         shard: Shard::ALL,
