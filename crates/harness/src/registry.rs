@@ -427,53 +427,44 @@ impl PlannerLabel {
 
     /// The guidance settings, checked; an error for a planner that is not guided.
     fn guidance(&self, given: Option<Value>) -> Result<Option<GuidanceConfig>, SettingsError> {
-        if !self.guided {
-            return match given {
-                None => Ok(None),
-                Some(_) => Err(SettingsError::invalid(
-                    "guidance".into(),
-                    &format!("the planner {self} is not guided; name it {self}{GUIDED}"),
-                )),
-            };
-        }
-        let mut json = serde_json::to_value(GuidanceConfig::default()).expect("a configuration serialises");
-        if let Some(g) = given {
-            merge(&mut json, &g);
-        }
-        let c: GuidanceConfig = serde_path_to_error::deserialize(json).map_err(|e| {
-            let path = e.path().to_string();
-            let path = if path == "." { "guidance".to_string() } else { format!("guidance.{path}") };
-            SettingsError::from_serde(&path, &e.into_inner().to_string())
-        })?;
-        c.validate().map_err(|e| SettingsError::invalid(format!("guidance.{}", e.field), &e.problem))?;
-        Ok(Some(c))
+        let refused = || format!("the planner {self} is not guided; name it {self}{GUIDED}");
+        wrapper_settings("guidance", self.guided, given, refused, |c: &GuidanceConfig| c.validate())
+    }
+
+    /// The safety filter's settings, checked; an error for a planner without the filter.
+    fn safety(&self, given: Option<Value>) -> Result<Option<SafetyConfig>, SettingsError> {
+        let refused = || format!("the planner {self} has no safety filter; name it {self}{SAFE}");
+        wrapper_settings("safety", self.safe, given, refused, |c: &SafetyConfig| c.validate())
     }
 }
 
-impl PlannerLabel {
-    /// The safety filter's settings, checked; an error for a planner without the filter.
-    fn safety(&self, given: Option<Value>) -> Result<Option<SafetyConfig>, SettingsError> {
-        if !self.safe {
-            return match given {
-                None => Ok(None),
-                Some(_) => Err(SettingsError::invalid(
-                    "safety".into(),
-                    &format!("the planner {self} has no safety filter; name it {self}{SAFE}"),
-                )),
-            };
-        }
-        let mut json = serde_json::to_value(SafetyConfig::default()).expect("a configuration serialises");
-        if let Some(g) = given {
-            merge(&mut json, &g);
-        }
-        let c: SafetyConfig = serde_path_to_error::deserialize(json).map_err(|e| {
-            let path = e.path().to_string();
-            let path = if path == "." { "safety".to_string() } else { format!("safety.{path}") };
-            SettingsError::from_serde(&path, &e.into_inner().to_string())
-        })?;
-        c.validate().map_err(|e| SettingsError::invalid(format!("safety.{}", e.field), &e.problem))?;
-        Ok(Some(c))
+/// The settings `key` of a wrapper round the planner (`+guided`, `+safe`): its defaults with
+/// `given` merged over them, read and checked, errors named `key.field`; `None` for a
+/// planner without the wrapper, and an error if settings were given for it.
+fn wrapper_settings<C: Default + Serialize + DeserializeOwned>(
+    key: &str,
+    wrapped: bool,
+    given: Option<Value>,
+    refused: impl FnOnce() -> String,
+    validate: impl FnOnce(&C) -> Result<(), world::config::ConfigError>,
+) -> Result<Option<C>, SettingsError> {
+    if !wrapped {
+        return match given {
+            None => Ok(None),
+            Some(_) => Err(SettingsError::invalid(key.into(), &refused())),
+        };
     }
+    let mut json = serde_json::to_value(C::default()).expect("a configuration serialises");
+    if let Some(g) = given {
+        merge(&mut json, &g);
+    }
+    let c: C = serde_path_to_error::deserialize(json).map_err(|e| {
+        let path = e.path().to_string();
+        let path = if path == "." { key.to_string() } else { format!("{key}.{path}") };
+        SettingsError::from_serde(&path, &e.into_inner().to_string())
+    })?;
+    validate(&c).map_err(|e| SettingsError::invalid(format!("{key}.{}", e.field), &e.problem))?;
+    Ok(Some(c))
 }
 
 /// The suffix of a guided planner's label.
