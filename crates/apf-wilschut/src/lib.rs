@@ -212,7 +212,7 @@ impl Planner for Wilschut {
         if self.diagnostics.emergency_brake {
             flags.insert(flags::EMERGENCY_BRAKE);
         }
-        Command { tau, flags }
+        Command { tau, flags, twist: None }
     }
 
     /// The combined radius and influence range: as printed (or with `rho_r_fixed`), the

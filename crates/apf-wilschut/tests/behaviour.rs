@@ -207,7 +207,7 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         step: 3,
         time: 0.1,
         dt: 1.0 / 32.0,
-        robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
+        robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros(), ..RobotState::default() },
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: &[],
@@ -250,7 +250,7 @@ fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
         time: step as f64 * dt,
         dt,
         // Held still, 4 m from the target: a stall.
-        robot: RobotState { position: Vec2::new(0.0, 0.0), velocity: Vec2::zeros() },
+        robot: RobotState { position: Vec2::new(0.0, 0.0), velocity: Vec2::zeros(), ..RobotState::default() },
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
         obstacles: &[],

@@ -99,6 +99,57 @@ struct BenchmarkOptions {
     /// Also write every world as a scenario file into this folder (for `compare run`).
     #[arg(long, value_name = "DIR")]
     export_scenarios: Option<PathBuf>,
+    /// Run only these of the entrants file's conditions (repeatable; `ideal` is the
+    /// holonomic disc with exact obstacles). Default: every condition.
+    #[arg(long = "condition", value_name = "NAME")]
+    conditions: Vec<String>,
+    /// Run one condition of your own instead: the robot (holonomic, jackal) ...
+    #[arg(long, value_name = "MODEL")]
+    robot: Option<String>,
+    /// ... what the planners perceive (exact, lidar, lidar-points) ...
+    #[arg(long, value_name = "MODEL")]
+    sensing: Option<String>,
+    /// ... and the top speed, m/s (default 0.5, the published baseline's).
+    #[arg(long, value_name = "M/S")]
+    v_max: Option<f64>,
+}
+
+/// The conditions to run: the file's (all, or those `--condition` names), or the one the
+/// `--robot`, `--sensing` and `--v-max` flags describe.
+fn chosen_conditions(
+    options: &BenchmarkOptions,
+    file: Vec<benchmarks::Condition>,
+) -> anyhow::Result<Vec<benchmarks::Condition>> {
+    if options.robot.is_some() || options.sensing.is_some() || options.v_max.is_some() {
+        if !options.conditions.is_empty() {
+            return Err(input("--condition: cannot be combined with --robot, --sensing or --v-max"));
+        }
+        let robot: benchmarks::RobotModel =
+            options.robot.as_deref().unwrap_or("holonomic").parse().map_err(|m| input(format!("--robot: {m}")))?;
+        let sensing: benchmarks::SensingModel =
+            options.sensing.as_deref().unwrap_or("exact").parse().map_err(|m| input(format!("--sensing: {m}")))?;
+        let mut c = benchmarks::Condition::ideal();
+        c.robot = robot;
+        c.sensing = sensing;
+        c.v_max = options.v_max;
+        c.name = "custom".into();
+        c.validate().map_err(|m| input(format!("--{m}")))?;
+        // Written straight into --out, like the ideal condition.
+        return Ok(vec![c]);
+    }
+    if options.conditions.is_empty() {
+        return Ok(file);
+    }
+    options
+        .conditions
+        .iter()
+        .map(|n| {
+            file.iter().find(|c| c.name == *n).cloned().ok_or_else(|| {
+                let names: Vec<&str> = file.iter().map(|c| c.name.as_str()).collect();
+                input(format!("--condition: no condition is called {n:?} ({})", names.join(", ")))
+            })
+        })
+        .collect()
 }
 
 #[derive(Debug, clap::Args)]
@@ -125,7 +176,9 @@ struct DynabarnArgs {
 fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions) -> anyhow::Result<()> {
     let extra = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
     let file = options.entrants.clone().unwrap_or_else(|| entrants::default_file(name));
-    let mut chosen = entrants::select(entrants::load(&file)?, &options.planners)?;
+    let (all, conditions) = entrants::load_with_conditions(&file)?;
+    let conditions = chosen_conditions(options, conditions)?;
+    let mut chosen = entrants::select(all, &options.planners)?;
     for e in &mut chosen {
         e.settings.extend(&extra);
         e.blueprint().map_err(|err| input(format!("--set: {err:#}")))?;
@@ -138,9 +191,13 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
             io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
         }
     }
-    let overall = benchmarks::run_and_write(name, worlds, &chosen, &out, !options.quiet)?;
+    let (overall, side_by_side) =
+        benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, !options.quiet)?;
     if !options.quiet {
         print!("{overall}");
+        if conditions.len() > 1 {
+            print!("\n{side_by_side}");
+        }
     }
     Ok(())
 }

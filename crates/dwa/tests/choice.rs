@@ -33,7 +33,7 @@ proptest! {
         let field = Field::REPORT;
         let obs = Observation {
             step: 3, time: 0.1, dt: 1.0 / 32.0,
-            robot: RobotState { position: p, velocity: v0 },
+            robot: RobotState { position: p, velocity: v0, ..RobotState::default() },
             limits: &limits,
             target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
             obstacles: &obstacles, field: &field, path: &[],
@@ -79,7 +79,7 @@ fn a_wall_ahead_makes_the_fast_samples_inadmissible() {
         step: 0,
         time: 0.0,
         dt: 1.0 / 32.0,
-        robot: RobotState { position: Vec2::zeros(), velocity: Vec2::new(3.0, 0.0) },
+        robot: RobotState { position: Vec2::zeros(), velocity: Vec2::new(3.0, 0.0), ..RobotState::default() },
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
         obstacles: &wall,

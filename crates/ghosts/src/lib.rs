@@ -236,7 +236,7 @@ mod tests {
     use world::math::vec2;
 
     fn at(p: Vec2, v: Vec2) -> RobotState {
-        RobotState { position: p, velocity: v }
+        RobotState { position: p, velocity: v, ..RobotState::default() }
     }
 
     #[test]

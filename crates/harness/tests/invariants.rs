@@ -175,7 +175,7 @@ fn degenerate_states_give_finite_commands() {
         step: 5,
         time: 5.0 / 32.0,
         dt: 1.0 / 32.0,
-        robot: RobotState { position: Vec2::new(1.0, 1.0), velocity: Vec2::new(1.0, 1.0) },
+        robot: RobotState { position: Vec2::new(1.0, 1.0), velocity: Vec2::new(1.0, 1.0), ..RobotState::default() },
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: std::slice::from_ref(&obstacle),
@@ -183,24 +183,24 @@ fn degenerate_states_give_finite_commands() {
         path: &[],
     };
     let on_boundary =
-        Observation { robot: RobotState { position: Vec2::new(1.5, 2.0), velocity: Vec2::new(1.0, 0.0) }, ..base };
+        Observation { robot: RobotState { position: Vec2::new(1.5, 2.0), velocity: Vec2::new(1.0, 0.0), ..RobotState::default() }, ..base };
     let same_velocity =
-        Observation { robot: RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::new(0.5, 0.0) }, ..base };
+        Observation { robot: RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::new(0.5, 0.0), ..RobotState::default() }, ..base };
     let at_target = Observation {
-        robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
+        robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros(), ..RobotState::default() },
         step: 0,
         obstacles: &[],
         ..base
     };
     let on_centre =
-        Observation { robot: RobotState { position: Vec2::new(2.0, 2.0), velocity: Vec2::new(1.0, 1.0) }, ..base };
+        Observation { robot: RobotState { position: Vec2::new(2.0, 2.0), velocity: Vec2::new(1.0, 1.0), ..RobotState::default() }, ..base };
     // The attraction and a repulsion in exact balance on the symmetry line, at rest.
     let pocket = [
         ObstacleState { position: Vec2::new(2.1, 1.5), velocity: Vec2::zeros(), radius: 0.5 },
         ObstacleState { position: Vec2::new(1.5, 2.1), velocity: Vec2::zeros(), radius: 0.5 },
     ];
     let symmetric = Observation {
-        robot: RobotState { position: Vec2::new(1.2, 1.2), velocity: Vec2::zeros() },
+        robot: RobotState { position: Vec2::new(1.2, 1.2), velocity: Vec2::zeros(), ..RobotState::default() },
         obstacles: &pocket,
         ..base
     };

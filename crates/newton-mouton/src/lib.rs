@@ -384,7 +384,7 @@ impl Planner for Mouton {
             flags.insert(flags::EQUILIBRIUM);
             tau = Vec2::zeros();
         }
-        Command { tau, flags }
+        Command { tau, flags, twist: None }
     }
 
     /// Mouton draws its proximity range around each obstacle's own reach.

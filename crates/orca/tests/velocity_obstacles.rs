@@ -35,7 +35,7 @@ proptest! {
         let field = Field::REPORT;
         let obs = Observation {
             step: 1, time: 0.0, dt: 1.0 / 32.0,
-            robot: RobotState { position: Vec2::zeros(), velocity: v0 },
+            robot: RobotState { position: Vec2::zeros(), velocity: v0, ..RobotState::default() },
             limits: &limits,
             target: TargetState { position: Vec2::new(6.0, 1.0), velocity: Vec2::zeros() },
             obstacles: &obstacles, field: &field, path: &[],

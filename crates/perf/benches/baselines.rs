@@ -33,7 +33,7 @@ fn observation<'a>(limits: &'a RobotParams, field: &'a Field, obs: &'a [Obstacle
         step: 1,
         time: 0.0,
         dt: 1.0 / 32.0,
-        robot: RobotState { position: Vec2::zeros(), velocity: Vec2::new(0.5, 0.3) },
+        robot: RobotState { position: Vec2::zeros(), velocity: Vec2::new(0.5, 0.3), ..RobotState::default() },
         limits,
         target: TargetState { position: Vec2::new(10.0, 10.0), velocity: Vec2::zeros() },
         obstacles: obs,

@@ -256,9 +256,9 @@ impl<P: Planner> Planner for Safe<P> {
         }
         self.diagnostics = Diagnostics { binding: self.planes.len(), min_barrier, feasible: solution.feasible, active };
         if !active {
-            return Command { tau: command.tau, flags };
+            return Command { flags, ..command };
         }
-        Command { tau: obs.limits.inertia * solution.acceleration + obs.limits.body_force, flags }
+        Command { tau: obs.limits.inertia * solution.acceleration + obs.limits.body_force, flags, twist: None }
     }
 
     fn ranges(&self) -> Ranges {

@@ -32,13 +32,16 @@
 
 pub mod collision;
 pub mod config;
+pub mod drive;
 pub mod field;
 pub mod math;
 pub mod metrics;
 pub mod obstacle;
 pub mod planner;
+pub mod rng;
 pub mod robot;
 pub mod scenario;
+pub mod sensing;
 pub mod sim;
 pub mod velocity;
 
@@ -47,7 +50,9 @@ pub use field::Field;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
 pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges};
-pub use robot::{RobotParams, RobotSpec, RobotState};
+pub use drive::Twist;
+pub use robot::{DiffDrive, Drive, RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
+pub use sensing::Sensing;
 pub use sim::{EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};
 pub use velocity::{VelocityCommand, VelocityControl, VelocityPlanner};

@@ -70,12 +70,16 @@ pub struct Command {
     /// Control force `τ`, N. The world limits `|τ|` to `τ0`.
     pub tau: Vec2,
     pub flags: CommandFlags,
+    /// A differential-drive robot's speed and turn rate, for a planner that commands them
+    /// itself; `None` lets the world's adapter turn `tau` into them ([`crate::drive`]). A
+    /// holonomic robot ignores it.
+    pub twist: Option<crate::drive::Twist>,
 }
 
 impl Command {
     #[must_use]
     pub fn force(tau: Vec2) -> Self {
-        Command { tau, flags: CommandFlags::NONE }
+        Command { tau, flags: CommandFlags::NONE, twist: None }
     }
 }
 

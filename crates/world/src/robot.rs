@@ -9,6 +9,65 @@ use crate::math::{Mat2, Real, Vec2};
 pub struct RobotState {
     pub position: Vec2,
     pub velocity: Vec2,
+    /// Where the robot faces, rad (the x axis is 0). A differential-drive robot moves along
+    /// it; a holonomic one faces the way it last moved. A lidar looks along it.
+    pub heading: Real,
+    /// `dθ/dt`, rad/s (a differential-drive robot's ω; zero for a holonomic robot).
+    pub yaw_rate: Real,
+}
+
+impl RobotState {
+    /// A state at `position` moving at `velocity`, facing the x axis.
+    #[must_use]
+    pub fn at(position: Vec2, velocity: Vec2) -> Self {
+        RobotState { position, velocity, heading: 0.0, yaw_rate: 0.0 }
+    }
+}
+
+/// How the robot moves.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Drive {
+    /// The report's robot: a force in any direction (`M·a + N = τ`).
+    #[default]
+    Holonomic,
+    /// A unicycle: speed along the heading and a turn rate, each with its own limits
+    /// ([`crate::drive`]).
+    Differential(DiffDrive),
+}
+
+impl Drive {
+    #[must_use]
+    pub fn is_holonomic(&self) -> bool {
+        matches!(self, Drive::Holonomic)
+    }
+}
+
+/// A differential-drive (unicycle) robot's limits beyond `v_max` and `a_max`, which bound its
+/// speed `|v|` along the heading and `|dv/dt|`.
+///
+/// The defaults are a Clearpath Jackal's, from `jackal_control/config/control.yaml` of the
+/// `jackal/jackal` ROS package (angular `max_velocity` 4.0 rad/s, `max_acceleration`
+/// 25.0 rad/s²; its linear limits are 2.0 m/s and 20 m/s², which a scenario's `v_max` and
+/// `a_max` carry).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiffDrive {
+    /// Largest turn rate `|ω|`, rad/s.
+    pub omega_max: Real,
+    /// Largest angular acceleration `|dω/dt|`, rad/s².
+    pub alpha_max: Real,
+    /// The distance ahead of the axle of the point whose velocity a planner's command sets
+    /// (feedback linearisation, [`crate::drive`]), m.
+    pub look_ahead: Real,
+    /// Whether the robot may drive backwards (down to `−v_max`).
+    pub reverse: bool,
+}
+
+impl Default for DiffDrive {
+    fn default() -> Self {
+        DiffDrive { omega_max: 4.0, alpha_max: 25.0, look_ahead: 0.2, reverse: true }
+    }
 }
 
 /// The robot's body and actuator limits (report section 4.4, eqs. 54-57).
@@ -75,6 +134,12 @@ pub struct RobotSpec {
     /// Default `mass · a_max`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tau0: Option<Real>,
+    /// Start heading, rad; default: towards the target's start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<Real>,
+    /// How the robot moves (default holonomic).
+    #[serde(default, skip_serializing_if = "Drive::is_holonomic")]
+    pub drive: Drive,
 }
 
 impl RobotSpec {
@@ -95,8 +160,25 @@ impl RobotSpec {
         }
     }
 
+    /// The start state, facing `heading` or else towards `target`.
+    #[must_use]
+    pub fn start_state_towards(&self, target: Vec2) -> RobotState {
+        let position = Vec2::from(self.position);
+        let d = target - position;
+        let heading = self.heading.unwrap_or(if d == Vec2::zeros() { 0.0 } else { d.y.atan2(d.x) });
+        let mut velocity = Vec2::from(self.velocity);
+        if let Drive::Differential(_) = self.drive {
+            // A unicycle moves along its heading only.
+            let e = Vec2::new(heading.cos(), heading.sin());
+            velocity = e * velocity.dot(&e);
+        }
+        RobotState { position, velocity, heading, yaw_rate: 0.0 }
+    }
+
+    /// The start state, facing the x axis unless `heading` is given.
     #[must_use]
     pub fn start_state(&self) -> RobotState {
-        RobotState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity) }
+        let heading = self.heading.unwrap_or(0.0);
+        RobotState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity), heading, yaw_rate: 0.0, ..RobotState::default() }
     }
 }

@@ -13,8 +13,19 @@ use crate::field::Field;
 use crate::math::{clamp_norm, is_finite, scaled_norm, Mat2, Real, Vec2};
 use crate::obstacle::{ObstacleState, TargetState};
 use crate::planner::{Command, CommandFlags, CompletionRule, Observation, Planner};
-use crate::robot::{RobotParams, RobotState};
+use crate::drive::{self, Twist};
+use crate::robot::{DiffDrive, Drive, RobotParams, RobotState};
 use crate::scenario::Scenario;
+use crate::sensing::{Sensing, Sensor};
+
+/// How the robot's centre moves over one step.
+#[derive(Debug, Clone, Copy)]
+enum StepPath {
+    /// The holonomic robot: constant acceleration.
+    Parabola(Vec2),
+    /// The unicycle: an arc from `heading` at `twist`.
+    Arc(Real, Twist),
+}
 
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -169,6 +180,9 @@ pub struct Simulator<'s> {
     invalid_commands: u64,
     /// The distance to the target at the current state.
     distance: Real,
+    drive: Drive,
+    /// The lidar and its perception, when the planner sees only a scan.
+    sensor: Option<Box<Sensor>>,
 }
 
 impl<'s> Simulator<'s> {
@@ -185,7 +199,7 @@ impl<'s> Simulator<'s> {
             rule: config.completion,
             config,
             limit: config.max_steps.unwrap_or_else(|| scenario.step_limit()),
-            robot: scenario.robot.start_state(),
+            robot: scenario.robot.start_state_towards(Vec2::from(scenario.target.position)),
             target: scenario.target.initial_state(),
             obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
             obstacle_sweep: scenario.obstacles.iter().map(|o| step_sweep_bound(o, scenario.dt)).collect(),
@@ -198,7 +212,13 @@ impl<'s> Simulator<'s> {
             outside_steps: 0,
             invalid_commands: 0,
             distance: 0.0,
+            drive: scenario.robot.drive,
+            sensor: match &scenario.sensing {
+                Sensing::Exact => None,
+                Sensing::Lidar(s) => Some(Box::new(Sensor::new(s))),
+            },
         };
+        sim.sense();
         planner.reset(&sim.observation());
         sim.distance = sim.distance_to_target();
         sim.min_clearance = sim.clearance();
@@ -228,7 +248,10 @@ impl<'s> Simulator<'s> {
             robot: self.robot,
             limits: &self.params,
             target: self.target,
-            obstacles: &self.obstacles,
+            obstacles: match &self.sensor {
+                Some(sensor) => sensor.perceived(),
+                None => &self.obstacles,
+            },
             field: &self.scenario.field,
             path: &[],
         }
@@ -242,9 +265,22 @@ impl<'s> Simulator<'s> {
     pub fn target(&self) -> TargetState {
         self.target
     }
+    /// The true obstacles (what a planner is given may differ: [`Simulator::sensor`]).
     #[must_use]
     pub fn obstacles(&self) -> &[ObstacleState] {
         &self.obstacles
+    }
+    /// The lidar and what it perceived last, when the scenario senses by lidar.
+    #[must_use]
+    pub fn sensor(&self) -> Option<&Sensor> {
+        self.sensor.as_deref()
+    }
+
+    /// Scans the world as it is now, when there is a lidar.
+    fn sense(&mut self) {
+        if let Some(sensor) = &mut self.sensor {
+            sensor.sense(self.robot.position, self.robot.heading, &self.obstacles, self.scenario.dt);
+        }
     }
     #[must_use]
     pub fn params(&self) -> &RobotParams {
@@ -303,18 +339,22 @@ impl<'s> Simulator<'s> {
             tau = Vec2::zeros();
         }
         let tau = clamp_norm(tau, self.params.tau0);
-        let acc = clamp_norm(self.inverse_inertia * (tau - self.params.body_force), self.params.a_max);
-
         let p0 = self.robot.position;
         let v0 = self.robot.velocity;
-        let displacement = v0 * dt + (0.5 * acc) * (dt * dt);
-        let mut v1 = v0 + acc * dt;
-        let speed = scaled_norm(v1);
-        if speed >= self.params.v_max {
-            v1 = (v1 / speed) * self.params.v_max;
-        }
-        self.robot.position = p0 + displacement;
-        self.robot.velocity = v1;
+        let (path, robot_sweep) = match self.drive {
+            Drive::Holonomic => {
+                let acc = clamp_norm(self.inverse_inertia * (tau - self.params.body_force), self.params.a_max);
+                self.move_holonomic(acc, dt);
+                // How far the relative position can move over the step, apart from the
+                // obstacle's own motion: |v₀|·dt + ½|a|·dt².
+                (StepPath::Parabola(acc), v0.norm() * dt + 0.5 * acc.norm() * dt * dt)
+            }
+            Drive::Differential(d) => {
+                let twist = self.move_unicycle(&d, tau, command.twist, dt);
+                (StepPath::Arc(self.robot.heading - twist.omega * dt, twist), twist.v.abs() * dt)
+            }
+        };
+        let v1 = self.robot.velocity;
 
         // Swept clearance over the step, against each obstacle's motion during it, and the
         // clearance at the new sample. Both loops over obstacles work in squared distances and
@@ -323,9 +363,6 @@ impl<'s> Simulator<'s> {
         let p1 = self.robot.position;
         let mut step_min = self.min_clearance.unwrap_or(Real::INFINITY);
         let mut sample_min = Real::INFINITY;
-        // How far the relative position can move over the step, apart from the obstacle's own
-        // motion: |v₀|·dt + ½|a|·dt².
-        let robot_sweep = v0.norm() * dt + 0.5 * acc.norm() * dt * dt;
         for ((state, spec), sweep) in self.obstacles.iter_mut().zip(&self.scenario.obstacles).zip(&self.obstacle_sweep)
         {
             let c0 = state.position;
@@ -336,9 +373,17 @@ impl<'s> Simulator<'s> {
             // Lower bound of the distance over the step: |a| − |Δc| − robot_sweep.
             let slack = step_min + combined + robot_sweep + sweep;
             if continuous && slack > 0.0 && start < slack * slack {
-                let motion = RelativeMotion::new(p0, v0, acc, c0, moved / dt, dt);
-                if motion.chord_lower_bound() - combined < step_min {
-                    step_min = step_min.min(motion.min_distance() - combined);
+                match path {
+                    StepPath::Parabola(acc) => {
+                        let motion = RelativeMotion::new(p0, v0, acc, c0, moved / dt, dt);
+                        if motion.chord_lower_bound() - combined < step_min {
+                            step_min = step_min.min(motion.min_distance() - combined);
+                        }
+                    }
+                    StepPath::Arc(heading, twist) => {
+                        let d = drive::arc_min_distance(p0, heading, twist, c0, moved / dt, dt);
+                        step_min = step_min.min(d - combined);
+                    }
                 }
             }
             let end = (state.position - p1).norm_squared();
@@ -352,6 +397,7 @@ impl<'s> Simulator<'s> {
         }
         self.target.position += self.target.velocity * dt;
         self.step += 1;
+        self.sense();
 
         let record = StepRecord {
             step: self.step,
@@ -390,6 +436,42 @@ impl<'s> Simulator<'s> {
                 Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::TimedOut });
         }
         record
+    }
+
+    /// The report's `Movement` for the holonomic robot: constant acceleration over the step,
+    /// then the speed clamp. With a lidar the robot faces the way it moves.
+    fn move_holonomic(&mut self, acc: Vec2, dt: Real) {
+        let p0 = self.robot.position;
+        let v0 = self.robot.velocity;
+        let displacement = v0 * dt + (0.5 * acc) * (dt * dt);
+        let mut v1 = v0 + acc * dt;
+        let speed = scaled_norm(v1);
+        if speed >= self.params.v_max {
+            v1 = (v1 / speed) * self.params.v_max;
+        }
+        self.robot.position = p0 + displacement;
+        self.robot.velocity = v1;
+        if self.sensor.is_some() && v1 != Vec2::zeros() {
+            self.robot.heading = v1.y.atan2(v1.x);
+        }
+    }
+
+    /// The unicycle's step ([`crate::drive`]): the planner's twist, or the adapter's for its
+    /// force, within the limits, then the exact arc. Returns the twist applied.
+    fn move_unicycle(&mut self, d: &DiffDrive, tau: Vec2, twist: Option<Twist>, dt: Real) -> Twist {
+        let heading = self.robot.heading;
+        let e = drive::unit(heading);
+        let current = Twist { v: self.robot.velocity.dot(&e), omega: self.robot.yaw_rate };
+        let wanted = twist.unwrap_or_else(|| {
+            drive::twist_for_force(&self.params, &self.inverse_inertia, d, heading, self.robot.velocity, tau, dt)
+        });
+        let applied = drive::limit(current, wanted, d, self.params.v_max, self.params.a_max, dt);
+        let (p1, h1) = drive::integrate(self.robot.position, heading, applied, dt);
+        self.robot.position = p1;
+        self.robot.heading = h1;
+        self.robot.velocity = drive::unit(h1) * applied.v;
+        self.robot.yaw_rate = applied.omega;
+        applied
     }
 
     /// The result so far (final once [`Simulator::finished`] is `Some`).

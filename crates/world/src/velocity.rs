@@ -112,7 +112,7 @@ impl<P: VelocityPlanner> Planner for VelocityControl<P> {
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         let want = self.inner.velocity(obs);
         let tau = tracking_force(obs.limits, obs.robot.velocity, want.velocity, self.time_constant, obs.dt);
-        Command { tau, flags: want.flags }
+        Command { tau, flags: want.flags, twist: None }
     }
     fn ranges(&self) -> Ranges {
         self.inner.ranges()

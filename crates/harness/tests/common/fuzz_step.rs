@@ -57,7 +57,7 @@ pub fn check_planner_step(data: &[u8]) {
         step,
         time: step as f64 * dt,
         dt,
-        robot: RobotState { position: p, velocity: v },
+        robot: RobotState { position: p, velocity: v, ..RobotState::default() },
         limits: &limits,
         target: TargetState { position: target, velocity: target_v },
         obstacles: &obstacles,

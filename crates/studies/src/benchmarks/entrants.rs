@@ -36,6 +36,7 @@ use harness::settings::Settings;
 use serde::Deserialize;
 use serde_json::Value;
 
+use super::conditions::Condition;
 use crate::spec::{read_json, settings_of, Extends};
 
 /// An entrants file.
@@ -46,6 +47,9 @@ pub struct EntrantsFile {
     #[serde(default)]
     pub description: String,
     pub entrants: Vec<EntrantSpec>,
+    /// The conditions to run under besides the ideal one (which runs every entrant).
+    #[serde(default)]
+    pub conditions: Vec<Condition>,
 }
 
 /// One entrant as written.
@@ -117,7 +121,30 @@ pub fn default_file(benchmark: &str) -> PathBuf {
 
 /// Reads an entrants file; every planner and setting is checked.
 pub fn load(path: &Path) -> anyhow::Result<Vec<Entrant>> {
+    load_with_conditions(path).map(|(e, _)| e)
+}
+
+/// Reads an entrants file with its conditions: the ideal one first, then the file's, each
+/// naming only entrants the file has.
+pub fn load_with_conditions(path: &Path) -> anyhow::Result<(Vec<Entrant>, Vec<Condition>)> {
     let file: EntrantsFile = read_json(path)?;
+    let entrants = resolve(path, &file)?;
+    let mut conditions = vec![Condition::ideal()];
+    for (i, c) in file.conditions.iter().enumerate() {
+        let at = |m: String| harness::error::input_in(path, format!("conditions[{i}].{m}"));
+        c.validate().map_err(at)?;
+        if conditions.iter().any(|d| d.name == c.name) {
+            return Err(at(format!("name: {:?} is used twice", c.name)));
+        }
+        if let Some(bad) = c.entrants.iter().find(|l| !entrants.iter().any(|e| e.label() == **l)) {
+            return Err(at(format!("entrants: no entrant is called {bad:?}")));
+        }
+        conditions.push(c.clone());
+    }
+    Ok((entrants, conditions))
+}
+
+fn resolve(path: &Path, file: &EntrantsFile) -> anyhow::Result<Vec<Entrant>> {
     let resolve = || -> anyhow::Result<Vec<Entrant>> {
         let mut out = Vec::new();
         for (i, e) in file.entrants.iter().enumerate() {

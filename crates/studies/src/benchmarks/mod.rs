@@ -9,10 +9,15 @@
 //!
 //! Worlds × entrants are jobs of the harness; the entrants are data ([`entrants`]).
 
+pub mod conditions;
 pub mod entrants;
 mod run;
 mod worlds;
 
+pub use conditions::{Condition, RobotModel, SensingModel};
 pub use entrants::Entrant;
-pub use run::{overall_table, record, run_all, run_and_write, world_table, Run};
-pub use worlds::{default_file, load_barn, load_dynabarn, score, BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT};
+pub use run::{conditions_table, overall_table, record, run_all, run_and_write, run_conditions, world_table, Run};
+pub use worlds::{
+    default_file, load_barn, load_dynabarn, score, score_2022, score_ceiling, BenchmarkRobot, World, SUCCESS_RADIUS,
+    TIME_LIMIT,
+};

@@ -10,8 +10,9 @@ use reports::table::{Cell, Csv, Exporter, Markdown, Table};
 use world::metrics::Metrics;
 use world::SimConfig;
 
+use super::conditions::Condition;
 use super::entrants::Entrant;
-use super::worlds::{score, World, TIME_LIMIT};
+use super::worlds::{score, score_2022, score_ceiling, World, TIME_LIMIT};
 
 /// One benchmark run.
 #[derive(Debug, Clone)]
@@ -20,7 +21,11 @@ pub struct Run {
     /// The entrant's index.
     pub entrant: usize,
     pub metrics: Metrics,
+    /// The challenge's score on its 2024 scale (lower clip 2·t_opt) and its 2022-23 one (4·t_opt).
     pub score: f64,
+    pub score_2022: f64,
+    /// The best score the robot's top speed allows in this world (2024 scale).
+    pub ceiling: f64,
     pub t_opt: f64,
 }
 
@@ -60,6 +65,8 @@ pub fn run_all(worlds: &[World], entrants: &[Entrant], progress: Option<String>)
                 entrant: e.index as usize % n,
                 metrics: e.metrics,
                 score: score(e.metrics.reached, time, w.t_opt),
+                score_2022: score_2022(e.metrics.reached, time, w.t_opt),
+                ceiling: score_ceiling(w, w.scenario.robot.v_max, w.scenario.robot.a_max),
                 t_opt: w.t_opt,
             }
         })
@@ -122,14 +129,26 @@ pub fn run_and_write(
     progress: bool,
 ) -> anyhow::Result<String> {
     let runs = run_all(worlds, entrants, progress.then(|| name.to_string()))?;
-    let per_world = world_table(&format!("{name}: every world"), &runs, entrants);
-    let overall = overall_table(&format!("{name}: over {} worlds", worlds.len()), &runs, entrants);
+    write_runs(name, name, worlds, entrants, &runs, out)
+}
+
+/// Writes the tables and figures of `runs` into `out`; `title` heads the tables.
+fn write_runs(
+    name: &str,
+    title: &str,
+    worlds: &[World],
+    entrants: &[Entrant],
+    runs: &[Run],
+    out: &Path,
+) -> anyhow::Result<String> {
+    let per_world = world_table(&format!("{title}: every world"), runs, entrants);
+    let overall = overall_table(&format!("{title}: over {} worlds", worlds.len()), runs, entrants);
     harness::io::write_atomic(&out.join("worlds.md"), Markdown { heading: 1 }.render(&per_world).as_bytes())?;
     harness::io::write_atomic(&out.join("worlds.csv"), Csv.render(&per_world).as_bytes())?;
     let overall_md = Markdown { heading: 1 }.render(&overall);
     harness::io::write_atomic(&out.join("overall.md"), overall_md.as_bytes())?;
     harness::io::write_atomic(&out.join("overall.csv"), Csv.render(&overall).as_bytes())?;
-    write_figures(name, worlds, entrants, &runs, out)?;
+    write_figures(name, worlds, entrants, runs, out)?;
     Ok(overall_md)
 }
 
@@ -148,6 +167,7 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             "time s",
             "t_opt s",
             "score",
+            "score 4x (2022-23)",
             "path length m",
             "min clearance m",
             "infeasible safety steps",
@@ -165,6 +185,7 @@ pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             Cell::opt(r.metrics.completion_time, 2),
             Cell::real(r.t_opt, 2),
             Cell::real(r.score, 4),
+            Cell::real(r.score_2022, 4),
             Cell::real(r.metrics.path_length, 2),
             Cell::opt(r.metrics.min_clearance, 3),
             Cell::Int(u64::from(r.metrics.infeasible_steps)),
@@ -191,6 +212,8 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             "feasible collision",
             "mean time s",
             "score",
+            "score 4x (2022-23)",
+            "score ceiling",
         ],
     );
     for (k, e) in entrants.iter().enumerate() {
@@ -210,7 +233,95 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
             Cell::real(count(&|r| r.metrics.collided && r.metrics.infeasible_steps == 0) / n, 3),
             Cell::opt((!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64), 2),
             Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
+            Cell::real(mine.iter().map(|r| r.score_2022).sum::<f64>() / n, 4),
+            Cell::real(mine.iter().map(|r| r.ceiling).sum::<f64>() / n, 4),
         ]);
+    }
+    t
+}
+
+/// Runs a benchmark under every condition: the ideal one (and a `custom` one from the command
+/// line) into `out`, each other into `out/NAME`, with its own entrants, and, when more than one
+/// ran, `conditions.{md,csv}` side by side; returns the first condition's `overall.md` and the
+/// side-by-side table.
+pub fn run_conditions(
+    name: &str,
+    worlds: &[World],
+    entrants: &[Entrant],
+    conditions: &[Condition],
+    out: &Path,
+    progress: bool,
+) -> anyhow::Result<(String, String)> {
+    let mut ideal = String::new();
+    let mut columns: Vec<(String, Vec<Entrant>, Vec<Run>)> = Vec::new();
+    for c in conditions {
+        let chosen: Vec<Entrant> = if c.entrants.is_empty() {
+            entrants.to_vec()
+        } else {
+            entrants.iter().filter(|e| c.entrants.contains(&e.label())).cloned().collect()
+        };
+        if chosen.is_empty() {
+            continue;
+        }
+        let direct = c.is_ideal() || c.name == "custom";
+        let here = if direct { out.to_path_buf() } else { out.join(&c.name) };
+        harness::io::prepare_output_dir(&here)?;
+        let adapted = c.apply(worlds);
+        let v_max = worlds.first().map_or(0.5, |w| w.scenario.robot.v_max);
+        let title = if c.is_ideal() { name.to_string() } else { format!("{name}, {}: {}", c.name, c.summary(v_max)) };
+        let first = columns.is_empty();
+        let runs = run_all(&adapted, &chosen, progress.then(|| format!("{name} {}", c.name)))?;
+        let md = write_runs(name, &title, &adapted, &chosen, &runs, &here)?;
+        if first {
+            ideal = md;
+        }
+        columns.push((c.name.clone(), chosen, runs));
+    }
+    if columns.len() < 2 {
+        return Ok((ideal, String::new()));
+    }
+    let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns);
+    let md = Markdown { heading: 1 }.render(&table);
+    harness::io::write_atomic(&out.join("conditions.md"), md.as_bytes())?;
+    harness::io::write_atomic(&out.join("conditions.csv"), Csv.render(&table).as_bytes())?;
+    Ok((ideal, md))
+}
+
+/// One row per entrant that runs under a condition other than the ideal one: its success,
+/// collision rate and score under each condition ("-" where it did not run).
+#[must_use]
+pub fn conditions_table(title: &str, columns: &[(String, Vec<Entrant>, Vec<Run>)]) -> Table {
+    let mut labels: Vec<String> = Vec::new();
+    for (_, entrants, _) in columns.iter().skip(1) {
+        for e in entrants {
+            if !labels.contains(&e.label()) {
+                labels.push(e.label());
+            }
+        }
+    }
+    let mut headers = vec!["entrant".to_string()];
+    for (c, _, _) in columns {
+        headers.extend([format!("{c} success"), format!("{c} collision"), format!("{c} score")]);
+    }
+    let refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let mut t = Table::new(title, &refs);
+    for label in &labels {
+        let mut row = vec![Cell::text(label.clone())];
+        for (_, entrants, runs) in columns {
+            let Some(k) = entrants.iter().position(|e| e.label() == *label) else {
+                row.extend([Cell::text("-"), Cell::text("-"), Cell::text("-")]);
+                continue;
+            };
+            let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
+            let n = mine.len().max(1) as f64;
+            let share = |f: &dyn Fn(&Run) -> bool| mine.iter().filter(|r| f(r)).count() as f64 / n;
+            row.extend([
+                Cell::real(share(&|r| r.metrics.outcome == world::Outcome::Reached), 3),
+                Cell::real(share(&|r| r.metrics.outcome == world::Outcome::Collided), 3),
+                Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
+            ]);
+        }
+        t.push(row);
     }
     t
 }

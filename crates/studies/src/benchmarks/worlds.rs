@@ -39,13 +39,37 @@ pub struct World {
     pub t_opt: f64,
 }
 
-/// The challenge's score of one run.
+/// The challenge's score of one run, on its scale since February 2024 (lower clip `2·t_opt`,
+/// best 0.5).
 #[must_use]
 pub fn score(reached: bool, time: f64, t_opt: f64) -> f64 {
+    score_clipped(reached, time, t_opt, 2.0)
+}
+
+/// The score on the 2022-23 scale (lower clip `4·t_opt`, best 0.25), on which the published
+/// DWA baseline's 0.1693 and the 2022 and 2023 winners' figures stand.
+#[must_use]
+pub fn score_2022(reached: bool, time: f64, t_opt: f64) -> f64 {
+    score_clipped(reached, time, t_opt, 4.0)
+}
+
+fn score_clipped(reached: bool, time: f64, t_opt: f64, low: f64) -> f64 {
     if !reached {
         return 0.0;
     }
-    t_opt / time.clamp(2.0 * t_opt, 8.0 * t_opt)
+    t_opt / time.clamp(low * t_opt, 8.0 * t_opt)
+}
+
+/// The best score a robot with top speed `v_max` and acceleration `a_max` could reach in a
+/// world (2024 scale): straight from the start at rest to the edge of the success circle.
+#[must_use]
+pub fn score_ceiling(world: &World, v_max: f64, a_max: f64) -> f64 {
+    let s = &world.scenario;
+    let d = (Vec2::from(s.target.position) - Vec2::from(s.robot.position)).norm() - s.completion_tolerance;
+    // Accelerate to v_max (if there is room), then cruise.
+    let ramp = v_max * v_max / a_max;
+    let t = if d >= 0.5 * ramp { d / v_max + 0.5 * v_max / a_max } else { (2.0 * d / a_max).sqrt() };
+    score(true, t, world.t_opt)
 }
 
 fn base_scenario(name: &str, field: Field, start: Vec2, goal: Vec2, robot: &BenchmarkRobot) -> Scenario {

@@ -143,6 +143,8 @@ impl AppendixScenario {
                 v_max,
                 a_max,
                 tau0: Some(mass * a_max),
+                heading: None,
+                drive: crate::robot::Drive::Holonomic,
             },
             target: TargetSpec {
                 position: [self.Target[0], self.Target[1]],
@@ -153,6 +155,7 @@ impl AppendixScenario {
                 .iter()
                 .map(|&[x, y, vx, vy, radius, _penalty]| ObstacleSpec::moving(x, y, vx, vy, radius))
                 .collect(),
+            sensing: crate::sensing::Sensing::Exact,
             settings,
         })
     }

@@ -49,6 +49,9 @@ pub struct Scenario {
     pub target: TargetSpec,
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
+    /// What the planner perceives: the true obstacles (the default) or a lidar's scan.
+    #[serde(default, skip_serializing_if = "crate::sensing::Sensing::is_exact")]
+    pub sensing: crate::sensing::Sensing,
     /// Planner settings that belong to this set-up (for instance `alpha_v = 0` in chapter 8),
     /// by planner id: each a JSON overlay on that planner's configuration, checked when the
     /// planner is built. Command-line settings are applied after these.
@@ -161,9 +164,12 @@ impl Scenario {
                 v_max: 4.0,
                 a_max: 5.0,
                 tau0: None,
+                heading: None,
+                drive: crate::robot::Drive::Holonomic,
             },
             target: TargetSpec { position: [4.0, 4.0], velocity: [0.0, 0.0] },
             obstacles,
+            sensing: crate::sensing::Sensing::Exact,
             settings: BTreeMap::new(),
         }
     }
@@ -291,6 +297,15 @@ impl Scenario {
         if let Some(t) = r.tau0 {
             positive("robot.tau0", t)?;
         }
+        if let Some(h) = r.heading {
+            finite("robot.heading", h)?;
+        }
+        if let crate::robot::Drive::Differential(d) = &r.drive {
+            positive("robot.drive.differential.omega_max", d.omega_max)?;
+            positive("robot.drive.differential.alpha_max", d.alpha_max)?;
+            positive("robot.drive.differential.look_ahead", d.look_ahead)?;
+        }
+        self.sensing.validate().map_err(|e| E::invalid(format!("sensing.{}", e.field), e.problem))?;
         let start = Vec2::from(r.position);
         let speed = Vec2::from(r.velocity).norm();
         if speed > r.v_max * (1.0 + 1e-12) {

@@ -1,0 +1,132 @@
+//! The differential-drive (unicycle) robot: its motion over a step, and the one adapter that
+//! lets a planner which commands a force in the plane drive it.
+//!
+//! **State** `(x, y, θ, v, ω)`: the centre, the heading, the speed along the heading and the
+//! turn rate. **Step**: the commanded `(v, ω)` is limited to `|v| ≤ v_max` (`v ≥ 0` unless the
+//! robot may reverse) and `|ω| ≤ ω_max`, and its change to `a_max·dt` and `α_max·dt`; then held
+//! for the step, so the centre moves on an arc, integrated exactly:
+//! `p₁ = p₀ + v·dt·sinc(ω·dt/2)·(cos, sin)(θ₀ + ω·dt/2)`, `θ₁ = θ₀ + ω·dt`.
+//!
+//! **Adapter** (feedback linearisation of a point ahead of the axle; Oriolo, De Luca &
+//! Vendittelli 2002, §III): a planner's force `τ` gives the acceleration the holonomic robot
+//! would have, `a = M⁻¹(τ − N)` within `a_max`, and so the velocity it wants next,
+//! `u = v·e_θ + a·dt`. The point `P = p + ℓ·e_θ` moves at `Ṗ = v·e_θ + ℓω·e_⊥`, so
+//! `v = e_θ·u`, `ω = e_⊥·u / ℓ` make `P` move at `u` exactly while no limit binds. A velocity
+//! planner's command reaches it through [`crate::velocity::VelocityControl`] first, whose
+//! dead-beat force makes `u` the commanded velocity. A planner that speaks `(v, ω)` itself
+//! (DWA) sets [`crate::Command::twist`] and bypasses the adapter.
+
+use crate::math::{Mat2, Real, Vec2};
+use crate::robot::{DiffDrive, RobotParams};
+
+/// Speed along the heading and turn rate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Twist {
+    /// m/s, negative backwards.
+    pub v: Real,
+    /// rad/s, positive anticlockwise.
+    pub omega: Real,
+}
+
+/// The unit vector of `heading`.
+#[must_use]
+pub fn unit(heading: Real) -> Vec2 {
+    let (s, c) = heading.sin_cos();
+    Vec2::new(c, s)
+}
+
+/// The adapter: the twist that moves the point `look_ahead` ahead of the axle at `wanted`.
+#[must_use]
+pub fn feedback_linearisation(heading: Real, wanted: Vec2, look_ahead: Real) -> Twist {
+    let e = unit(heading);
+    let n = Vec2::new(-e.y, e.x);
+    Twist { v: e.dot(&wanted), omega: n.dot(&wanted) / look_ahead }
+}
+
+/// The twist a force `tau` asks for, through the adapter.
+#[must_use]
+pub fn twist_for_force(
+    params: &RobotParams,
+    inverse_inertia: &Mat2,
+    drive: &DiffDrive,
+    heading: Real,
+    velocity: Vec2,
+    tau: Vec2,
+    dt: Real,
+) -> Twist {
+    let acc = crate::math::clamp_norm(inverse_inertia * (tau - params.body_force), params.a_max);
+    feedback_linearisation(heading, velocity + acc * dt, drive.look_ahead)
+}
+
+/// `wanted` within the speed, turn-rate and rate limits, from `current`.
+#[must_use]
+pub fn limit(current: Twist, wanted: Twist, drive: &DiffDrive, v_max: Real, a_max: Real, dt: Real) -> Twist {
+    let v_low = if drive.reverse { -v_max } else { 0.0 };
+    let finite = |x: Real| if x.is_finite() { x } else { 0.0 };
+    let v = finite(wanted.v).clamp(v_low, v_max);
+    let omega = finite(wanted.omega).clamp(-drive.omega_max, drive.omega_max);
+    let dv = a_max * dt;
+    let dw = drive.alpha_max * dt;
+    Twist {
+        v: v.clamp(current.v - dv, current.v + dv).clamp(v_low, v_max),
+        omega: omega.clamp(current.omega - dw, current.omega + dw).clamp(-drive.omega_max, drive.omega_max),
+    }
+}
+
+/// `sin(x)/x`, accurate near 0.
+fn sinc(x: Real) -> Real {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 6.0
+    } else {
+        x.sin() / x
+    }
+}
+
+/// The centre and heading after `dt` at a constant `twist`: the exact arc.
+#[must_use]
+pub fn integrate(position: Vec2, heading: Real, twist: Twist, dt: Real) -> (Vec2, Real) {
+    let turn = twist.omega * dt;
+    let chord = twist.v * dt * sinc(0.5 * turn);
+    (position + unit(heading + 0.5 * turn) * chord, heading + turn)
+}
+
+/// The centre `t` into a step that started at `position`, `heading` with `twist`.
+#[must_use]
+pub fn along_arc(position: Vec2, heading: Real, twist: Twist, t: Real) -> Vec2 {
+    integrate(position, heading, twist, t).0
+}
+
+/// The smallest distance between the robot's centre on the arc of a step and an obstacle's
+/// centre moving from `c0` at `vo`, over `[0, dt]`, to within `tolerance`.
+///
+/// `d(t)` is Lipschitz with constant `L = |v| + |vo|`, so on `[a, b]` it is at least
+/// `(d(a) + d(b))/2 − L·(b − a)/2`; intervals whose bound cannot beat the best sample are
+/// dropped, the others halved, until `L·(b − a) ≤ tolerance`.
+#[must_use]
+pub fn arc_min_distance(position: Vec2, heading: Real, twist: Twist, c0: Vec2, vo: Vec2, dt: Real) -> Real {
+    const TOLERANCE: Real = 1e-9;
+    let d = |t: Real| (c0 + vo * t - along_arc(position, heading, twist, t)).norm();
+    let lipschitz = twist.v.abs() + vo.norm();
+    let (d0, d1) = (d(0.0), d(dt));
+    let mut best = d0.min(d1);
+    // Depth-first over a fixed stack: 64 halvings are beyond any step's need.
+    let mut stack = [(0.0, dt, d0, d1); 64];
+    let mut top = 1;
+    while top > 0 {
+        top -= 1;
+        let (a, b, da, db) = stack[top];
+        let bound = 0.5 * (da + db) - 0.5 * lipschitz * (b - a);
+        // An interval shorter than TOLERANCE/L always stops here: its bound is within
+        // TOLERANCE/2 of a sample.
+        if bound >= best - TOLERANCE || top + 2 > stack.len() {
+            continue;
+        }
+        let m = 0.5 * (a + b);
+        let dm = d(m);
+        best = best.min(dm);
+        stack[top] = (a, m, da, dm);
+        stack[top + 1] = (m, b, dm, db);
+        top += 2;
+    }
+    best
+}

@@ -1,0 +1,230 @@
+//! A 2-D lidar: beams fanned about the robot's heading, each returning the exact distance to
+//! the first circle it meets, then Gaussian range noise and dropout from a seeded generator.
+//!
+//! The defaults are the BARN challenge's sensor: its `run.py` mounts a Hokuyo UST-10LX
+//! (`JACKAL_LASER_MODEL=ust10`), whose Gazebo model in `jackal_description`
+//! (`hokuyo_ust10.urdf.xacro`) has 720 samples from −2.35619 to 2.35619 rad (270°), ranges
+//! 0.1 to 30 m, at 50 Hz. The range noise, 0.01 m standard deviation, is the usual Gazebo Hokuyo
+//! model's (±30 mm at 3σ, the sensor's published accuracy); Gazebo models no dropout, so its
+//! default is 0.
+//!
+//! Casting is exact and costs O(obstacles + beams each obstacle subtends): an obstacle at
+//! distance `D` with radius `r` can only meet the beams within `asin(r/D)` of its bearing, so
+//! only those are cast against it. That angular interval is the index; a grid over the plane
+//! would cull nothing at a 30 m range in worlds of 5 × 14 m (BARN) or 22 × 20 m (DynaBARN).
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{self, ConfigError};
+use crate::math::{Real, Vec2};
+use crate::obstacle::ObstacleState;
+use crate::rng::SplitMix64;
+
+/// The sensor's constants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LidarConfig {
+    /// Beams per scan.
+    pub beams: u32,
+    /// Field of view, rad, centred on the heading (the first beam at `−fov/2`).
+    pub fov: Real,
+    /// Shortest and longest range, m; a true range beyond `range_max` returns nothing.
+    pub range_min: Real,
+    pub range_max: Real,
+    /// Standard deviation of the Gaussian range noise, m.
+    pub noise: Real,
+    /// Probability that a beam returns nothing.
+    pub dropout: Real,
+    /// How far ahead of the robot's centre, along its heading, the sensor sits, m.
+    pub offset: Real,
+    /// Seed of the noise; the same seed gives the same scans.
+    pub seed: u64,
+}
+
+impl Default for LidarConfig {
+    fn default() -> Self {
+        LidarConfig {
+            beams: 720,
+            fov: 2.0 * 2.35619,
+            range_min: 0.1,
+            range_max: 30.0,
+            noise: 0.01,
+            dropout: 0.0,
+            offset: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+impl LidarConfig {
+    /// Checks every constant; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !(2..=100_000).contains(&self.beams) {
+            return Err(ConfigError::new("beams", format!("must lie in [2, 100000], got {}", self.beams)));
+        }
+        config::within("fov", self.fov, 1e-6, std::f64::consts::TAU)?;
+        config::non_negative("range_min", self.range_min)?;
+        config::positive("range_max", self.range_max)?;
+        if self.range_max <= self.range_min {
+            return Err(ConfigError::new("range_max", format!("must exceed range_min ({})", self.range_min)));
+        }
+        config::non_negative("noise", self.noise)?;
+        config::below("dropout", self.dropout, 0.0, 1.0)?;
+        config::finite("offset", self.offset)
+    }
+
+    /// The angle between neighbouring beams, rad. A full circle has no beam twice.
+    #[must_use]
+    pub fn spacing(&self) -> Real {
+        if self.fov >= std::f64::consts::TAU - 1e-9 {
+            self.fov / Real::from(self.beams)
+        } else {
+            self.fov / Real::from(self.beams - 1)
+        }
+    }
+}
+
+/// One scan: where it was taken from and each beam's range (`INFINITY`: no return).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scan {
+    pub origin: Vec2,
+    pub heading: Real,
+    /// The first beam's angle from the heading, and the spacing, rad.
+    pub first: Real,
+    pub spacing: Real,
+    pub ranges: Vec<Real>,
+}
+
+impl Scan {
+    /// Beam `i`'s direction in the world, rad.
+    #[must_use]
+    pub fn angle(&self, i: usize) -> Real {
+        self.heading + self.first + self.spacing * i as Real
+    }
+
+    /// Where beam `i` hit, if it returned.
+    #[must_use]
+    pub fn point(&self, i: usize) -> Option<Vec2> {
+        let r = self.ranges[i];
+        r.is_finite().then(|| {
+            let a = self.angle(i);
+            self.origin + Vec2::new(a.cos(), a.sin()) * r
+        })
+    }
+}
+
+/// The sensor, with its precomputed beam directions and its noise generator.
+#[derive(Debug, Clone)]
+pub struct Lidar {
+    config: LidarConfig,
+    /// Each beam's direction relative to the heading, `(cos, sin)`.
+    beams: Vec<(Real, Real)>,
+    rng: SplitMix64,
+}
+
+impl Lidar {
+    #[must_use]
+    pub fn new(config: LidarConfig) -> Self {
+        let spacing = config.spacing();
+        let beams = (0..config.beams)
+            .map(|i| {
+                let a = -0.5 * config.fov + spacing * Real::from(i);
+                (a.cos(), a.sin())
+            })
+            .collect();
+        Lidar { config, beams, rng: SplitMix64(config.seed) }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &LidarConfig {
+        &self.config
+    }
+
+    /// Starts the noise sequence again (a new episode).
+    pub fn reset(&mut self) {
+        self.rng = SplitMix64(self.config.seed);
+    }
+
+    /// A scan from the robot at `centre` facing `heading`: exact ranges, then noise.
+    pub fn scan(&mut self, centre: Vec2, heading: Real, obstacles: &[ObstacleState], out: &mut Scan) {
+        self.exact(centre, heading, obstacles, out);
+        self.corrupt(&mut out.ranges);
+    }
+
+    /// The true ranges (`INFINITY` beyond `range_max`), without noise or dropout.
+    pub fn exact(&self, centre: Vec2, heading: Real, obstacles: &[ObstacleState], out: &mut Scan) {
+        let c = &self.config;
+        let (sh, ch) = heading.sin_cos();
+        out.origin = centre + Vec2::new(ch, sh) * c.offset;
+        out.heading = heading;
+        out.first = -0.5 * c.fov;
+        out.spacing = c.spacing();
+        out.ranges.clear();
+        out.ranges.resize(self.beams.len(), Real::INFINITY);
+        for o in obstacles {
+            self.cast(out, (ch, sh), o);
+        }
+        for r in &mut out.ranges {
+            if *r > c.range_max {
+                *r = Real::INFINITY;
+            }
+        }
+    }
+
+    /// Casts the beams `o` subtends against it, keeping each beam's nearest hit.
+    fn cast(&self, out: &mut Scan, (ch, sh): (Real, Real), o: &ObstacleState) {
+        let rel = o.position - out.origin;
+        let d2 = rel.norm_squared();
+        let r2 = o.radius * o.radius;
+        if d2 <= r2 {
+            // The sensor is inside the obstacle: every beam sees it at once.
+            out.ranges.iter_mut().for_each(|r| *r = 0.0);
+            return;
+        }
+        let d = d2.sqrt();
+        if d - o.radius > self.config.range_max {
+            return;
+        }
+        let tau = std::f64::consts::TAU;
+        let bearing = (rel.y.atan2(rel.x) - out.heading).rem_euclid(tau);
+        let half = (o.radius / d).asin();
+        let n = self.beams.len() as i64;
+        // Beam i sits at first + i·spacing; the obstacle covers [bearing − half, bearing + half]
+        // modulo a full turn, so three shifts cover every case.
+        for shift in [-tau, 0.0, tau] {
+            let lo = ((bearing - half + shift - out.first) / out.spacing).ceil() as i64;
+            let hi = ((bearing + half + shift - out.first) / out.spacing).floor() as i64;
+            for i in lo.max(0)..=hi.min(n - 1) {
+                let (ca, sa) = self.beams[i as usize];
+                let dir = Vec2::new(ch * ca - sh * sa, sh * ca + ch * sa);
+                let b = dir.dot(&rel);
+                let disc = b * b - (d2 - r2);
+                if disc < 0.0 || b <= 0.0 {
+                    continue;
+                }
+                let t = b - disc.sqrt();
+                let slot = &mut out.ranges[i as usize];
+                if t < *slot {
+                    *slot = t;
+                }
+            }
+        }
+    }
+
+    /// Noise and dropout on true ranges, in beam order (the generator draws the same numbers
+    /// for the same scan).
+    fn corrupt(&mut self, ranges: &mut [Real]) {
+        let c = self.config;
+        for r in ranges {
+            if !r.is_finite() {
+                continue;
+            }
+            if c.dropout > 0.0 && self.rng.uniform(0.0, 1.0) < c.dropout {
+                *r = Real::INFINITY;
+                continue;
+            }
+            let noisy = if c.noise > 0.0 { *r + c.noise * self.rng.normal() } else { *r };
+            *r = noisy.clamp(c.range_min, c.range_max);
+        }
+    }
+}

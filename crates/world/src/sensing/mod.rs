@@ -1,0 +1,108 @@
+//! What a planner perceives of the obstacles.
+//!
+//! [`Sensing::Exact`] (the default) hands the planner every obstacle as it is: position,
+//! velocity and radius, read from the world. [`Sensing::Lidar`] hands it only what a 2-D lidar
+//! on the robot returns ([`lidar`]), turned into points or circles with velocities estimated
+//! from successive scans ([`perception`], [`tracker`]); nothing is read from the world but
+//! the scan. Collisions are still judged against the true obstacles.
+
+pub mod lidar;
+pub mod perception;
+pub mod tracker;
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::ConfigError;
+use crate::math::{Real, Vec2};
+use crate::obstacle::ObstacleState;
+pub use lidar::{Lidar, LidarConfig, Scan};
+pub use perception::{Circle, Perception, PerceptionConfig, Representation};
+pub use tracker::{Tracker, TrackerConfig};
+
+/// How the planner perceives obstacles (a scenario's `sensing`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Sensing {
+    /// The true obstacles.
+    #[default]
+    Exact,
+    /// A lidar's scan, perceived as points or tracked circles.
+    Lidar(LidarSensing),
+}
+
+/// The lidar and what is made of its scans.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LidarSensing {
+    pub sensor: LidarConfig,
+    pub perception: PerceptionConfig,
+}
+
+impl Sensing {
+    #[must_use]
+    pub fn is_exact(&self) -> bool {
+        matches!(self, Sensing::Exact)
+    }
+
+    /// Checks every constant; the error names the field below `sensing`
+    /// (`lidar.sensor.beams`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            Sensing::Exact => Ok(()),
+            Sensing::Lidar(s) => {
+                s.sensor.validate().map_err(|e| e.within("sensor").within("lidar"))?;
+                s.perception.validate().map_err(|e| e.within("perception").within("lidar"))
+            }
+        }
+    }
+}
+
+/// A lidar and its perception, running inside the simulator.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    lidar: Lidar,
+    perception: Perception,
+    scan: Scan,
+    perceived: Vec<ObstacleState>,
+}
+
+impl Sensor {
+    #[must_use]
+    pub fn new(config: &LidarSensing) -> Self {
+        Sensor {
+            lidar: Lidar::new(config.sensor),
+            perception: Perception::new(config.perception),
+            scan: Scan::default(),
+            perceived: Vec::new(),
+        }
+    }
+
+    /// Starts a new episode: the noise sequence again, no tracks.
+    pub fn reset(&mut self) {
+        self.lidar.reset();
+        self.perception.reset();
+    }
+
+    /// Scans the true `obstacles` from the robot at `centre` facing `heading`, `dt` after the
+    /// last scan, and perceives them.
+    pub fn sense(&mut self, centre: Vec2, heading: Real, obstacles: &[ObstacleState], dt: Real) {
+        self.lidar.scan(centre, heading, obstacles, &mut self.scan);
+        self.perception.perceive(&self.scan, dt, &mut self.perceived);
+    }
+
+    /// What the planner is given.
+    #[must_use]
+    pub fn perceived(&self) -> &[ObstacleState] {
+        &self.perceived
+    }
+
+    #[must_use]
+    pub fn scan(&self) -> &Scan {
+        &self.scan
+    }
+
+    #[must_use]
+    pub fn perception(&self) -> &Perception {
+        &self.perception
+    }
+}
