@@ -281,6 +281,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     bench_header(&mut md)?;
     bench_steps(&mut md)?;
     bench_safety(&mut md)?;
+    bench_lidar(&mut md)?;
     bench_baselines(&mut md)?;
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
@@ -358,6 +359,19 @@ fn bench_baselines(md: &mut String) -> anyhow::Result<()> {
         )?;
     }
     writeln!(md)?;
+    Ok(())
+}
+
+/// The lidar's scan and its perception in a BARN world.
+fn bench_lidar(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let scan = criterion_median("lidar/scan-720/barn-1");
+    let perceive = criterion_median("lidar/perceive-circles/barn-1");
+    let us = |x: Option<f64>| x.map_or("-".into(), |ns| format!("{:.2} µs", ns / 1000.0));
+    writeln!(md, "\n## The lidar (criterion median)\n\nBARN world 1 from its start, facing the goal: 301 cylinders, 720 beams over 270°, noise on.\n")?;
+    writeln!(md, "| what | time | target | |\n|---|---:|---|---|")?;
+    writeln!(md, "| one scan | {} | ≤ 20 µs | {} |", us(scan), verdict(scan.is_some_and(|t| t <= 20_000.0)))?;
+    writeln!(md, "| its perception (clusters, circles, tracks) | {} | | |", us(perceive))?;
     Ok(())
 }
 
@@ -622,6 +636,9 @@ fn benchmarks() -> anyhow::Result<()> {
         // The file's own heading would break the README's outline; the README has its own.
         let table: String = overall.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
         splice_readme(name, &table)?;
+        let side = std::fs::read_to_string(root().join(&out).join("conditions.md"))?;
+        let table: String = side.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
+        splice_readme(&format!("{name}-conditions"), &table)?;
     }
     Ok(())
 }

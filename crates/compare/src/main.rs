@@ -131,9 +131,11 @@ fn chosen_conditions(
         let mut c = benchmarks::Condition::ideal();
         c.robot = robot;
         c.sensing = sensing;
+        if let Some(v) = options.v_max.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(input(format!("--v-max: must be a positive number of m/s, got {v}")));
+        }
         c.v_max = options.v_max;
         c.name = "custom".into();
-        c.validate().map_err(|m| input(format!("--{m}")))?;
         // Written straight into --out, like the ideal condition.
         return Ok(vec![c]);
     }

@@ -243,6 +243,37 @@ fn settle_and_readings_cases() -> Vec<Case> {
     ]
 }
 
+fn bench_case(title: &'static str, args: &[&str], expect: &'static [&'static str]) -> Case {
+    let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    a.extend(["--out", "{dir}/out", "--quiet"].map(String::from));
+    Case { title, file: None, args: a, expect }
+}
+
+/// The challenge's conditions: the robot, the lidar, the conditions of an entrants file.
+fn condition_cases() -> Vec<Case> {
+    let mut entrants: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("bench-scenarios/studies/dynabarn_entrants.json")).unwrap(),
+    )
+    .unwrap();
+    entrants["conditions"][0]["entrants"] = serde_json::json!(["dwa", "nobody"]);
+    let lidar = GOOD.replacen("\"dt\"", r#""sensing": {"lidar": {"sensor": {"beams": 1}}}, "dt""#, 1);
+    let drive = GOOD.replacen("\"v_max\"", r#""drive": {"differential": {"omega_max": 0}}, "v_max""#, 1);
+    vec![
+        bench_case("unknown robot", &["barn", "--robot", "segway"], &["--robot", "no robot is called \"segway\"", "jackal"]),
+        bench_case("unknown sensing", &["dynabarn", "--sensing", "sonar"], &["--sensing", "no sensing is called \"sonar\"", "lidar-points"]),
+        bench_case("bad top speed", &["dynabarn", "--robot", "jackal", "--v-max=-1"], &["--v-max", "must be a positive number of m/s, got -1"]),
+        bench_case("unknown condition", &["barn", "--condition", "rain"], &["--condition", "no condition is called \"rain\"", "challenge-full-speed"]),
+        Case {
+            title: "condition naming an entrant the file does not have",
+            file: Some(("entrants.json", serde_json::to_string_pretty(&entrants).unwrap())),
+            args: ["dynabarn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["entrants.json", "conditions[0].entrants", "no entrant is called \"nobody\""],
+        },
+        scenario_case("lidar with one beam", lidar, &["sensing.lidar.sensor.beams", "must lie in [2, 100000], got 1"]),
+        scenario_case("unicycle that cannot turn", drive, &["robot.drive.differential.omega_max", "must be positive, got 0"]),
+    ]
+}
+
 fn planner_setting_cases() -> Vec<Case> {
     vec![
         Case {
@@ -312,7 +343,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
          | case | message |\n|---|---|\n",
     );
     let all: Vec<Case> =
-        cases().into_iter().chain(settle_and_readings_cases()).chain(planner_setting_cases()).collect();
+        cases().into_iter().chain(settle_and_readings_cases()).chain(planner_setting_cases()).chain(condition_cases()).collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     for (i, case) in all.iter().enumerate() {
         let dir = tmp.path().join(format!("case{i:02}"));

@@ -41,6 +41,31 @@ fn safety(c: &mut Criterion) {
     g.finish();
 }
 
+/// The lidar in a BARN world: one scan of 720 beams from the start (the whole cluttered field
+/// ahead, 301 cylinders), and its perception as tracked circles.
+fn lidar(c: &mut Criterion) {
+    use world::sensing::{Lidar, LidarConfig, Perception, PerceptionConfig, Scan};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/benchmarks/barn");
+    let robot = studies::benchmarks::BenchmarkRobot::default();
+    let worlds =
+        studies::benchmarks::load_barn(&root.join("barn_circles.csv"), &root.join("barn_optimal_paths.csv"), &robot)
+            .unwrap();
+    let w = &worlds[0];
+    let obstacles: Vec<world::ObstacleState> = w.scenario.obstacles.iter().map(|o| o.initial_state()).collect();
+    let start = world::Vec2::from(w.scenario.robot.position);
+    let heading = std::f64::consts::FRAC_PI_2;
+    let mut g = c.benchmark_group("lidar");
+    let mut lidar = Lidar::new(LidarConfig::default());
+    let mut scan = Scan::default();
+    g.bench_function(format!("scan-720/barn-{}", w.id), |b| b.iter(|| lidar.scan(start, heading, &obstacles, &mut scan)));
+    let mut perception = Perception::new(PerceptionConfig::default());
+    let mut out = Vec::new();
+    g.bench_function(format!("perceive-circles/barn-{}", w.id), |b| {
+        b.iter(|| perception.perceive(&scan, 1.0 / 32.0, &mut out))
+    });
+    g.finish();
+}
+
 fn episodes(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenarios");
     let mut g = c.benchmark_group("episode");
@@ -93,5 +118,5 @@ fn sweeps(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&tmp);
 }
 
-criterion_group!(benches, steps, safety, episodes, sweeps);
+criterion_group!(benches, steps, safety, lidar, episodes, sweeps);
 criterion_main!(benches);

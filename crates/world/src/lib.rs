@@ -1,6 +1,8 @@
 //! The world of the potential-field toolkit: a rectangular field, circular obstacles that may
 //! move, a target that may move, and a holonomic point robot with force, acceleration and
-//! speed limits, as in T. Wilschut's 2011 TU Eindhoven report.
+//! speed limits, as in T. Wilschut's 2011 TU Eindhoven report; or, for the BARN challenge's
+//! conditions, a differential-drive robot ([`drive`]) that sees only a noisy 2-D lidar
+//! ([`sensing`]).
 //!
 //! This crate is pure and deterministic: it does no I/O, reads no clock and starts no thread.
 //! The same scenario and planner give bit-identical traces on every run.
@@ -8,7 +10,9 @@
 //! - [`scenario::Scenario`] defines an episode and is stored as JSON;
 //! - [`planner::Planner`] is the one trait a planner implements;
 //! - [`sim::Simulator`] steps the world and records a [`sim::Trace`];
-//! - [`metrics`] turns a trace into completion time, path length, clearance and smoothness.
+//! - [`metrics`] turns a trace into completion time, path length, clearance and smoothness;
+//! - [`drive`] moves a unicycle on exact arcs and adapts a planner's force to it;
+//! - [`sensing`] casts a lidar's beams and turns the scan into points or tracked circles.
 //!
 //! ```
 //! use world::planner::StraightLine;

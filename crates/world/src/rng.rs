@@ -22,12 +22,14 @@ impl SplitMix64 {
         low + (high - low) * u
     }
 
-    /// A standard normal draw (Box-Muller, one of the pair).
-    pub fn normal(&mut self) -> f64 {
+    /// Two independent standard normal draws (Box-Muller).
+    pub fn normal_pair(&mut self) -> (f64, f64) {
         // 1 − u lies in (0, 1], so the logarithm is finite.
         let u1 = 1.0 - self.uniform(0.0, 1.0);
         let u2 = self.uniform(0.0, 1.0);
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+        (r * c, r * s)
     }
 }
 

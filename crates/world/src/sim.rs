@@ -381,8 +381,13 @@ impl<'s> Simulator<'s> {
                         }
                     }
                     StepPath::Arc(heading, twist) => {
-                        let d = drive::arc_min_distance(p0, heading, twist, c0, moved / dt, dt);
-                        step_min = step_min.min(d - combined);
+                        // The arc departs from its chord by at most its sagitta, |v|·dt·|ω·dt|/8.
+                        let chord = RelativeMotion::new(p0, (p1 - p0) / dt, Vec2::zeros(), c0, moved / dt, dt);
+                        let sagitta = (twist.v * dt * twist.omega * dt).abs() / 8.0;
+                        if chord.chord_lower_bound() - sagitta - combined < step_min {
+                            let d = drive::arc_min_distance(p0, heading, twist, c0, moved / dt, dt);
+                            step_min = step_min.min(d - combined);
+                        }
                     }
                 }
             }

@@ -152,3 +152,63 @@ impl Condition {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::benchmarks::worlds::{score, score_2022, score_ceiling};
+    use world::{Scenario, Vec2};
+
+    fn world(id: u32) -> World {
+        let mut scenario = Scenario::report("w", vec![]);
+        scenario.robot.position = [0.0, 0.0];
+        scenario.target.position = [0.0, 11.0];
+        scenario.field = world::Field { left: -1.0, bottom: -1.0, right: 1.0, top: 12.0 };
+        scenario.completion_tolerance = 1.0;
+        scenario.robot.v_max = 0.5;
+        World { id, scenario, t_opt: 5.0 }
+    }
+
+    #[test]
+    fn a_condition_changes_the_robot_and_the_sensing_and_seeds_each_world() {
+        let c = Condition {
+            name: "challenge".into(),
+            description: String::new(),
+            robot: RobotModel::Jackal,
+            sensing: SensingModel::Lidar,
+            v_max: Some(2.0),
+            entrants: vec![],
+        };
+        let out = c.apply(&[world(3), world(8)]);
+        assert!(matches!(out[0].scenario.robot.drive, Drive::Differential(_)));
+        assert_eq!(out[1].scenario.robot.v_max, 2.0);
+        let seeds: Vec<u64> = out
+            .iter()
+            .map(|w| match w.scenario.sensing {
+                Sensing::Lidar(s) => s.sensor.seed,
+                Sensing::Exact => panic!("no lidar"),
+            })
+            .collect();
+        assert_eq!(seeds, [3, 8]);
+        assert!(out[0].scenario.validate().is_ok());
+        assert!(Condition::ideal().is_ideal() && !c.is_ideal());
+        assert_eq!(Condition::ideal().apply(&[world(1)])[0].scenario, world(1).scenario);
+    }
+
+    #[test]
+    fn both_score_scales_and_the_ceiling() {
+        // 20 s for t_opt 5 s: 5/20 on both scales; 12 s: 5/12 on the 2× scale, 5/20 on the 4×.
+        assert!((score(true, 20.0, 5.0) - 0.25).abs() < 1e-12);
+        assert!((score_2022(true, 20.0, 5.0) - 0.25).abs() < 1e-12);
+        assert!((score(true, 12.0, 5.0) - 5.0 / 12.0).abs() < 1e-12);
+        assert!((score_2022(true, 12.0, 5.0) - 0.25).abs() < 1e-12);
+        assert_eq!(score(false, 12.0, 5.0), 0.0);
+        // 10 m to the success circle at 0.5 m/s from rest (a_max 5): 20.05 s.
+        let w = world(0);
+        let d = (Vec2::from(w.scenario.target.position) - Vec2::from(w.scenario.robot.position)).norm() - 1.0;
+        assert_eq!(d, 10.0);
+        assert!((score_ceiling(&w, 0.5, 5.0) - 5.0 / 20.05).abs() < 1e-12);
+        // Fast enough, the clip at 2·t_opt caps it at 0.5.
+        assert!((score_ceiling(&w, 4.0, 5.0) - 0.5).abs() < 1e-12);
+    }
+}

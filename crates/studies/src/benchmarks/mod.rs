@@ -3,11 +3,14 @@
 //! challenge's rules: success within 1 m of the goal, 100 s limit, any contact a failure, and
 //! its score `success · t_opt / clip(t, 2 t_opt, 8 t_opt)`.
 //!
-//! Our set-up differs from the challenge's Gazebo one: a holonomic point robot with a disc
-//! footprint (radius 0.27 m, the Jackal's circumradius) and exact dynamics, no sensor noise,
-//! exact obstacle states (positions and, for DynaBARN, velocities from the keyframe spline).
+//! Each benchmark runs under [`conditions`]: the ideal one, a holonomic disc (radius 0.27 m, the
+//! Jackal's circumradius) that knows every obstacle's position and velocity, and the
+//! challenge's, as near as a 2-D simulator comes: a differential-drive Jackal that sees only
+//! a noisy lidar, at 0.5 m/s and at 2 m/s. Scores are given on both of the challenge's scales
+//! ([`score`], [`score_2022`]) beside the best a top speed allows ([`score_ceiling`]).
 //!
-//! Worlds × entrants are jobs of the harness; the entrants are data ([`entrants`]).
+//! Worlds × entrants are jobs of the harness; the entrants and the conditions are data
+//! ([`entrants`]).
 
 pub mod conditions;
 pub mod entrants;

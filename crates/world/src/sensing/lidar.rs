@@ -93,6 +93,8 @@ pub struct Scan {
     pub first: Real,
     pub spacing: Real,
     pub ranges: Vec<Real>,
+    /// Each beam's unit direction in the world.
+    pub directions: Vec<Vec2>,
 }
 
 impl Scan {
@@ -106,10 +108,7 @@ impl Scan {
     #[must_use]
     pub fn point(&self, i: usize) -> Option<Vec2> {
         let r = self.ranges[i];
-        r.is_finite().then(|| {
-            let a = self.angle(i);
-            self.origin + Vec2::new(a.cos(), a.sin()) * r
-        })
+        r.is_finite().then(|| self.origin + self.directions[i] * r)
     }
 }
 
@@ -161,8 +160,10 @@ impl Lidar {
         out.spacing = c.spacing();
         out.ranges.clear();
         out.ranges.resize(self.beams.len(), Real::INFINITY);
+        out.directions.clear();
+        out.directions.extend(self.beams.iter().map(|&(ca, sa)| Vec2::new(ch * ca - sh * sa, sh * ca + ch * sa)));
         for o in obstacles {
-            self.cast(out, (ch, sh), o);
+            self.cast(out, o);
         }
         for r in &mut out.ranges {
             if *r > c.range_max {
@@ -172,7 +173,7 @@ impl Lidar {
     }
 
     /// Casts the beams `o` subtends against it, keeping each beam's nearest hit.
-    fn cast(&self, out: &mut Scan, (ch, sh): (Real, Real), o: &ObstacleState) {
+    fn cast(&self, out: &mut Scan, o: &ObstacleState) {
         let rel = o.position - out.origin;
         let d2 = rel.norm_squared();
         let r2 = o.radius * o.radius;
@@ -185,19 +186,21 @@ impl Lidar {
         if d - o.radius > self.config.range_max {
             return;
         }
-        let tau = std::f64::consts::TAU;
-        let bearing = (rel.y.atan2(rel.x) - out.heading).rem_euclid(tau);
+        let (pi, tau) = (std::f64::consts::PI, std::f64::consts::TAU);
+        let mut bearing = (rel.y.atan2(rel.x) - out.heading).rem_euclid(tau);
+        if bearing > pi {
+            bearing -= tau;
+        }
         let half = (o.radius / d).asin();
         let n = self.beams.len() as i64;
         // Beam i sits at first + i·spacing; the obstacle covers [bearing − half, bearing + half]
-        // modulo a full turn, so three shifts cover every case.
-        for shift in [-tau, 0.0, tau] {
+        // modulo a full turn: shifted by a turn only where that interval crosses ±π.
+        let shifts = [(0.0, true), (tau, bearing - half < -pi), (-tau, bearing + half > pi)];
+        for (shift, _) in shifts.into_iter().filter(|s| s.1) {
             let lo = ((bearing - half + shift - out.first) / out.spacing).ceil() as i64;
             let hi = ((bearing + half + shift - out.first) / out.spacing).floor() as i64;
             for i in lo.max(0)..=hi.min(n - 1) {
-                let (ca, sa) = self.beams[i as usize];
-                let dir = Vec2::new(ch * ca - sh * sa, sh * ca + ch * sa);
-                let b = dir.dot(&rel);
+                let b = out.directions[i as usize].dot(&rel);
                 let disc = b * b - (d2 - r2);
                 if disc < 0.0 || b <= 0.0 {
                     continue;
@@ -215,6 +218,8 @@ impl Lidar {
     /// for the same scan).
     fn corrupt(&mut self, ranges: &mut [Real]) {
         let c = self.config;
+        // Box-Muller draws two at a time; the second waits for the next return.
+        let mut spare: Option<Real> = None;
         for r in ranges {
             if !r.is_finite() {
                 continue;
@@ -223,7 +228,16 @@ impl Lidar {
                 *r = Real::INFINITY;
                 continue;
             }
-            let noisy = if c.noise > 0.0 { *r + c.noise * self.rng.normal() } else { *r };
+            let noisy = if c.noise > 0.0 {
+                let z = spare.take().unwrap_or_else(|| {
+                    let (a, b) = self.rng.normal_pair();
+                    spare = Some(b);
+                    a
+                });
+                *r + c.noise * z
+            } else {
+                *r
+            };
             *r = noisy.clamp(c.range_min, c.range_max);
         }
     }

@@ -5,14 +5,17 @@
 //! 1. **Clusters**: consecutive returns closer than `cluster_gap` plus three beam spacings at
 //!    their range; a beam without a return ends a cluster.
 //! 2. **Round objects**: a cluster of at least five returns whose algebraic circle fit (Kåsa
-//!    1976) has a radius up to `max_fit_radius`, residuals within `fit_tolerance`, and its
-//!    centre beyond the returns, is one circle. Its radius is the largest distance from the
+//!    1976) has a radius up to `max_fit_radius`, residuals within `fit_tolerance`, its centre
+//!    beyond the returns and a chord (first to last return) of at least 1.5 radii (a cylinder
+//!    shows nearly its diameter; a gently curved wall fits a large circle with a short chord,
+//!    which would reach far beside the returns), is one circle. Its radius is the largest distance from the
 //!    centre to a return, so the circle holds everything seen of it.
 //! 3. **Walls**: any other cluster is cut into pieces of at most `chunk_length`; each piece is
-//!    the circle through its two ends whose centre lies a piece's length behind its middle,
-//!    on the chord's normal that points away from the sensor. It bulges at most 0.12 of its length in front of the returns
-//!    (`√1.25 − 1`), so it narrows a gap by less than an inflated disc would, and its radius
-//!    grows until every return of the piece is inside.
+//!    the circle through its two ends whose centre lies ¾ of a piece's length behind its
+//!    middle, on the chord's normal that points away from the sensor. It bulges 0.15 of its
+//!    length in front of the returns (`√(0.75² + 0.5²) − 0.75`, 3 cm for a 0.2 m piece), so it
+//!    narrows a gap by less than an inflated disc would, and reaches 0.33 m behind; its
+//!    radius grows until every return of the piece is inside.
 //! 4. **Velocities** ([`Tracker`]): round objects only. Walls are reported at rest: their
 //!    pieces are cut afresh each scan and their centres slide as the robot moves.
 //!
@@ -64,7 +67,7 @@ impl Default for PerceptionConfig {
             cluster_gap: 0.1,
             max_fit_radius: 1.0,
             fit_tolerance: 0.02,
-            chunk_length: 0.3,
+            chunk_length: 0.2,
             min_radius: 0.03,
             tracker: TrackerConfig::default(),
         }
@@ -218,12 +221,18 @@ fn fit_round(points: &[Vec2], origin: Vec2, cfg: &PerceptionConfig) -> Option<Ci
     let centre = mean + centre_rel;
     let rms = (points.iter().map(|p| ((p - centre).norm() - r).powi(2)).sum::<Real>() / n).sqrt();
     let beyond = (centre - origin).norm() > (mean - origin).norm();
-    if r > cfg.max_fit_radius || rms > cfg.fit_tolerance || !beyond {
+    // A real cylinder shows an arc whose chord is nearly its diameter; a gently curved wall
+    // fits a large circle with a short chord, which would reach far beside the returns.
+    let chord = (points[points.len() - 1] - points[0]).norm();
+    if r > cfg.max_fit_radius || rms > cfg.fit_tolerance || !beyond || chord < 1.5 * r {
         return None;
     }
     let radius = points.iter().map(|p| (p - centre).norm()).fold(r.max(cfg.min_radius), Real::max);
     Some(Circle { centre, radius, round: true })
 }
+
+/// How far behind a wall piece's middle its circle's centre lies, in piece lengths.
+const WALL_DEPTH: Real = 0.75;
 
 /// The circle of one wall piece (step 3 of the module docs).
 fn wall_piece(points: &[Vec2], origin: Vec2, min_radius: Real) -> Circle {
@@ -242,7 +251,7 @@ fn wall_piece(points: &[Vec2], origin: Vec2, min_radius: Real) -> Circle {
     if normal.dot(&seen) < 0.0 {
         normal = -normal;
     }
-    let centre = middle + normal * length;
+    let centre = middle + normal * (WALL_DEPTH * length);
     let radius = points.iter().map(|p| (p - centre).norm()).fold(min_radius, Real::max);
     Circle { centre, radius, round: false }
 }
