@@ -15,7 +15,10 @@ pub enum RobotModel {
     /// The disc of radius 0.27 m that moves in any direction.
     #[default]
     Holonomic,
-    /// A differential-drive Jackal (`world::DiffDrive`'s defaults), same footprint.
+    /// A differential-drive Jackal (`world::DiffDrive`'s defaults), same footprint, driving
+    /// forwards only: its lidar sees 270° ahead, and reversing into the blind spot behind
+    /// caused most of its collisions (BARN, DWA: 44% of worlds with reversing, 13.6%
+    /// without). The baseline's DWA also drives forwards (`min_vel_x` 0.1 m/s).
     Jackal,
 }
 
@@ -134,7 +137,7 @@ impl Condition {
                     s.robot.v_max = v;
                 }
                 if self.robot == RobotModel::Jackal {
-                    s.robot.drive = Drive::Differential(DiffDrive::default());
+                    s.robot.drive = Drive::Differential(DiffDrive { reverse: false, ..DiffDrive::default() });
                 }
                 let representation = match self.sensing {
                     SensingModel::Exact => None,
