@@ -114,12 +114,8 @@ struct BenchmarkOptions {
     v_max: Option<f64>,
 }
 
-/// The conditions to run: the file's (all, or those `--condition` names), or the one the
-/// `--robot`, `--sensing` and `--v-max` flags describe.
-fn chosen_conditions(
-    options: &BenchmarkOptions,
-    file: Vec<benchmarks::Condition>,
-) -> anyhow::Result<Vec<benchmarks::Condition>> {
+/// The condition the `--robot`, `--sensing` and `--v-max` flags describe, if any.
+fn custom_condition(options: &BenchmarkOptions) -> anyhow::Result<Option<benchmarks::Condition>> {
     if options.robot.is_some() || options.sensing.is_some() || options.v_max.is_some() {
         if !options.conditions.is_empty() {
             return Err(input("--condition: cannot be combined with --robot, --sensing or --v-max"));
@@ -137,8 +133,16 @@ fn chosen_conditions(
         c.v_max = options.v_max;
         c.name = "custom".into();
         // Written straight into --out, like the ideal condition.
-        return Ok(vec![c]);
+        return Ok(Some(c));
     }
+    Ok(None)
+}
+
+/// The conditions of the file to run: all, or those `--condition` names.
+fn chosen_conditions(
+    options: &BenchmarkOptions,
+    file: Vec<benchmarks::Condition>,
+) -> anyhow::Result<Vec<benchmarks::Condition>> {
     if options.conditions.is_empty() {
         return Ok(file);
     }
@@ -175,16 +179,31 @@ struct DynabarnArgs {
     options: BenchmarkOptions,
 }
 
-fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions) -> anyhow::Result<()> {
+/// The entrants and conditions of a benchmark run, checked before any world is read.
+struct Plan {
+    entrants: Vec<entrants::Entrant>,
+    conditions: Vec<benchmarks::Condition>,
+}
+
+fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan> {
+    let custom = custom_condition(options)?;
     let extra = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
     let file = options.entrants.clone().unwrap_or_else(|| entrants::default_file(name));
     let (all, conditions) = entrants::load_with_conditions(&file)?;
-    let conditions = chosen_conditions(options, conditions)?;
+    let conditions = match custom {
+        Some(c) => vec![c],
+        None => chosen_conditions(options, conditions)?,
+    };
     let mut chosen = entrants::select(all, &options.planners)?;
     for e in &mut chosen {
         e.settings.extend(&extra);
         e.blueprint().map_err(|err| input(format!("--set: {err:#}")))?;
     }
+    Ok(Plan { entrants: chosen, conditions })
+}
+
+fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions, plan: Plan) -> anyhow::Result<()> {
+    let Plan { entrants: chosen, conditions } = plan;
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
     io::prepare_output_dir(&out)?;
     if let Some(dir) = &options.export_scenarios {
@@ -435,13 +454,15 @@ fn barn(a: &BarnArgs) -> anyhow::Result<()> {
     let robot = BenchmarkRobot::default();
     let circles = a.worlds.clone().unwrap_or_else(|| benchmarks::default_file("barn/barn_circles.csv"));
     let paths = a.paths.clone().unwrap_or_else(|| benchmarks::default_file("barn/barn_optimal_paths.csv"));
-    benchmarks::load_barn(&circles, &paths, &robot).and_then(|w| benchmark("barn", &w, &a.options))
+    let plan = plan_benchmark("barn", &a.options)?;
+    benchmarks::load_barn(&circles, &paths, &robot).and_then(|w| benchmark("barn", &w, &a.options, plan))
 }
 
 fn dynabarn(a: &DynabarnArgs) -> anyhow::Result<()> {
     let robot = BenchmarkRobot::default();
     let keys = a.keyframes.clone().unwrap_or_else(|| benchmarks::default_file("dynabarn/dynabarn_keyframes.csv"));
-    benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options))
+    let plan = plan_benchmark("dynabarn", &a.options)?;
+    benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options, plan))
 }
 
 fn main() -> ExitCode {

@@ -262,7 +262,12 @@ fn condition_cases() -> Vec<Case> {
         bench_case("unknown robot", &["barn", "--robot", "segway"], &["--robot", "no robot is called \"segway\"", "jackal"]),
         bench_case("unknown sensing", &["dynabarn", "--sensing", "sonar"], &["--sensing", "no sensing is called \"sonar\"", "lidar-points"]),
         bench_case("bad top speed", &["dynabarn", "--robot", "jackal", "--v-max=-1"], &["--v-max", "must be a positive number of m/s, got -1"]),
-        bench_case("unknown condition", &["barn", "--condition", "rain"], &["--condition", "no condition is called \"rain\"", "challenge-full-speed"]),
+        Case {
+            title: "unknown condition",
+            file: Some(("entrants.json", std::fs::read_to_string(root().join("bench-scenarios/studies/barn_entrants.json")).unwrap())),
+            args: ["barn", "--entrants", "{file}", "--condition", "rain", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["--condition", "no condition is called \"rain\"", "challenge-full-speed"],
+        },
         Case {
             title: "condition naming an entrant the file does not have",
             file: Some(("entrants.json", serde_json::to_string_pretty(&entrants).unwrap())),

@@ -11,7 +11,11 @@
 //! Vendittelli 2002, §III): a planner's force `τ` gives the acceleration the holonomic robot
 //! would have, `a = M⁻¹(τ − N)` within `a_max`, and so the velocity it wants next,
 //! `u = v·e_θ + a·dt`. The point `P = p + ℓ·e_θ` moves at `Ṗ = v·e_θ + ℓω·e_⊥`, so
-//! `v = e_θ·u`, `ω = e_⊥·u / ℓ` make `P` move at `u` exactly while no limit binds. A velocity
+//! `v = e_θ·u`, `ω = e_⊥·u / ℓ` make `P` move at `u` exactly while no limit binds. The centre,
+//! though, moves along the heading: where `u` points well away from it, driving on would take
+//! the robot where the planner did not ask (beside obstacles the planner steers off), so `v`
+//! fades out with the angle between `u` and the heading, to nothing at `turn_in_place`
+//! (1 rad by default), where the robot only turns ([`adapt`]). A velocity
 //! planner's command reaches it through [`crate::velocity::VelocityControl`] first, whose
 //! dead-beat force makes `u` the commanded velocity. A planner that speaks `(v, ω)` itself
 //! (DWA) sets [`crate::Command::twist`] and bypasses the adapter.
@@ -35,12 +39,30 @@ pub fn unit(heading: Real) -> Vec2 {
     Vec2::new(c, s)
 }
 
-/// The adapter: the twist that moves the point `look_ahead` ahead of the axle at `wanted`.
+/// Feedback linearisation: the twist that moves the point `look_ahead` ahead of the axle at
+/// `wanted`.
 #[must_use]
 pub fn feedback_linearisation(heading: Real, wanted: Vec2, look_ahead: Real) -> Twist {
     let e = unit(heading);
     let n = Vec2::new(-e.y, e.x);
     Twist { v: e.dot(&wanted), omega: n.dot(&wanted) / look_ahead }
+}
+
+/// The adapter: feedback linearisation, with the speed along the heading faded out as the
+/// wanted velocity turns away from it, to nothing at `turn_in_place` (the centre moves along
+/// the heading, not along `wanted`: far from it, driving on would take the robot where the
+/// planner did not ask).
+#[must_use]
+pub fn adapt(heading: Real, wanted: Vec2, drive: &DiffDrive) -> Twist {
+    let mut t = feedback_linearisation(heading, wanted, drive.look_ahead);
+    let speed = wanted.norm();
+    if speed > 0.0 && drive.turn_in_place < std::f64::consts::PI {
+        let cos = (t.v / speed).clamp(-1.0, 1.0);
+        let limit = drive.turn_in_place.cos();
+        let fade = ((cos.abs() - limit) / (1.0 - limit)).clamp(0.0, 1.0);
+        t.v *= fade;
+    }
+    t
 }
 
 /// The twist a force `tau` asks for, through the adapter.
@@ -55,7 +77,7 @@ pub fn twist_for_force(
     dt: Real,
 ) -> Twist {
     let acc = crate::math::clamp_norm(inverse_inertia * (tau - params.body_force), params.a_max);
-    feedback_linearisation(heading, velocity + acc * dt, drive.look_ahead)
+    adapt(heading, velocity + acc * dt, drive)
 }
 
 /// `wanted` within the speed, turn-rate and rate limits, from `current`.

@@ -62,11 +62,15 @@ pub struct DiffDrive {
     pub look_ahead: Real,
     /// Whether the robot may drive backwards (down to `−v_max`).
     pub reverse: bool,
+    /// The adapter's turn-in-place angle, rad: where the wanted velocity is this far or more
+    /// from the heading, the robot only turns; nearer, its speed along the heading fades in
+    /// ([`crate::drive`]). `π` turns the fade off (plain feedback linearisation).
+    pub turn_in_place: Real,
 }
 
 impl Default for DiffDrive {
     fn default() -> Self {
-        DiffDrive { omega_max: 4.0, alpha_max: 25.0, look_ahead: 0.2, reverse: true }
+        DiffDrive { omega_max: 4.0, alpha_max: 25.0, look_ahead: 0.2, reverse: true, turn_in_place: 1.0 }
     }
 }
 

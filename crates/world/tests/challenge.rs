@@ -160,18 +160,40 @@ fn point_error<F: Fn(Real) -> (Vec2, Vec2)>(s: &Scenario, reference: F) -> Real 
 
 #[test]
 fn the_adapter_tracks_a_straight_and_a_circular_reference() {
-    // Straight: 1 m/s along y = 0.3, the robot starting off the line, facing it.
-    let s = jackal_scenario([-10.0, 0.0], 0.3);
-    let straight = point_error(&s, |t| (Vec2::new(-10.0 + t, 0.3), Vec2::new(1.0, 0.0)));
-    assert!(straight < 1e-3, "straight: {straight} m");
-    // A circle of radius 3 at 1 m/s (ω 1/3 rad/s), the robot starting at its edge.
+    // After 2 s, the point ahead of the axle stays within 1 mm of a straight and 2 mm of a
+    // circular reference (the fade of the speed with the heading error costs the last
+    // millimetre on the circle, where the heading lags the point's velocity by 3.8°); plain
+    // feedback linearisation (no fade) tracks both within 0.5 mm.
     let circle = |t: Real| {
         let a = t / 3.0;
         (Vec2::new(3.0 * a.sin(), 3.0 - 3.0 * a.cos()), Vec2::new(a.cos(), a.sin()))
     };
-    let s = jackal_scenario([-0.2, 0.0], 0.0);
-    let round = point_error(&s, circle);
-    assert!(round < 1e-3, "circle: {round} m");
+    for (turn_in_place, straight_bound, circle_bound) in [(1.0, 1e-3, 2e-3), (std::f64::consts::PI, 5e-4, 5e-4)] {
+        let drive = Drive::Differential(DiffDrive { turn_in_place, ..DiffDrive::default() });
+        // Straight: 1 m/s along y = 0.3, the robot starting off the line.
+        let mut s = jackal_scenario([-10.0, 0.0], 0.3);
+        s.robot.drive = drive;
+        let straight = point_error(&s, |t| (Vec2::new(-10.0 + t, 0.3), Vec2::new(1.0, 0.0)));
+        assert!(straight < straight_bound, "straight: {straight} m");
+        // A circle of radius 3 at 1 m/s (ω 1/3 rad/s), the robot starting at its edge.
+        let mut s = jackal_scenario([-0.2, 0.0], 0.0);
+        s.robot.drive = drive;
+        let round = point_error(&s, circle);
+        assert!(round < circle_bound, "circle: {round} m");
+    }
+}
+
+#[test]
+fn the_adapter_turns_in_place_when_asked_to_go_sideways() {
+    let d = DiffDrive::default();
+    // Asked to go at right angles to the heading: no speed along it, a left turn.
+    let t = drive::adapt(0.0, Vec2::new(0.0, 0.5), &d);
+    assert_eq!(t.v, 0.0);
+    assert!(t.omega > 0.0);
+    // Straight ahead: the full speed; half a turn-in-place angle off: some of it.
+    assert!((drive::adapt(0.0, Vec2::new(0.5, 0.0), &d).v - 0.5).abs() < 1e-15);
+    let half = drive::adapt(0.0, drive::unit(0.5) * 0.5, &d).v;
+    assert!(half > 0.0 && half < 0.5 * 0.5_f64.cos());
 }
 
 #[test]
@@ -179,7 +201,7 @@ fn the_unicycle_respects_its_limits() {
     let mut s = jackal_scenario([0.0, 0.0], 0.0);
     s.robot.a_max = 2.0;
     s.target.position = [0.0, 10.0];
-    let d = DiffDrive { omega_max: 1.0, alpha_max: 2.0, look_ahead: 0.2, reverse: false };
+    let d = DiffDrive { omega_max: 1.0, alpha_max: 2.0, look_ahead: 0.2, reverse: false, turn_in_place: 1.0 };
     s.robot.drive = Drive::Differential(d);
     let mut planner = world::planner::StraightLine;
     let mut trace = Trace::new();
