@@ -13,12 +13,14 @@
 //! ```
 
 mod rollout;
+mod unicycle;
 
 use serde::{Deserialize, Serialize};
 use world::config::{self, ConfigError};
 use world::{CommandFlags, FlagName, Observation, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
 
 pub use rollout::{closest_approach, first_contact, Rollout};
+pub use unicycle::ARC_CHORDS;
 
 /// The flags of this planner's steps.
 pub mod flags {
@@ -74,6 +76,11 @@ pub struct DwaConfig {
     pub safety_margin: Real,
     pub predict_obstacles: bool,
     pub reject: Reject,
+    /// For a differential-drive robot: sample `(v, ω)` on arcs (`true`, Fox et al.'s own
+    /// setting) or a velocity in the plane, through the world's adapter (`false`).
+    pub native_twist: bool,
+    /// Samples of `v` and of `ω` in the window of a differential-drive robot.
+    pub twist_samples: [u32; 2],
 }
 
 impl Default for DwaConfig {
@@ -92,6 +99,8 @@ impl Default for DwaConfig {
             safety_margin: 0.0,
             predict_obstacles: true,
             reject: Reject::Braking,
+            native_twist: true,
+            twist_samples: [6, 20],
         }
     }
 }
@@ -115,6 +124,12 @@ impl DwaConfig {
             config::non_negative(name, w)?;
         }
         config::positive("clearance_range", self.clearance_range)?;
+        if self.twist_samples.iter().any(|n| !(1..=200).contains(n)) {
+            return Err(ConfigError::new(
+                "twist_samples",
+                format!("each must lie in [1, 200], got {:?}", self.twist_samples),
+            ));
+        }
         if let Some(i) = self.inflation {
             config::positive("inflation.radius", i.radius)?;
             config::non_negative("inflation.scaling", i.scaling)?;
@@ -134,6 +149,17 @@ struct Near {
     contact: Real,
     /// The obstacle's radius (for the clearance term, from the robot's centre).
     radius: Real,
+}
+
+/// A sample's motion, as the score reads it.
+#[derive(Debug, Clone, Copy)]
+struct Motion {
+    /// Where the rollout ends.
+    end: Vec2,
+    /// Where the robot would stop, braking after one window, and which way it moves there.
+    stop: Vec2,
+    direction: Vec2,
+    speed: Real,
 }
 
 /// What the planner chose in its last step, for tests and figures.
@@ -231,16 +257,24 @@ impl Dwa {
     fn score(&self, obs: &Observation<'_>, v: Vec2, rollout: &Rollout) -> Real {
         let c = &self.config;
         let end = obs.robot.position + v * c.horizon;
-        let to_target = obs.target.position - end;
         // Fox et al.'s heading: seen from where the robot would stop, braking at a_max after
         // one window (the horizon's end overshoots a near target at speed).
         let stop = obs.robot.position + v * (c.window_time + v.norm() / (2.0 * obs.limits.a_max));
+        self.score_motion(obs, Motion { end, stop, direction: v, speed: v.norm() }, rollout)
+    }
+
+    /// The score of a motion: where it ends, where and facing which way it would stop, and
+    /// its speed.
+    fn score_motion(&self, obs: &Observation<'_>, m: Motion, rollout: &Rollout) -> Real {
+        let c = &self.config;
+        let Motion { end, stop, direction, speed: v_norm } = m;
+        let to_target = obs.target.position - end;
         let to_target_stop = obs.target.position - stop;
         // A robot at rest has no heading: a velocity of a few ulps must not count as one
         // pointing at the target.
-        let moving = v.norm() > 1e-9 * obs.limits.v_max;
+        let moving = v_norm > 1e-9 * obs.limits.v_max;
         let heading = if moving && to_target_stop.norm_squared() > 0.0 {
-            v.angle(&to_target_stop)
+            direction.angle(&to_target_stop)
         } else if to_target_stop.norm_squared() > 0.0 {
             std::f64::consts::FRAC_PI_2
         } else {
@@ -250,13 +284,13 @@ impl Dwa {
         // stop at the target (else at speed it flies past the target and never turns back).
         let d = (obs.target.position - obs.robot.position).norm();
         let wanted = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
-        let speed = (wanted - v.norm()).abs() / obs.limits.v_max;
+        let speed = (wanted - v_norm).abs() / obs.limits.v_max;
         let clearance = match c.inflation {
             // Fox et al.'s clearance is the way to the first contact; PythonRobotics' the
             // closest approach.
             None if c.reject == Reject::Braking => {
                 let way = if rollout.time_to_contact.is_finite() {
-                    rollout.time_to_contact * v.norm()
+                    rollout.time_to_contact * v_norm
                 } else {
                     c.clearance_range
                 };
@@ -372,9 +406,15 @@ impl VelocityPlanner for Dwa {
     }
 
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
+        if let (world::Drive::Differential(d), true) = (obs.limits.drive, self.config.native_twist) {
+            let (twist, _, found) = self.choose_twist(obs, &d);
+            let flags = if found { CommandFlags::NONE } else { flags::NO_ADMISSIBLE };
+            let velocity = world::drive::unit(obs.robot.heading) * twist.v;
+            return VelocityCommand { velocity, flags, twist: Some(twist) };
+        }
         let (choice, found) = self.choose(obs);
         let flags = if found { CommandFlags::NONE } else { flags::NO_ADMISSIBLE };
-        VelocityCommand { velocity: choice.velocity, flags }
+        VelocityCommand { velocity: choice.velocity, flags, twist: None }
     }
 
     fn ranges(&self) -> Ranges {

@@ -63,6 +63,24 @@ impl Rollout {
     /// scores that do not read it skip it).
     #[inline]
     pub fn add_with(&mut self, d0: Vec2, w: Vec2, contact: Real, radius: Real, horizon: Real, surface: bool) {
+        self.add_segment(d0, w, contact, radius, horizon, 0.0, surface);
+    }
+
+    /// [`Rollout::add_with`] for one piece of a rollout that starts `start` seconds in and
+    /// lasts `duration`: `d0` and `w` are the offset and relative velocity over that piece.
+    #[inline]
+    #[allow(clippy::too_many_arguments)] // the closed form's inputs, each a number of its own
+    pub fn add_segment(
+        &mut self,
+        d0: Vec2,
+        w: Vec2,
+        contact: Real,
+        radius: Real,
+        duration: Real,
+        start: Real,
+        surface: bool,
+    ) {
+        let horizon = duration;
         let ww = w.norm_squared();
         let t = if ww > 0.0 { (-d0.dot(&w) / ww).clamp(0.0, horizon) } else { 0.0 };
         let closest2 = (d0 + w * t).norm_squared();
@@ -74,8 +92,8 @@ impl Rollout {
         }
         if closest2 <= contact * contact {
             if let Some(t) = first_contact(d0, w, contact, horizon) {
-                self.time_to_contact = self.time_to_contact.min(t);
-                if t == 0.0 {
+                self.time_to_contact = self.time_to_contact.min(start + t);
+                if start + t == 0.0 {
                     let n = d0.norm();
                     let rate = if n > 0.0 { d0.dot(&w) / n } else { 0.0 };
                     self.separation_rate = self.separation_rate.min(rate);

@@ -220,7 +220,7 @@ impl VelocityPlanner for Orca {
     }
 
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
-        VelocityCommand { velocity: self.avoiding_velocity(obs), flags: world::CommandFlags::NONE }
+        VelocityCommand { velocity: self.avoiding_velocity(obs), flags: world::CommandFlags::NONE, twist: None }
     }
 
     fn ranges(&self) -> Ranges {

@@ -97,6 +97,8 @@ pub struct RobotParams {
     pub a_max: Real,
     /// Largest control force the actuators can give, N.
     pub tau0: Real,
+    /// How the robot moves; a planner that can command `(v, ω)` itself reads it.
+    pub drive: Drive,
 }
 
 impl RobotParams {
@@ -112,6 +114,7 @@ impl RobotParams {
             v_max: 4.0,
             a_max: 5.0,
             tau0: 5.0,
+            drive: Drive::Holonomic,
         }
     }
 }
@@ -161,6 +164,7 @@ impl RobotSpec {
             v_max: self.v_max,
             a_max: self.a_max,
             tau0: self.tau0.unwrap_or(self.mass * self.a_max),
+            drive: self.drive,
         }
     }
 

@@ -29,6 +29,9 @@ pub struct VelocityCommand {
     /// The velocity the planner wants, m/s.
     pub velocity: Vec2,
     pub flags: CommandFlags,
+    /// For a differential-drive robot, the `(v, ω)` the planner chose itself; `None` lets the
+    /// world's adapter take `velocity` ([`crate::drive`]).
+    pub twist: Option<crate::drive::Twist>,
 }
 
 /// A planner that commands a velocity; see the module docs for how it reaches the robot.
@@ -112,7 +115,7 @@ impl<P: VelocityPlanner> Planner for VelocityControl<P> {
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         let want = self.inner.velocity(obs);
         let tau = tracking_force(obs.limits, obs.robot.velocity, want.velocity, self.time_constant, obs.dt);
-        Command { tau, flags: want.flags, twist: None }
+        Command { tau, flags: want.flags, twist: want.twist }
     }
     fn ranges(&self) -> Ranges {
         self.inner.ranges()

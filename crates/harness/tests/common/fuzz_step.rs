@@ -48,7 +48,7 @@ pub fn check_planner_step(data: &[u8]) {
     if !(mass * a_max).is_finite() {
         return;
     }
-    let limits = RobotParams { radius, mass, inertia: world::Mat2::identity() * mass, body_force: Vec2::zeros(), v_max, a_max, tau0: mass * a_max };
+    let limits = RobotParams { radius, mass, inertia: world::Mat2::identity() * mass, body_force: Vec2::zeros(), v_max, a_max, tau0: mass * a_max, drive: world::Drive::Holonomic };
     let field = Field { left: x0, bottom: y0, right: x0 + w, top: y0 + h };
     if !(field.right.is_finite() && field.top.is_finite()) {
         return;
