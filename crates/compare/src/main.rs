@@ -212,8 +212,7 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
             io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
         }
     }
-    let (overall, side_by_side) =
-        benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, !options.quiet)?;
+    let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, !options.quiet)?;
     if !options.quiet {
         print!("{overall}");
         if conditions.len() > 1 {

@@ -259,13 +259,30 @@ fn condition_cases() -> Vec<Case> {
     let lidar = GOOD.replacen("\"dt\"", r#""sensing": {"lidar": {"sensor": {"beams": 1}}}, "dt""#, 1);
     let drive = GOOD.replacen("\"v_max\"", r#""drive": {"differential": {"omega_max": 0}}, "v_max""#, 1);
     vec![
-        bench_case("unknown robot", &["barn", "--robot", "segway"], &["--robot", "no robot is called \"segway\"", "jackal"]),
-        bench_case("unknown sensing", &["dynabarn", "--sensing", "sonar"], &["--sensing", "no sensing is called \"sonar\"", "lidar-points"]),
-        bench_case("bad top speed", &["dynabarn", "--robot", "jackal", "--v-max=-1"], &["--v-max", "must be a positive number of m/s, got -1"]),
+        bench_case(
+            "unknown robot",
+            &["barn", "--robot", "segway"],
+            &["--robot", "no robot is called \"segway\"", "jackal"],
+        ),
+        bench_case(
+            "unknown sensing",
+            &["dynabarn", "--sensing", "sonar"],
+            &["--sensing", "no sensing is called \"sonar\"", "lidar-points"],
+        ),
+        bench_case(
+            "bad top speed",
+            &["dynabarn", "--robot", "jackal", "--v-max=-1"],
+            &["--v-max", "must be a positive number of m/s, got -1"],
+        ),
         Case {
             title: "unknown condition",
-            file: Some(("entrants.json", std::fs::read_to_string(root().join("bench-scenarios/studies/barn_entrants.json")).unwrap())),
-            args: ["barn", "--entrants", "{file}", "--condition", "rain", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            file: Some((
+                "entrants.json",
+                std::fs::read_to_string(root().join("bench-scenarios/studies/barn_entrants.json")).unwrap(),
+            )),
+            args: ["barn", "--entrants", "{file}", "--condition", "rain", "--out", "{dir}/out", "--quiet"]
+                .map(String::from)
+                .to_vec(),
             expect: &["--condition", "no condition is called \"rain\"", "challenge-full-speed"],
         },
         Case {
@@ -275,7 +292,11 @@ fn condition_cases() -> Vec<Case> {
             expect: &["entrants.json", "conditions[0].entrants", "no entrant is called \"nobody\""],
         },
         scenario_case("lidar with one beam", lidar, &["sensing.lidar.sensor.beams", "must lie in [2, 100000], got 1"]),
-        scenario_case("unicycle that cannot turn", drive, &["robot.drive.differential.omega_max", "must be positive, got 0"]),
+        scenario_case(
+            "unicycle that cannot turn",
+            drive,
+            &["robot.drive.differential.omega_max", "must be positive, got 0"],
+        ),
     ]
 }
 
@@ -347,8 +368,12 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
          case's folder. Regenerate with `UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input`.\n\n\
          | case | message |\n|---|---|\n",
     );
-    let all: Vec<Case> =
-        cases().into_iter().chain(settle_and_readings_cases()).chain(planner_setting_cases()).chain(condition_cases()).collect();
+    let all: Vec<Case> = cases()
+        .into_iter()
+        .chain(settle_and_readings_cases())
+        .chain(planner_setting_cases())
+        .chain(condition_cases())
+        .collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     for (i, case) in all.iter().enumerate() {
         let dir = tmp.path().join(format!("case{i:02}"));

@@ -80,7 +80,13 @@ impl Dwa {
         let (v_lo, v_hi) = ((v0 - dv).max(v_low), (v0 + dv).min(obs.limits.v_max));
         let (w_lo, w_hi) = ((w0 - dw).max(-d.omega_max), (w0 + dw).min(d.omega_max));
         let [nv, nw] = c.twist_samples;
-        let at = |lo: Real, hi: Real, i: u32, n: u32| if n > 1 { lo + (hi - lo) * Real::from(i) / Real::from(n - 1) } else { 0.5 * (lo + hi) };
+        let at = |lo: Real, hi: Real, i: u32, n: u32| {
+            if n > 1 {
+                lo + (hi - lo) * Real::from(i) / Real::from(n - 1)
+            } else {
+                0.5 * (lo + hi)
+            }
+        };
         let mut best: Option<(Twist, Choice)> = None;
         let mut fallback = (Real::NEG_INFINITY, Real::NEG_INFINITY, Twist::default(), Vec2::zeros());
         let (mut samples, mut admissible) = (0, 0);
@@ -104,10 +110,8 @@ impl Dwa {
             }
         }
         let found = best.is_some();
-        let (twist, mut choice) = best.unwrap_or((
-            fallback.2,
-            Choice { velocity: fallback.3, cost: Real::INFINITY, samples: 0, admissible: 0 },
-        ));
+        let (twist, mut choice) = best
+            .unwrap_or((fallback.2, Choice { velocity: fallback.3, cost: Real::INFINITY, samples: 0, admissible: 0 }));
         choice.samples = samples;
         choice.admissible = admissible;
         self.last = choice;

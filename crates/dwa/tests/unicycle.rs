@@ -68,7 +68,11 @@ fn an_arc_rollout_finds_the_contact_on_the_arc() {
         match dense {
             // The chords with their sagitta margin never find the contact late, and find it
             // at most the time the margin takes to cross early.
-            Some(t) => assert!(r.time_to_contact <= t + 1e-3 && r.time_to_contact >= t - 0.05, "{twist:?}: {} vs {t}", r.time_to_contact),
+            Some(t) => assert!(
+                r.time_to_contact <= t + 1e-3 && r.time_to_contact >= t - 0.05,
+                "{twist:?}: {} vs {t}",
+                r.time_to_contact
+            ),
             None => {
                 let closest = (0..=30_000)
                     .map(|i| (drive::along_arc(p0, h0, twist, 3.0 * i as Real / 30_000.0) - centre).norm())

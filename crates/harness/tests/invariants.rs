@@ -182,18 +182,24 @@ fn degenerate_states_give_finite_commands() {
         field: &field,
         path: &[],
     };
-    let on_boundary =
-        Observation { robot: RobotState { position: Vec2::new(1.5, 2.0), velocity: Vec2::new(1.0, 0.0), ..RobotState::default() }, ..base };
-    let same_velocity =
-        Observation { robot: RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::new(0.5, 0.0), ..RobotState::default() }, ..base };
+    let on_boundary = Observation {
+        robot: RobotState { position: Vec2::new(1.5, 2.0), velocity: Vec2::new(1.0, 0.0), ..RobotState::default() },
+        ..base
+    };
+    let same_velocity = Observation {
+        robot: RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::new(0.5, 0.0), ..RobotState::default() },
+        ..base
+    };
     let at_target = Observation {
         robot: RobotState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros(), ..RobotState::default() },
         step: 0,
         obstacles: &[],
         ..base
     };
-    let on_centre =
-        Observation { robot: RobotState { position: Vec2::new(2.0, 2.0), velocity: Vec2::new(1.0, 1.0), ..RobotState::default() }, ..base };
+    let on_centre = Observation {
+        robot: RobotState { position: Vec2::new(2.0, 2.0), velocity: Vec2::new(1.0, 1.0), ..RobotState::default() },
+        ..base
+    };
     // The attraction and a repulsion in exact balance on the symmetry line, at rest.
     let pocket = [
         ObstacleState { position: Vec2::new(2.1, 1.5), velocity: Vec2::zeros(), radius: 0.5 },

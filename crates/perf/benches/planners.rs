@@ -57,7 +57,9 @@ fn lidar(c: &mut Criterion) {
     let mut g = c.benchmark_group("lidar");
     let mut lidar = Lidar::new(LidarConfig::default());
     let mut scan = Scan::default();
-    g.bench_function(format!("scan-720/barn-{}", w.id), |b| b.iter(|| lidar.scan(start, heading, &obstacles, &mut scan)));
+    g.bench_function(format!("scan-720/barn-{}", w.id), |b| {
+        b.iter(|| lidar.scan(start, heading, &obstacles, &mut scan))
+    });
     let mut perception = Perception::new(PerceptionConfig::default());
     let mut out = Vec::new();
     g.bench_function(format!("perceive-circles/barn-{}", w.id), |b| {

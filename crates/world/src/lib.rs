@@ -50,11 +50,11 @@ pub mod sim;
 pub mod velocity;
 
 pub use config::ConfigError;
+pub use drive::Twist;
 pub use field::Field;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
 pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges};
-pub use drive::Twist;
 pub use robot::{DiffDrive, Drive, RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
 pub use sensing::Sensing;

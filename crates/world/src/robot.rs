@@ -187,6 +187,6 @@ impl RobotSpec {
     #[must_use]
     pub fn start_state(&self) -> RobotState {
         let heading = self.heading.unwrap_or(0.0);
-        RobotState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity), heading, yaw_rate: 0.0, ..RobotState::default() }
+        RobotState { position: Vec2::from(self.position), velocity: Vec2::from(self.velocity), heading, yaw_rate: 0.0 }
     }
 }

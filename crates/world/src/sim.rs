@@ -9,11 +9,11 @@
 //! 5. collision is checked over the whole step, then completion.
 
 use crate::collision::RelativeMotion;
+use crate::drive::{self, Twist};
 use crate::field::Field;
 use crate::math::{clamp_norm, is_finite, scaled_norm, Mat2, Real, Vec2};
 use crate::obstacle::{ObstacleState, TargetState};
 use crate::planner::{Command, CommandFlags, CompletionRule, Observation, Planner};
-use crate::drive::{self, Twist};
 use crate::robot::{DiffDrive, Drive, RobotParams, RobotState};
 use crate::scenario::Scenario;
 use crate::sensing::{Sensing, Sensor};

@@ -4,7 +4,7 @@
 use world::drive::{self, arc_min_distance, feedback_linearisation, integrate, Twist};
 use world::sensing::{Lidar, LidarConfig, LidarSensing, Perception, PerceptionConfig, Representation, Scan};
 use world::{
-    Command, DiffDrive, Drive, ObstacleSpec, ObstacleState, Observation, Outcome, Planner, Real, Scenario, Sensing,
+    Command, DiffDrive, Drive, Observation, ObstacleSpec, ObstacleState, Outcome, Planner, Real, Scenario, Sensing,
     SimConfig, Simulator, Trace, Vec2,
 };
 
@@ -15,7 +15,8 @@ fn obstacle(x: Real, y: Real, r: Real) -> ObstacleState {
 #[test]
 fn a_known_scan_of_a_known_world_equals_the_analytic_ranges() {
     // Sensor at the origin facing +x, 9 beams over 180°: -90°, -67.5°, ..., 90°.
-    let config = LidarConfig { beams: 9, fov: std::f64::consts::PI, noise: 0.0, range_max: 10.0, ..LidarConfig::default() };
+    let config =
+        LidarConfig { beams: 9, fov: std::f64::consts::PI, noise: 0.0, range_max: 10.0, ..LidarConfig::default() };
     let lidar = Lidar::new(config);
     // A circle straight ahead at 3 m, radius 0.5: the middle beam hits at 2.5 m; one on the
     // left (90°) at 2 m, radius 1: hit at 1 m; one behind, unseen; one beyond range.
@@ -42,7 +43,8 @@ fn a_known_scan_of_a_known_world_equals_the_analytic_ranges() {
 #[test]
 fn noise_and_dropout_are_seeded_and_bounded() {
     let config = LidarConfig { noise: 0.01, dropout: 0.25, seed: 7, ..LidarConfig::default() };
-    let world: Vec<ObstacleState> = (0..40).map(|k| obstacle(3.0 * (k as Real).cos(), 3.0 * (k as Real).sin(), 0.4)).collect();
+    let world: Vec<ObstacleState> =
+        (0..40).map(|k| obstacle(3.0 * (k as Real).cos(), 3.0 * (k as Real).sin(), 0.4)).collect();
     let (mut a, mut b) = (Lidar::new(config), Lidar::new(config));
     let (mut sa, mut sb, mut exact) = (Scan::default(), Scan::default(), Scan::default());
     a.scan(Vec2::zeros(), 0.3, &world, &mut sa);

@@ -297,14 +297,7 @@ impl Scenario {
         if let Some(t) = r.tau0 {
             positive("robot.tau0", t)?;
         }
-        if let Some(h) = r.heading {
-            finite("robot.heading", h)?;
-        }
-        if let crate::robot::Drive::Differential(d) = &r.drive {
-            positive("robot.drive.differential.omega_max", d.omega_max)?;
-            positive("robot.drive.differential.alpha_max", d.alpha_max)?;
-            positive("robot.drive.differential.look_ahead", d.look_ahead)?;
-        }
+        validate_drive(r)?;
         self.sensing.validate().map_err(|e| E::invalid(format!("sensing.{}", e.field), e.problem))?;
         let start = Vec2::from(r.position);
         let speed = Vec2::from(r.velocity).norm();
@@ -408,6 +401,26 @@ fn number_array_end(bytes: &[u8], start: usize) -> Option<usize> {
         }
     }
     None
+}
+
+/// The start heading and the differential drive's limits.
+fn validate_drive(r: &RobotSpec) -> Result<(), ScenarioError> {
+    if let Some(h) = r.heading {
+        finite("robot.heading", h)?;
+    }
+    if let crate::robot::Drive::Differential(d) = &r.drive {
+        positive("robot.drive.differential.omega_max", d.omega_max)?;
+        positive("robot.drive.differential.alpha_max", d.alpha_max)?;
+        positive("robot.drive.differential.look_ahead", d.look_ahead)?;
+        let t = d.turn_in_place;
+        if !(t > 0.0 && t <= std::f64::consts::PI) {
+            return Err(ScenarioError::invalid(
+                "robot.drive.differential.turn_in_place",
+                format!("must lie in (0, π] rad, got {t}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn finite(field: &str, x: Real) -> Result<(), ScenarioError> {

@@ -214,7 +214,7 @@ fn fit_round(points: &[Vec2], origin: Vec2, cfg: &PerceptionConfig) -> Option<Ci
     let f = -sz / n;
     let centre_rel = Vec2::new(-0.5 * d, -0.5 * e);
     let r2 = centre_rel.norm_squared() - f;
-    if !(r2 > 0.0) {
+    if r2.is_nan() || r2 <= 0.0 {
         return None;
     }
     let r = r2.sqrt();
