@@ -265,6 +265,9 @@ impl Dwa {
 
     /// The score of a motion: where it ends, where and facing which way it would stop, and
     /// its speed.
+    // Always inlined: called once per sample, a call with the motion spilled to the stack
+    // costs the one-obstacle step a sixth more instructions (the perf gate's step/dwa/1).
+    #[inline(always)]
     fn score_motion(&self, obs: &Observation<'_>, m: Motion, rollout: &Rollout) -> Real {
         let c = &self.config;
         let Motion { end, stop, direction, speed: v_norm } = m;
