@@ -371,6 +371,7 @@ fn bench_lidar(md: &mut String) -> anyhow::Result<()> {
     writeln!(md, "\n## The lidar (criterion median)\n\nBARN world 1 from its start, facing the goal: 301 cylinders, 720 beams over 270°, noise on.\n")?;
     writeln!(md, "| what | time | target | |\n|---|---:|---|---|")?;
     writeln!(md, "| one scan | {} | ≤ 20 µs | {} |", us(scan), verdict(scan.is_some_and(|t| t <= 20_000.0)))?;
+    writeln!(md, "| of which the exact casting (no noise) | {} | | |", us(criterion_median("lidar/exact-720/barn-1")))?;
     writeln!(md, "| its perception (clusters, circles, tracks) | {} | | |", us(perceive))?;
     Ok(())
 }

@@ -60,6 +60,10 @@ fn lidar(c: &mut Criterion) {
     g.bench_function(format!("scan-720/barn-{}", w.id), |b| {
         b.iter(|| lidar.scan(start, heading, &obstacles, &mut scan))
     });
+    g.bench_function(format!("exact-720/barn-{}", w.id), |b| {
+        b.iter(|| lidar.exact(start, heading, &obstacles, &mut scan))
+    });
+    lidar.scan(start, heading, &obstacles, &mut scan);
     let mut perception = Perception::new(PerceptionConfig::default());
     let mut out = Vec::new();
     g.bench_function(format!("perceive-circles/barn-{}", w.id), |b| {
