@@ -14,6 +14,7 @@ use harness::{episode, io};
 use reports::columns::{metric_cells, trace_csv, METRIC_COLUMNS};
 use reports::plot;
 use reports::table::{Cell, Exporter, Markdown, Table};
+use studies::benchmarks::plan::{ArgStyle, Plan, Request};
 use studies::benchmarks::{self, entrants, BenchmarkRobot};
 use studies::chapter8::{self, claims};
 use world::SimConfig;
@@ -114,50 +115,6 @@ struct BenchmarkOptions {
     v_max: Option<f64>,
 }
 
-/// The condition the `--robot`, `--sensing` and `--v-max` flags describe, if any.
-fn custom_condition(options: &BenchmarkOptions) -> anyhow::Result<Option<benchmarks::Condition>> {
-    if options.robot.is_some() || options.sensing.is_some() || options.v_max.is_some() {
-        if !options.conditions.is_empty() {
-            return Err(input("--condition: cannot be combined with --robot, --sensing or --v-max"));
-        }
-        let robot: benchmarks::RobotModel =
-            options.robot.as_deref().unwrap_or("holonomic").parse().map_err(|m| input(format!("--robot: {m}")))?;
-        let sensing: benchmarks::SensingModel =
-            options.sensing.as_deref().unwrap_or("exact").parse().map_err(|m| input(format!("--sensing: {m}")))?;
-        let mut c = benchmarks::Condition::ideal();
-        c.robot = robot;
-        c.sensing = sensing;
-        if let Some(v) = options.v_max.filter(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(input(format!("--v-max: must be a positive number of m/s, got {v}")));
-        }
-        c.v_max = options.v_max;
-        c.name = "custom".into();
-        // Written straight into --out, like the ideal condition.
-        return Ok(Some(c));
-    }
-    Ok(None)
-}
-
-/// The conditions of the file to run: all, or those `--condition` names.
-fn chosen_conditions(
-    options: &BenchmarkOptions,
-    file: Vec<benchmarks::Condition>,
-) -> anyhow::Result<Vec<benchmarks::Condition>> {
-    if options.conditions.is_empty() {
-        return Ok(file);
-    }
-    options
-        .conditions
-        .iter()
-        .map(|n| {
-            file.iter().find(|c| c.name == *n).cloned().ok_or_else(|| {
-                let names: Vec<&str> = file.iter().map(|c| c.name.as_str()).collect();
-                input(format!("--condition: no condition is called {n:?} ({})", names.join(", ")))
-            })
-        })
-        .collect()
-}
-
 #[derive(Debug, clap::Args)]
 struct BarnArgs {
     /// The worlds' cylinders, CSV with columns world,x,y,r.
@@ -180,26 +137,19 @@ struct DynabarnArgs {
 }
 
 /// The entrants and conditions of a benchmark run, checked before any world is read.
-struct Plan {
-    entrants: Vec<entrants::Entrant>,
-    conditions: Vec<benchmarks::Condition>,
-}
-
 fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan> {
-    let custom = custom_condition(options)?;
-    let extra = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
-    let file = options.entrants.clone().unwrap_or_else(|| entrants::default_file(name));
-    let (all, conditions) = entrants::load_with_conditions(&file)?;
-    let conditions = match custom {
-        Some(c) => vec![c],
-        None => chosen_conditions(options, conditions)?,
-    };
-    let mut chosen = entrants::select(all, &options.planners)?;
-    for e in &mut chosen {
-        e.settings.extend(&extra);
-        e.blueprint().map_err(|err| input(format!("--set: {err:#}")))?;
+    let settings = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
+    Request {
+        entrants: options.entrants.clone().unwrap_or_else(|| entrants::default_file(name)),
+        planners: options.planners.clone(),
+        settings,
+        conditions: options.conditions.clone(),
+        robot: options.robot.clone(),
+        sensing: options.sensing.clone(),
+        v_max: options.v_max,
+        style: ArgStyle::Cli,
     }
-    Ok(Plan { entrants: chosen, conditions })
+    .plan()
 }
 
 fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions, plan: Plan) -> anyhow::Result<()> {
@@ -212,7 +162,11 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
             io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
         }
     }
-    let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, !options.quiet)?;
+    let run = harness::executor::Options {
+        progress: (!options.quiet).then(|| name.to_string()),
+        ..harness::executor::Options::default()
+    };
+    let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, &run)?;
     if !options.quiet {
         print!("{overall}");
         if conditions.len() > 1 {
@@ -277,6 +231,7 @@ fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         resume: args.resume,
         batch: args.batch,
         progress: true,
+        monitor: None,
     };
     let outcome = studies::sweep::run(&sweep, &opts)?;
     if !args.quiet {
@@ -393,13 +348,8 @@ fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(
     };
     label.guided |= args.guided || args.planner.guided;
     let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
-    label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
-    let own = scenario.settings.get(label.id.as_str());
-    label
-        .resolve(own)
-        .map_err(|e| input(format!("{}: field `settings.{}`: {e}", args.scenario.display(), label.id)))?;
-    let blueprint =
-        label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("--set: {e}")))?;
+    let source = args.scenario.display().to_string();
+    let blueprint = harness::registry::resolve_for_scenario(label, scenario, &source, &extra, "--set")?;
     Ok((label, blueprint))
 }
 

@@ -10,6 +10,8 @@
 use std::borrow::Cow;
 use std::io::IsTerminal;
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
 
 use anyhow::Context;
 use rayon::prelude::*;
@@ -74,13 +76,48 @@ pub struct Options {
     pub batch: u64,
     /// A progress bar on stderr (shown only on a terminal), with this label.
     pub progress: Option<String>,
+    /// Counts finished episodes and can stop the run, for a caller on another thread (the
+    /// Python package's progress bar and its Ctrl-C).
+    pub monitor: Option<Arc<Monitor>>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { threads: None, batch: 2048, progress: None }
+        Options { threads: None, batch: 2048, progress: None, monitor: None }
     }
 }
+
+/// What another thread can see of a run, and how it stops one: the episodes finished so far,
+/// and a flag that makes every job not yet started fail with [`Interrupted`].
+#[derive(Debug, Default)]
+pub struct Monitor {
+    done: AtomicU64,
+    stop: AtomicBool,
+}
+
+impl Monitor {
+    /// Episodes finished so far (in any order; the sink sees them in job order later).
+    #[must_use]
+    pub fn done(&self) -> u64 {
+        self.done.load(Ordering::Relaxed)
+    }
+
+    /// Asks the run to stop: the batch under way fails before its checkpoint, so a
+    /// checkpointing sink keeps exactly the batches before it (a sweep resumes from there).
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    #[must_use]
+    pub fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
+
+/// The error of a run that its [`Monitor`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("interrupted")]
+pub struct Interrupted;
 
 /// Runs one job with a thread's reusable buffers.
 pub fn run_job(job: &Job<'_>, trace: &mut Trace, workspace: &mut MetricsWorkspace, index: u64) -> Episode {
@@ -133,10 +170,17 @@ pub fn execute<J: Jobs + ?Sized>(
             .map(|i| {
                 // One trace and one metrics workspace (FFT plans, buffers) per worker thread,
                 // kept across batches: rayon's `map_init` would make them anew for every split.
-                BUFFERS.with(|b| {
+                if options.monitor.as_ref().is_some_and(|m| m.stopped()) {
+                    return Err(anyhow::Error::new(Interrupted));
+                }
+                let episode = BUFFERS.with(|b| {
                     let (trace, ws) = &mut *b.borrow_mut();
                     jobs.job(i).map(|job| run_job(&job, trace, ws, i))
-                })
+                });
+                if let Some(m) = &options.monitor {
+                    m.done.fetch_add(1, Ordering::Relaxed);
+                }
+                episode
             })
             .collect()
     };

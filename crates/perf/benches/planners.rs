@@ -115,6 +115,7 @@ fn sweeps(c: &mut Criterion) {
                     resume: false,
                     batch: 2048,
                     progress: false,
+                    monitor: None,
                 };
                 studies::sweep::run(&sweep, &opts).unwrap()
             })

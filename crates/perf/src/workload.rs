@@ -145,6 +145,7 @@ pub fn sweep(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
         resume: false,
         batch: 2048,
         progress: false,
+        monitor: None,
     };
     studies::sweep::run(&sweep, &opts)?;
     let episodes = std::fs::read_to_string(out.join("episodes.csv"))?;

@@ -12,10 +12,16 @@ use serde::de::DeserializeOwned;
 /// and the field.
 pub fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
     let text = io::read_text(path)?;
+    parse_json(&text, path)
+}
+
+/// Parses `text`, which came from `path` (or what stands for it in messages), with the errors
+/// of [`read_json`].
+pub fn parse_json<T: DeserializeOwned>(text: &str, path: &Path) -> anyhow::Result<T> {
     if text.trim().is_empty() {
         return Err(input_in(path, "the file is empty"));
     }
-    let mut de = serde_json::Deserializer::from_str(&text);
+    let mut de = serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let at = e.path().to_string();
         let inner = e.into_inner();

@@ -96,7 +96,7 @@ fn the_committed_barn_results_are_current_for_the_first_worlds() {
     // The whole table takes seconds in release; the first 12 worlds show any drift.
     let worlds: Vec<_> = barn().into_iter().take(12).collect();
     let entrants = bundled_entrants("barn");
-    let runs = benchmarks::run_all(&worlds, &entrants, None).unwrap();
+    let runs = benchmarks::run_all(&worlds, &entrants, &harness::executor::Options::default()).unwrap();
     let now = reports::table::Csv.render_rows(&benchmarks::world_table("barn", &runs, &entrants));
     let committed = std::fs::read_to_string(root().join("results/benchmarks/barn/worlds.csv")).unwrap();
     for line in now.lines().skip(1) {

@@ -96,6 +96,17 @@ impl Condition {
         self.robot == RobotModel::Holonomic && self.sensing == SensingModel::Exact && self.v_max.is_none()
     }
 
+    /// Where a run under this condition writes its tables, given the run's output folder:
+    /// the folder itself for the ideal condition and a `custom` one, `out/NAME` for the rest.
+    #[must_use]
+    pub fn folder(&self, out: &std::path::Path) -> std::path::PathBuf {
+        if self.is_ideal() || self.name == "custom" {
+            out.to_path_buf()
+        } else {
+            out.join(&self.name)
+        }
+    }
+
     /// A short description of the set-up, for table titles.
     #[must_use]
     pub fn summary(&self, default_v_max: f64) -> String {

@@ -47,13 +47,13 @@ impl Jobs for Benchmark<'_> {
     }
 }
 
-/// Runs every world with every entrant, in parallel; results in world, entrant order.
-pub fn run_all(worlds: &[World], entrants: &[Entrant], progress: Option<String>) -> anyhow::Result<Vec<Run>> {
+/// Runs every world with every entrant, in parallel (threads, progress and monitor from
+/// `options`); results in world, entrant order.
+pub fn run_all(worlds: &[World], entrants: &[Entrant], options: &executor::Options) -> anyhow::Result<Vec<Run>> {
     let blueprints = entrants.iter().map(Entrant::blueprint).collect::<anyhow::Result<Vec<_>>>()?;
     let bench = Benchmark { worlds, blueprints };
     let mut episodes: Vec<Episode> = Vec::new();
-    let options = executor::Options { progress, ..executor::Options::default() };
-    executor::execute(&bench, 0..bench.count(), &options, &mut episodes)?;
+    executor::execute(&bench, 0..bench.count(), options, &mut episodes)?;
     let n = entrants.len();
     Ok(episodes
         .into_iter()
@@ -128,7 +128,8 @@ pub fn run_and_write(
     out: &Path,
     progress: bool,
 ) -> anyhow::Result<String> {
-    let runs = run_all(worlds, entrants, progress.then(|| name.to_string()))?;
+    let options = executor::Options { progress: progress.then(|| name.to_string()), ..executor::Options::default() };
+    let runs = run_all(worlds, entrants, &options)?;
     write_runs(name, name, worlds, entrants, &runs, out)
 }
 
@@ -243,14 +244,15 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
 /// Runs a benchmark under every condition: the ideal one (and a `custom` one from the command
 /// line) into `out`, each other into `out/NAME`, with its own entrants, and, when more than one
 /// ran, `conditions.{md,csv}` side by side; returns the first condition's `overall.md` and the
-/// side-by-side table.
+/// side-by-side table. `options` gives the threads and the monitor; its progress label, when
+/// set, is replaced by the benchmark's and the condition's names.
 pub fn run_conditions(
     name: &str,
     worlds: &[World],
     entrants: &[Entrant],
     conditions: &[Condition],
     out: &Path,
-    progress: bool,
+    options: &executor::Options,
 ) -> anyhow::Result<(String, String)> {
     let mut ideal = String::new();
     let mut columns: Vec<(String, Vec<Entrant>, Vec<Run>)> = Vec::new();
@@ -263,14 +265,17 @@ pub fn run_conditions(
         if chosen.is_empty() {
             continue;
         }
-        let direct = c.is_ideal() || c.name == "custom";
-        let here = if direct { out.to_path_buf() } else { out.join(&c.name) };
+        let here = c.folder(out);
         harness::io::prepare_output_dir(&here)?;
         let adapted = c.apply(worlds);
         let v_max = worlds.first().map_or(0.5, |w| w.scenario.robot.v_max);
         let title = if c.is_ideal() { name.to_string() } else { format!("{name}, {}: {}", c.name, c.summary(v_max)) };
         let first = columns.is_empty();
-        let runs = run_all(&adapted, &chosen, progress.then(|| format!("{name} {}", c.name)))?;
+        let here_options = executor::Options {
+            progress: options.progress.as_ref().map(|_| format!("{name} {}", c.name)),
+            ..options.clone()
+        };
+        let runs = run_all(&adapted, &chosen, &here_options)?;
         let md = write_runs(name, &title, &adapted, &chosen, &runs, &here)?;
         if first {
             ideal = md;

@@ -107,6 +107,8 @@ pub struct RunOptions {
     /// Cells per batch written and recorded in the manifest.
     pub batch: u64,
     pub progress: bool,
+    /// Progress and stopping from another thread ([`executor::Monitor`]).
+    pub monitor: Option<std::sync::Arc<executor::Monitor>>,
 }
 
 impl Default for RunOptions {
@@ -118,6 +120,7 @@ impl Default for RunOptions {
             resume: false,
             batch: 2048,
             progress: true,
+            monitor: None,
         }
     }
 }
@@ -378,6 +381,7 @@ pub fn run(sweep: &Sweep, opts: &RunOptions) -> anyhow::Result<Outcome> {
         threads: opts.threads,
         batch: opts.batch,
         progress: opts.progress.then(|| format!("sweep {}", sweep.name)),
+        monitor: opts.monitor.clone(),
     };
     executor::execute(&ShardJobs { sweep, shard: opts.shard }, resumed_from..total, &options, &mut sink)?;
     drop(sink.file);

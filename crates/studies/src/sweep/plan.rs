@@ -16,7 +16,6 @@ use serde_json::Value;
 use world::{Limits, Scenario, SimConfig};
 
 use super::spec::{AxisSpec, ScenarioParameter, ScenarioSource, SweepSpec};
-use crate::spec::read_json;
 
 /// Limits that keep a sweep from exhausting the machine.
 #[derive(Debug, Clone, Copy)]
@@ -204,11 +203,17 @@ impl Sweep {
     /// Reads a sweep file and checks everything it names: every scenario, every setting,
     /// every scenario variant the axes produce, the number of cells.
     pub fn load(path: &Path, limits: &SweepLimits) -> anyhow::Result<Sweep> {
-        let spec: SweepSpec = read_json(path)?;
-        let base = path.parent().unwrap_or(Path::new("."));
+        let text = harness::io::read_text(path)?;
+        Sweep::from_json(&text, path, path.parent().unwrap_or(Path::new(".")), limits)
+    }
+
+    /// A sweep from the text of a sweep file: `source` names it in messages, and the paths it
+    /// holds are relative to `base`.
+    pub fn from_json(text: &str, source: &Path, base: &Path, limits: &SweepLimits) -> anyhow::Result<Sweep> {
+        let spec: SweepSpec = crate::spec::parse_json(text, source)?;
         Sweep::resolve(&spec, base, limits).map_err(|e| {
             if is_input_error(&e) {
-                input_in(path, format!("{e:#}"))
+                input_in(source, format!("{e:#}"))
             } else {
                 e
             }
