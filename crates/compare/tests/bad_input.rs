@@ -2,7 +2,8 @@
 //! outputs, each run through the `compare` binary. Every one must give exit code 2, one clear
 //! message naming the file and the field or line, no panic, and no output file.
 //!
-//! The messages are kept in `docs/errors.md`; `UPDATE_ERRORS_DOC=1 cargo test` rewrites it.
+//! The messages are kept in `docs/errors.md`, and the cases as data in `docs/errors.json` (the
+//! Python package's tests replay them); `UPDATE_ERRORS_DOC=1 cargo test` rewrites both.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -375,6 +376,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
         .chain(condition_cases())
         .collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
+    let mut catalogue = Vec::new();
     for (i, case) in all.iter().enumerate() {
         let dir = tmp.path().join(format!("case{i:02}"));
         std::fs::create_dir_all(&dir).unwrap();
@@ -407,17 +409,39 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
             .trim_end()
             .replace(&dir.display().to_string(), "<dir>")
             .replace(&root().display().to_string(), "<repo>");
+        catalogue.push(catalogue_entry(case, &shown));
         let shown = if shown.len() > 400 { format!("{}…", &shown[..400]) } else { shown };
         doc.push_str(&format!("| {} | `{}` |\n", case.title, shown.replace('|', "\\|").replace('`', "'")));
     }
-    let path = root().join("docs/errors.md");
-    if std::env::var_os("UPDATE_ERRORS_DOC").is_some() {
-        std::fs::write(&path, &doc).unwrap();
-    } else {
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            committed == doc,
-            "docs/errors.md is stale: run UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input"
-        );
+    let json = serde_json::to_string_pretty(&serde_json::Value::Array(catalogue)).unwrap() + "\n";
+    for (name, text) in [("docs/errors.md", doc), ("docs/errors.json", json)] {
+        let path = root().join(name);
+        if std::env::var_os("UPDATE_ERRORS_DOC").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        } else {
+            let committed = std::fs::read_to_string(&path).unwrap_or_default();
+            assert!(
+                committed == text,
+                "{name} is stale: run UPDATE_ERRORS_DOC=1 cargo test -p compare --test bad_input"
+            );
+        }
     }
+}
+
+/// A case as data, for the Python package's tests (`crates/python/tests/test_errors.py`), which
+/// replay the cases that have a Python form and expect the same message. Files too large to
+/// keep are left out (their body is `null`).
+fn catalogue_entry(case: &Case, message: &str) -> serde_json::Value {
+    let (file, body) = match &case.file {
+        Some((name, body)) if body.len() <= 20_000 => (Some(*name), Some(body.as_str())),
+        Some((name, _)) => (Some(*name), None),
+        None => (None, None),
+    };
+    serde_json::json!({
+        "title": case.title,
+        "file": file,
+        "body": body,
+        "args": case.args,
+        "message": message.strip_prefix("error: ").unwrap_or(message),
+    })
 }

@@ -95,7 +95,12 @@ pub fn sweep(
     if threads == Some(0) {
         return Err(fail(harness::error::input("threads: must be at least 1")));
     }
-    let shard = shard.map(Shard::parse).transpose().map_err(fail)?.unwrap_or(Shard::ALL);
+    // Shard::parse names the command line's flag; here it is the keyword.
+    let shard = shard
+        .map(|k| Shard::parse(k).map_err(|e| harness::error::input(format!("{e:#}").replacen("--shard", "shard", 1))))
+        .transpose()
+        .map_err(fail)?
+        .unwrap_or(Shard::ALL);
     let sweep = match (&path, text) {
         (Some(p), None) => py.detach(|| Sweep::load(p, &limits)),
         (None, Some(t)) => {

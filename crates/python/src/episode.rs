@@ -226,7 +226,7 @@ pub fn run(
     let label = label(planner, profile, guided, safe)?;
     let extra = self::settings(settings, kwargs)?;
     let sc = scenario.inner.clone();
-    let blueprint = resolve_for_scenario(label, &sc, &format!("scenario {:?}", sc.name), &extra, "settings")
+    let blueprint = resolve_for_scenario(label, &sc, &scenario.source(), &extra, "settings")
         .map_err(|e| to_py(&e, Kind::Settings))?;
     let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
     if max_steps == Some(0) {

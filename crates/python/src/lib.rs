@@ -28,13 +28,13 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
-    _core,
+    potential_fields,
     InputError,
     PyValueError,
     "Bad input: a file, a field or a setting that the user can fix. The message names the file and the field."
 );
-create_exception!(_core, ScenarioError, InputError, "A scenario that cannot be read or is not valid.");
-create_exception!(_core, SettingsError, InputError, "An unknown planner, or a setting it does not have or cannot take.");
+create_exception!(potential_fields, ScenarioError, InputError, "A scenario that cannot be read or is not valid.");
+create_exception!(potential_fields, SettingsError, InputError, "An unknown planner, or a setting it does not have or cannot take.");
 
 /// Which Python exception bad input becomes.
 #[derive(Debug, Clone, Copy)]
@@ -64,6 +64,9 @@ fn to_py(e: &anyhow::Error, kind: Kind) -> PyErr {
 /// The limits hint in Python's terms (`compare` names its flags instead).
 fn with_hint(e: anyhow::Error) -> anyhow::Error {
     let text = format!("{e:#}");
+    if text.contains("(raise it with --max-cells)") {
+        return harness::error::input(text.replace("--max-cells", "max_cells="));
+    }
     let hint = if text.contains("obstacles exceed the limit") {
         " (raise it with max_obstacles=)"
     } else if text.contains("steps") && text.contains("exceeds the limit") {

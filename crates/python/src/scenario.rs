@@ -19,6 +19,19 @@ use crate::{to_py, with_hint, Kind};
 #[derive(Debug, Clone)]
 pub struct PyScenario {
     pub(crate) inner: Arc<Scenario>,
+    /// The file it was read from, which messages about its settings name.
+    pub(crate) source: Option<String>,
+}
+
+impl PyScenario {
+    fn new(s: Scenario, source: Option<String>) -> Self {
+        PyScenario { inner: Arc::new(s), source }
+    }
+
+    /// What messages about the scenario's own settings name: its file, or its name.
+    pub(crate) fn source(&self) -> String {
+        self.source.clone().unwrap_or_else(|| format!("scenario {:?}", self.inner.name))
+    }
 }
 
 fn limits(max_obstacles: Option<usize>, max_steps_limit: Option<u64>) -> Limits {
@@ -34,7 +47,7 @@ impl PyScenario {
     #[pyo3(signature = (path, *, max_obstacles = None, max_steps_limit = None))]
     fn load(path: PathBuf, max_obstacles: Option<usize>, max_steps_limit: Option<u64>) -> PyResult<Self> {
         harness::io::read_scenario(&path, &limits(max_obstacles, max_steps_limit))
-            .map(|s| PyScenario { inner: Arc::new(s) })
+            .map(|s| PyScenario::new(s, Some(path.display().to_string())))
             .map_err(|e| to_py(&with_hint(e), Kind::Scenario))
     }
 
@@ -48,7 +61,7 @@ impl PyScenario {
         max_steps_limit: Option<u64>,
     ) -> PyResult<Self> {
         Scenario::from_json_with(text, &limits(max_obstacles, max_steps_limit))
-            .map(|s| PyScenario { inner: Arc::new(s) })
+            .map(|s| PyScenario::new(s, source.map(str::to_string)))
             .map_err(|e| {
                 let e = match source {
                     Some(s) => harness::error::input(format!("{s}: {e}")),
@@ -77,7 +90,7 @@ impl PyScenario {
     /// `potential_fields.scenario(...)` edits.
     #[staticmethod]
     fn report(name: &str) -> Self {
-        PyScenario { inner: Arc::new(Scenario::report(name, Vec::new())) }
+        PyScenario::new(Scenario::report(name, Vec::new()), None)
     }
 
     /// The scenario as a dict of the project's JSON format.

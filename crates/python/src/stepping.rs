@@ -294,14 +294,8 @@ impl PyPlanner {
         let label = label(planner, profile, guided, safe)?;
         let extra = self::settings(settings, kwargs)?;
         let b = match scenario {
-            Some(s) => harness::registry::resolve_for_scenario(
-                label,
-                &s.inner,
-                &format!("scenario {:?}", s.inner.name),
-                &extra,
-                "settings",
-            )
-            .map_err(|e| to_py(&e, Kind::Settings))?,
+            Some(s) => harness::registry::resolve_for_scenario(label, &s.inner, &s.source(), &extra, "settings")
+                .map_err(|e| to_py(&e, Kind::Settings))?,
             None => blueprint(label, &extra)?,
         };
         let inner = b.build();
@@ -325,6 +319,25 @@ impl PyPlanner {
             twist: c.twist.map(|t| (t.v, t.omega)),
             names: self.names,
         }
+    }
+
+    /// Calls `command(observation)` `n` times from Rust and returns the last command: the Rust
+    /// step alone, against which `bench/step_overhead.py` measures what a call from Python
+    /// adds. The planner's state moves on as in `n` steps on one observation.
+    fn _repeat(&self, observation: PyRef<'_, PyObservation>, n: u64) -> Option<PyCommand> {
+        let view = observation.view();
+        let mut planner = self.planner();
+        let mut last = None;
+        for _ in 0..n {
+            last = Some(std::hint::black_box(planner.command(std::hint::black_box(&view))));
+        }
+        last.map(|c| PyCommand {
+            tau_x: c.tau.x,
+            tau_y: c.tau.y,
+            flags: c.flags.0,
+            twist: c.twist.map(|t| (t.v, t.omega)),
+            names: self.names,
+        })
     }
 
     /// The planner's label (`wilschut/corrected+safe`).

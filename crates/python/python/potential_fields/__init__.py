@@ -273,8 +273,11 @@ def _pandas(what: str):
 
 
 def _read_csv(path: Path):
-    # round_trip: every number reads back as the very double that was written.
-    return _pandas("reading results").read_csv(path, float_precision="round_trip", na_values=["-"])
+    pd = _pandas("reading results")
+    # Every number must read back as the very double that was written: pandas 3 parses so by
+    # default (and deprecates the option); before it, only "round_trip" does.
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    return pd.read_csv(path, na_values=["-"], **exact)
 
 
 class _Bar:

@@ -18,12 +18,16 @@ pub enum ArgStyle {
 }
 
 impl ArgStyle {
-    /// The name of the option the command line calls `flag` (`--v-max`: `v_max` in Python).
+    /// The name of the option the command line calls `flag` (`--v-max`: `v_max` in Python;
+    /// the repeatable flags are plural keywords there: `--condition` is `conditions`).
     #[must_use]
     pub fn name(self, flag: &str) -> String {
-        match self {
-            ArgStyle::Cli => flag.to_string(),
-            ArgStyle::Python => flag.trim_start_matches("--").replace('-', "_"),
+        match (self, flag) {
+            (ArgStyle::Cli, _) => flag.to_string(),
+            (ArgStyle::Python, "--set") => "settings".into(),
+            (ArgStyle::Python, "--condition") => "conditions".into(),
+            (ArgStyle::Python, "--planner") => "planners".into(),
+            (ArgStyle::Python, _) => flag.trim_start_matches("--").replace('-', "_"),
         }
     }
 }

@@ -1,0 +1,112 @@
+"""An episode run from Python is the episode `compare run` runs: the trace bit for bit, and
+the metrics of its table."""
+
+import subprocess
+
+import numpy as np
+import pytest
+
+import potential_fields as pf
+from conftest import ROOT
+
+SCENARIOS = sorted(p.name for p in (ROOT / "bench-scenarios").glob("*.json"))
+PLANNERS = ["wilschut/corrected", "wilschut/as-printed", "mouton", "dwa", "orca+safe", "khatib+guided"]
+
+
+def cli_trace(compare, scenario, planner, tmp_path, extra=()):
+    out = tmp_path / "trace.csv"
+    args = [compare, "run", ROOT / "bench-scenarios" / scenario, "--planner", planner, "--trace", out, *extra]
+    subprocess.run([str(a) for a in args], check=True, capture_output=True)
+    lines = out.read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [line.split(",") for line in lines[1:]]
+    return {name: [r[i] for r in rows] for i, name in enumerate(header)}
+
+
+def assert_same_bits(py: np.ndarray, cli: list, name: str):
+    if name in ("step", "flags"):
+        assert py.tolist() == [int(v) for v in cli], name
+        return
+    values = np.array([float(v) if v != "" else np.nan for v in cli])
+    assert py.dtype == np.float64
+    assert np.array_equal(np.isnan(py), np.isnan(values)), name
+    finite = ~np.isnan(values)
+    # Bit for bit, signed zeros included: Rust prints the shortest digits that read back as
+    # the same double, and Python reads them back exactly.
+    assert np.array_equal(py[finite].view(np.uint64), values[finite].view(np.uint64)), name
+
+
+def test_the_bundled_scenarios_are_all_here():
+    assert len(SCENARIOS) >= 25
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS)
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_trace_equals_the_cli_bit_for_bit(compare, tmp_path, scenario, planner):
+    cli = cli_trace(compare, scenario, planner, tmp_path)
+    ep = pf.run(pf.Scenario.load(ROOT / "bench-scenarios" / scenario), planner)
+    assert list(cli) == list(pf.Episode.COLUMNS)
+    assert len(ep) == len(cli["t"])
+    for name in pf.Episode.COLUMNS:
+        assert_same_bits(ep.trace[name], cli[name], name)
+
+
+def test_settings_and_step_limit_reach_the_episode_as_on_the_command_line(compare, tmp_path):
+    scenario = "mfile_locmin_two.json"
+    cli = cli_trace(
+        compare, scenario, "wilschut", tmp_path,
+        ["--set", "escape.gain=0.5", "--set", "wilschut.alpha_v=0", "--max-steps", "300", "--settle", "1"],
+    )
+    ep = pf.run(
+        ROOT / "bench-scenarios" / scenario, "wilschut",
+        settings={"wilschut.alpha_v": 0}, escape={"gain": 0.5}, max_steps=300, settle=1.0,
+    )
+    for name in pf.Episode.COLUMNS:
+        assert_same_bits(ep.trace[name], cli[name], name)
+    # And the settings changed something: the default run differs.
+    default = pf.run(ROOT / "bench-scenarios" / scenario, "wilschut", max_steps=300, settle=1.0)
+    assert not np.array_equal(default.x[: len(ep)], ep.x[: len(default)])
+
+
+def test_metrics_equal_the_cli_table(compare):
+    path = ROOT / "bench-scenarios/ch8_2_2_three_obstacles.json"
+    out = subprocess.run(
+        [str(compare), "run", str(path), "--planner", "mouton"], check=True, capture_output=True, text=True
+    ).stdout
+    table = {}
+    for line in out.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 2 and cells[0] not in ("metric", "---"):
+            table[cells[0]] = cells[1]
+    ep = pf.run(path, "mouton")
+    assert table["outcome"] == ep.outcome
+    assert table["steps"] == str(ep.metrics["steps"])
+    assert float(table["completion time s"]) == pytest.approx(ep.completion_time, abs=5e-4)
+    assert float(table["path length m"]) == pytest.approx(ep.metrics["path_length"], abs=5e-4)
+    assert float(table["LDLJ"]) == pytest.approx(ep.metrics["ldlj"], abs=5e-3)
+
+
+def test_episode_arrays_and_frames(in_root):
+    sc = pf.Scenario.load("bench-scenarios/mfile_move1_diag_headon.json")
+    ep = pf.run(sc, "mouton")
+    n = len(ep)
+    assert ep.obstacles.shape == (n, sc.obstacle_count, 2)
+    assert ep.target_path.shape == (n, 2)
+    assert ep.t[0] == 0.0 and ep.step[-1] == n - 1
+    assert np.allclose(ep.speed, np.hypot(ep.vx, ep.vy))
+    with pytest.raises(ValueError):
+        ep.x[0] = 1.0  # the trace is read-only
+    df = ep.to_pandas()
+    assert list(df.columns) == list(pf.Episode.COLUMNS) and len(df) == n
+    assert ep.reached == (ep.outcome == "reached")
+    with pytest.raises(KeyError, match="no flag called"):
+        ep.flagged("warp")
+    # Mouton's virtual obstacles stand in for the moving one: flagged and drawn.
+    assert ep.flag_names == {4: "ghost", 8: "virtual-obstacle", 16: "equilibrium"}
+    assert ep.flagged("virtual-obstacle").any()
+    kinds = {kind for kind, *_ in ep.markers}
+    assert "virtual" in kinds and kinds <= {"ghost", "virtual"}
+    safe = pf.run(sc, "orca", safe=True)
+    assert safe.planner == "orca+safe"
+    assert safe.flagged("safety-active").sum() > 0
+    assert safe.metrics["infeasible_safety_steps"] == int(safe.flagged("safety-infeasible").sum())
