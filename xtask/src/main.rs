@@ -5,7 +5,9 @@
 //! - `benchmarks`: BARN and DynaBARN into `results/benchmarks/`;
 //! - `perf [--bless]`: the instruction-count gate;
 //! - `bench`: criterion benchmarks and timed measurements into `results/performance.md`;
-//! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate.
+//! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate;
+//! - `python [PYTEST ARGS]`: the Python package built into a virtual environment
+//!   (`target/python-venv`) and its pytest tests run.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -644,6 +646,30 @@ fn benchmarks() -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Builds the Python package from the checkout into `target/python-venv` (made if missing) with
+/// its test dependencies, and runs its tests against the `compare` binary of the same checkout.
+fn python(pytest_args: &[&str]) -> anyhow::Result<()> {
+    let venv = root().join("target/python-venv");
+    let py = venv.join("bin/python");
+    if !py.exists() {
+        let interpreter = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        let mut c = Command::new(interpreter);
+        c.arg("-m").arg("venv").arg(&venv);
+        run(c)?;
+    }
+    let mut c = cargo();
+    c.args(["build", "--release", "--quiet", "-p", "compare"]);
+    run(c)?;
+    // The package's own build back end (maturin) builds the Rust half, as `pip install` would for
+    // a user; `[test]` brings pytest, pandas, tqdm and mypy (its stubtest checks the stubs).
+    let mut c = Command::new(&py);
+    c.current_dir(root()).args(["-m", "pip", "install", "--quiet", "./crates/python[test]"]);
+    run(c)?;
+    let mut c = Command::new(&py);
+    c.current_dir(root()).args(["-m", "pytest", "-q", "crates/python/tests"]).args(pytest_args);
+    run(c)
+}
+
 fn ci() -> anyhow::Result<()> {
     let mut c = cargo();
     c.args(["fmt", "--all", "--", "--check"]);
@@ -671,8 +697,9 @@ fn main() -> std::process::ExitCode {
         Some("perf") => perf(rest.contains(&"--bless")),
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
         Some("benchmarks") => benchmarks(),
+        Some("python") => python(&rest),
         _ => {
-            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate");
+            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests");
             return std::process::ExitCode::from(2);
         }
     };

@@ -563,6 +563,24 @@ impl Blueprint {
     }
 }
 
+/// The planner of an episode of `scenario`: the scenario's settings for the planner, then
+/// `extra`, each checked alone first so that a bad setting's error names where it came from:
+/// `scenario_source` (the scenario's file, `field 'settings.ID'`) or `extra_source` (`--set`
+/// on the command line, `settings` in Python).
+pub fn resolve_for_scenario(
+    label: PlannerLabel,
+    scenario: &world::Scenario,
+    scenario_source: &str,
+    extra: &crate::settings::Settings,
+    extra_source: &str,
+) -> anyhow::Result<Blueprint> {
+    use crate::error::input;
+    label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("{extra_source}: {e}")))?;
+    let own = scenario.settings.get(label.id.as_str());
+    label.resolve(own).map_err(|e| input(format!("{scenario_source}: field `settings.{}`: {e}", label.id)))?;
+    label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("{extra_source}: {e}")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -661,22 +679,4 @@ mod tests {
         let e = PlannerLabel::CORRECTED.resolve([&serde_json::json!({"profile": "printedd"})]).unwrap_err();
         assert!(e.to_string().contains("unknown variant `printedd`"), "{e}");
     }
-}
-
-/// The planner of an episode of `scenario`: the scenario's settings for the planner, then
-/// `extra`, each checked alone first so that a bad setting's error names where it came from:
-/// `scenario_source` (the scenario's file, `field 'settings.ID'`) or `extra_source` (`--set`
-/// on the command line, `settings` in Python).
-pub fn resolve_for_scenario(
-    label: PlannerLabel,
-    scenario: &world::Scenario,
-    scenario_source: &str,
-    extra: &crate::settings::Settings,
-    extra_source: &str,
-) -> anyhow::Result<Blueprint> {
-    use crate::error::input;
-    label.resolve(extra.overlays(label.id)).map_err(|e| input(format!("{extra_source}: {e}")))?;
-    let own = scenario.settings.get(label.id.as_str());
-    label.resolve(own).map_err(|e| input(format!("{scenario_source}: field `settings.{}`: {e}", label.id)))?;
-    label.resolve(own.into_iter().chain(extra.overlays(label.id))).map_err(|e| input(format!("{extra_source}: {e}")))
 }

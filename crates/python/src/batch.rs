@@ -17,6 +17,9 @@ use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
 use crate::episode::settings;
 use crate::{to_py, with_hint, Kind};
 
+/// `(condition, folder)` of every condition a benchmark run wrote.
+type Folders = Vec<(String, PathBuf)>;
+
 /// How often the calling thread wakes to report progress and look for Ctrl-C.
 const POLL: Duration = Duration::from_millis(100);
 
@@ -142,7 +145,7 @@ pub fn benchmark(
     v_max: Option<f64>,
     threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(String, String, Vec<(String, PathBuf)>)> {
+) -> PyResult<(String, String, Folders)> {
     let fail = |e: anyhow::Error| to_py(&e, Kind::Input);
     if threads == Some(0) {
         return Err(fail(harness::error::input("threads: must be at least 1")));
@@ -178,12 +181,8 @@ pub fn benchmark(
     };
     let total: u64 = plan.conditions.iter().map(per_condition).sum();
     // Where each condition that has entrants writes its tables.
-    let folders: Vec<(String, PathBuf)> = plan
-        .conditions
-        .iter()
-        .filter(|c| per_condition(c) > 0)
-        .map(|c| (c.name.clone(), c.folder(&out)))
-        .collect();
+    let folders: Vec<(String, PathBuf)> =
+        plan.conditions.iter().filter(|c| per_condition(c) > 0).map(|c| (c.name.clone(), c.folder(&out))).collect();
     let monitor = Arc::new(Monitor::default());
     let options = harness::executor::Options { threads, monitor: Some(monitor.clone()), ..Default::default() };
     let work = || benchmarks::run_conditions(name, &worlds, &plan.entrants, &plan.conditions, &out, &options);

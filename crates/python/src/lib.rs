@@ -6,10 +6,10 @@
 //! `studies` for sweeps and benchmarks), so that an episode run from Python is the episode
 //! `compare run` runs, bit for bit.
 //!
-//! - [`scenario`]: `Scenario`, read and written in the project's JSON or the appendix style;
-//! - [`episode`]: `run`, one recorded episode as numpy columns;
-//! - [`stepping`]: `Planner`, `Observation` and `Command`, for a loop of the caller's own;
-//! - [`batch`]: `sweep` and `benchmark`, run on every core with the GIL released, their
+//! - `scenario`: `Scenario`, read and written in the project's JSON or the appendix style;
+//! - `episode`: `run`, one recorded episode as numpy columns;
+//! - `stepping`: `Planner`, `Observation` and `Command`, for a loop of the caller's own;
+//! - `batch`: `sweep` and `benchmark`, run on every core with the GIL released, their
 //!   progress polled from the calling thread.
 //!
 //! Errors: bad input becomes `InputError` (a `ValueError`), with `ScenarioError` and
@@ -34,7 +34,12 @@ create_exception!(
     "Bad input: a file, a field or a setting that the user can fix. The message names the file and the field."
 );
 create_exception!(potential_fields, ScenarioError, InputError, "A scenario that cannot be read or is not valid.");
-create_exception!(potential_fields, SettingsError, InputError, "An unknown planner, or a setting it does not have or cannot take.");
+create_exception!(
+    potential_fields,
+    SettingsError,
+    InputError,
+    "An unknown planner, or a setting it does not have or cannot take."
+);
 
 /// Which Python exception bad input becomes.
 #[derive(Debug, Clone, Copy)]

@@ -36,7 +36,10 @@ impl PyScenario {
 
 fn limits(max_obstacles: Option<usize>, max_steps_limit: Option<u64>) -> Limits {
     let d = Limits::default();
-    Limits { max_obstacles: max_obstacles.unwrap_or(d.max_obstacles), max_steps: max_steps_limit.unwrap_or(d.max_steps) }
+    Limits {
+        max_obstacles: max_obstacles.unwrap_or(d.max_obstacles),
+        max_steps: max_steps_limit.unwrap_or(d.max_steps),
+    }
 }
 
 #[pymethods]
@@ -152,6 +155,12 @@ impl PyScenario {
     }
 
     fn __repr__(&self) -> String {
-        format!("Scenario({:?}, {} obstacles, dt={}, step_limit={})", self.inner.name, self.inner.obstacles.len(), self.inner.dt, self.inner.step_limit())
+        format!(
+            "Scenario({:?}, {} obstacles, dt={}, step_limit={})",
+            self.inner.name,
+            self.inner.obstacles.len(),
+            self.inner.dt,
+            self.inner.step_limit()
+        )
     }
 }

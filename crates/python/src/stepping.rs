@@ -8,7 +8,7 @@ use numpy::{PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use world::{Field, FlagName, ObstacleState, Observation, Planner, RobotParams, RobotState, TargetState, Vec2};
+use world::{Field, FlagName, Observation, ObstacleState, Planner, RobotParams, RobotState, TargetState, Vec2};
 
 use crate::episode::{blueprint, label, settings};
 use crate::scenario::PyScenario;
@@ -65,7 +65,9 @@ impl PyObservation {
 
     fn set_obstacles(&mut self, array: &Bound<'_, PyAny>) -> PyResult<()> {
         let bad = || {
-            PyValueError::new_err("obstacles: expected a float64 array of shape (n, 3) or (n, 5): x, y, radius[, vx, vy]")
+            PyValueError::new_err(
+                "obstacles: expected a float64 array of shape (n, 3) or (n, 5): x, y, radius[, vx, vy]",
+            )
         };
         let owned;
         let array = match array.cast::<numpy::PyArray2<f64>>() {

@@ -26,7 +26,7 @@ def values_of(path):
                 return kind(v)
             except ValueError:
                 pass
-        return v if v != "" and v != "-" else None
+        return v if v != "" else None
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     return rows[0], [[read(v) for v in r] for r in rows[1:]]
@@ -100,7 +100,7 @@ def test_barn_and_dynabarn_equal_compare(compare, tmp_path):
 
 
 def test_benchmark_under_two_conditions_labels_its_rows(tmp_path):
-    result = pf.dynabarn(root=ROOT, planners=["straight-line"], conditions=["ideal", "challenge"], progress=False)
+    result = pf.dynabarn(root=ROOT, planners=["khatib"], conditions=["ideal", "challenge"], progress=False)
     assert list(result.summary["condition"]) == ["ideal", "challenge"]
     assert len(result.episodes) == 2 * 40
     assert result.conditions is not None and "entrant" in result.conditions.columns

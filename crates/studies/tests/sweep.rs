@@ -48,8 +48,15 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 fn run_into(sweep: &Sweep, out: &Path, threads: usize, shard: Shard, batch: u64) {
-    let opts =
-        RunOptions { out: out.to_path_buf(), shard, threads: Some(threads), resume: false, batch, progress: false, monitor: None };
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        shard,
+        threads: Some(threads),
+        resume: false,
+        batch,
+        progress: false,
+        monitor: None,
+    };
     run(sweep, &opts).unwrap();
 }
 
@@ -116,8 +123,15 @@ fn a_resumed_sweep_equals_an_uninterrupted_one() {
     m.bytes = keep as u64;
     m.complete = false;
     std::fs::write(out.join("manifest.json"), serde_json::to_string_pretty(&m).unwrap() + "\n").unwrap();
-    let opts =
-        RunOptions { out: out.clone(), shard: Shard::ALL, threads: Some(1), resume: true, batch: 50, progress: false, monitor: None };
+    let opts = RunOptions {
+        out: out.clone(),
+        shard: Shard::ALL,
+        threads: Some(1),
+        resume: true,
+        batch: 50,
+        progress: false,
+        monitor: None,
+    };
     let outcome = run(&sweep, &opts).unwrap();
     assert_eq!(outcome.resumed_from, 100);
     assert_eq!(files(&tmp.path().join("whole")), files(&out));

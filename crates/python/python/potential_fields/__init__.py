@@ -169,6 +169,20 @@ class Episode:
         "step", "t", "x", "y", "vx", "vy", "ax", "ay", "tau_x", "tau_y",
         "speed", "distance_to_target", "clearance", "flags",
     )
+    step: np.ndarray
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    ax: np.ndarray
+    ay: np.ndarray
+    tau_x: np.ndarray
+    tau_y: np.ndarray
+    speed: np.ndarray
+    distance_to_target: np.ndarray
+    clearance: np.ndarray
+    flags: np.ndarray
 
     def __init__(self, data: "_core.EpisodeData") -> None:
         self._data = data
@@ -266,18 +280,19 @@ def run(
 
 def _pandas(what: str):
     try:
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped,unused-ignore]
     except ImportError as e:  # pragma: no cover - exercised only without pandas
         raise ImportError(f"{what} returns pandas DataFrames: pip install pandas") from e
     return pd
 
 
-def _read_csv(path: Path):
+def _read_csv(path: Path, missing: Sequence[str] = ()):
+    """A results table; an empty cell is a missing value, and so is each of ``missing``."""
     pd = _pandas("reading results")
     # Every number must read back as the very double that was written: pandas 3 parses so by
     # default (and deprecates the option); before it, only "round_trip" does.
     exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
-    return pd.read_csv(path, na_values=["-"], **exact)
+    return pd.read_csv(path, na_values=["", *missing], keep_default_na=False, **exact)
 
 
 class _Bar:
@@ -285,13 +300,13 @@ class _Bar:
     caller's own ``callback(done, total)``, or nothing."""
 
     def __init__(self, progress: Progress, label: str) -> None:
-        self.bar = None
+        self.bar: Any = None
         self.callback: Optional[Callable[[int, int], Any]] = None
         if callable(progress):
             self.callback = progress
         elif progress:
             try:
-                from tqdm.auto import tqdm
+                from tqdm.auto import tqdm  # type: ignore[import-untyped,unused-ignore]
             except ImportError:
                 tqdm = None
             if tqdm is not None:
@@ -412,7 +427,7 @@ def _benchmark(
     pd = _pandas(f"{name}()")
     entrants_file = Path(entrants) if entrants is not None else root / "bench-scenarios/studies" / f"{name}_entrants.json"
     tmp = tempfile.mkdtemp(prefix=f"potential-fields-{name}-") if out is None else None
-    folder = Path(tmp) if tmp else Path(out)
+    folder = Path(tmp) if tmp is not None else Path(out)  # type: ignore[arg-type]
     bar = _Bar(progress, name)
     try:
         overall, _, folders = _core.benchmark(
@@ -430,14 +445,15 @@ def _benchmark(
             threads=threads,
             progress=bar.callback,
         )
-        frames = {"episodes": [], "summary": []}
+        frames: dict = {"episodes": [], "summary": []}
         for condition, here in folders:
             for key, file in (("episodes", "worlds.csv"), ("summary", "overall.csv")):
                 df = _read_csv(Path(here) / file)
                 df.insert(0, "condition", condition)
                 frames[key].append(df)
         side = folder / "conditions.csv"
-        side_by_side = _read_csv(side) if len(folders) > 1 and side.exists() else None
+        # "-": the entrant did not run under that condition.
+        side_by_side = _read_csv(side, missing=["-"]) if len(folders) > 1 and side.exists() else None
         episodes = pd.concat(frames["episodes"], ignore_index=True)
         summary = pd.concat(frames["summary"], ignore_index=True)
     finally:

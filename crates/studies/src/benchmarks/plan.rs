@@ -86,8 +86,12 @@ impl Request {
             let (c, r, s, v) = (n("--condition"), n("--robot"), n("--sensing"), n("--v-max"));
             return Err(input(format!("{c}: cannot be combined with {r}, {s} or {v}")));
         }
-        let robot: RobotModel =
-            self.robot.as_deref().unwrap_or("holonomic").parse().map_err(|m| input(format!("{}: {m}", n("--robot"))))?;
+        let robot: RobotModel = self
+            .robot
+            .as_deref()
+            .unwrap_or("holonomic")
+            .parse()
+            .map_err(|m| input(format!("{}: {m}", n("--robot"))))?;
         let sensing: SensingModel = self
             .sensing
             .as_deref()

@@ -1,0 +1,33 @@
+"""The package as a user meets it: its stubs match the module, and the README's Python
+example runs as printed."""
+
+import importlib.util
+import re
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+
+@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy is not installed")
+def test_the_stubs_match_the_module():
+    out = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "--ignore-disjoint-bases", "potential_fields"],
+        capture_output=True, text=True, cwd="/",
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def readme_python_blocks():
+    text = (ROOT / "README.md").read_text()
+    section = text.split("\n## Python\n", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def test_the_readme_examples_run(in_root):
+    blocks = readme_python_blocks()
+    assert len(blocks) >= 2
+    for code in blocks:
+        exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
