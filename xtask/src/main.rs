@@ -288,6 +288,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
     bench_pipeline(&mut md, &ctx)?;
+    bench_python(&mut md)?;
     bench_octave(&mut md, &ctx)?;
     std::fs::write(root().join("results/performance.md"), &md)?;
     let _ = std::fs::remove_dir_all(&ctx.tmp);
@@ -367,14 +368,25 @@ fn bench_baselines(md: &mut String) -> anyhow::Result<()> {
 /// The lidar's scan and its perception in a BARN world.
 fn bench_lidar(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    let scan = criterion_median("lidar/scan-720/barn-1");
-    let perceive = criterion_median("lidar/perceive-circles/barn-1");
+    // Criterion keeps a benchmark `group/name/parameter` in the folder `group/name_parameter`.
+    let scan = criterion_median("lidar/scan-720_barn-1");
+    let exact = criterion_median("lidar/exact-720_barn-1");
+    let perceive = criterion_median("lidar/perceive-circles_barn-1");
     let us = |x: Option<f64>| x.map_or("-".into(), |ns| format!("{:.2} µs", ns / 1000.0));
     writeln!(md, "\n## The lidar (criterion median)\n\nBARN world 1 from its start, facing the goal: 301 cylinders, 720 beams over 270°, noise on.\n")?;
     writeln!(md, "| what | time | target | |\n|---|---:|---|---|")?;
     writeln!(md, "| one scan | {} | ≤ 20 µs | {} |", us(scan), verdict(scan.is_some_and(|t| t <= 20_000.0)))?;
-    writeln!(md, "| of which the exact casting (no noise) | {} | | |", us(criterion_median("lidar/exact-720/barn-1")))?;
+    writeln!(md, "| of which the exact casting (no noise) | {} | | |", us(exact))?;
     writeln!(md, "| its perception (clusters, circles, tracks) | {} | | |", us(perceive))?;
+    if let (Some(scan), Some(exact)) = (scan, exact) {
+        writeln!(
+            md,
+            "\nThe noise costs {:.1} µs of the scan: a Box-Muller pair (a logarithm, a square root, a sine and a\n\
+             cosine) for every two returns. A cheaper Gaussian (a ziggurat) would meet the target; it changes\n\
+             every lidar run's draws, so it waits for the next benchmark run.",
+            (scan - exact) / 1000.0
+        )?;
+    }
     Ok(())
 }
 
@@ -506,12 +518,23 @@ fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
         let eff = a / b;
         writeln!(md, "- 3,000 random-field episodes (criterion, files written): {:.0} episodes/s on 1 thread, {:.0} on 2, a speed-up of {eff:.2}×.\n  A sweep this small spends a fixed part alone: the last batch's write and fsync, the summary, the renames.", 3000.0 / (a * 1e-9), 3000.0 / (b * 1e-9))?;
     }
+    // The target is the report's planners over the preset's 1,000 fields; the preset itself
+    // holds every planner, each also guided.
     let preset = "bench-scenarios/sweeps/random_fields.json";
-    let runs: Vec<f64> = (0..3)
-        .map(|_| timed(&[compare_bin, "sweep", preset, "--out", &tmp_s("preset"), "--quiet"]).map(|x| x.0))
-        .collect::<anyhow::Result<_>>()?;
-    let t_preset = median(runs);
-    writeln!(md, "- the 1,000-field random sweep preset, both planners and profiles (3,000 episodes): {t_preset:.2} s (target < 5 s: {})", verdict(t_preset < 5.0))?;
+    let mut spec: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(root().join(preset))?)?;
+    let all_planners = spec["planners"].as_array().map_or(0, Vec::len);
+    spec["planners"] = serde_json::json!(["mouton", "wilschut/as-printed", "wilschut/corrected"]);
+    let report_spec = tmp_s("random_fields_report.json");
+    std::fs::write(&report_spec, serde_json::to_string(&spec)?)?;
+    let time_of = |file: &str, out: &str| -> anyhow::Result<f64> {
+        let runs: Vec<f64> = (0..3)
+            .map(|_| timed(&[compare_bin, "sweep", file, "--out", &tmp_s(out), "--quiet"]).map(|x| x.0))
+            .collect::<anyhow::Result<_>>()?;
+        Ok(median(runs))
+    };
+    let t_report = time_of(&report_spec, "preset-report")?;
+    let t_preset = time_of(preset, "preset")?;
+    writeln!(md, "- the 1,000-field random sweep preset with the report's planners and profiles (3,000 episodes): {t_report:.2} s (target < 5 s: {}); the whole preset ({all_planners} planners, {} episodes): {t_preset:.2} s", verdict(t_report < 5.0), all_planners * 1000)?;
     let e4 = "bench-scenarios/perf/sweep_1e4.json";
     let runs: Vec<(f64, Option<u64>)> = (0..3)
         .map(|_| timed(&[compare_bin, "sweep", e4, "--out", &tmp_s("e4"), "--quiet"]))
@@ -649,6 +672,15 @@ fn benchmarks() -> anyhow::Result<()> {
 /// Builds the Python package from the checkout into `target/python-venv` (made if missing) with
 /// its test dependencies, and runs its tests against the `compare` binary of the same checkout.
 fn python(pytest_args: &[&str]) -> anyhow::Result<()> {
+    let py = python_env()?;
+    let mut c = Command::new(&py);
+    c.current_dir(root()).args(["-m", "pytest", "-q", "crates/python/tests"]).args(pytest_args);
+    run(c)
+}
+
+/// The virtual environment of `cargo xtask python`, with the package of this checkout (and its
+/// test dependencies) installed, and the `compare` binary built; returns its interpreter.
+fn python_env() -> anyhow::Result<PathBuf> {
     let venv = root().join("target/python-venv");
     let py = venv.join("bin/python");
     if !py.exists() {
@@ -665,9 +697,67 @@ fn python(pytest_args: &[&str]) -> anyhow::Result<()> {
     let mut c = Command::new(&py);
     c.current_dir(root()).args(["-m", "pip", "install", "--quiet", "./crates/python[test]"]);
     run(c)?;
-    let mut c = Command::new(&py);
-    c.current_dir(root()).args(["-m", "pytest", "-q", "crates/python/tests"]).args(pytest_args);
-    run(c)
+    Ok(py)
+}
+
+/// What calling the core from Python costs: `crates/python/bench/overhead.py`.
+fn bench_python(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    writeln!(md, "\n## Python\n")?;
+    let measured = python_env().and_then(|py| {
+        let out = Command::new(py).current_dir(root()).arg("crates/python/bench/overhead.py").output()?;
+        anyhow::ensure!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        Ok(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
+    });
+    let v = match measured {
+        Ok(v) => v,
+        Err(e) => {
+            writeln!(md, "Not measured: the package did not build or run here ({e:#}).")?;
+            return Ok(());
+        }
+    };
+    let f = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
+    writeln!(
+        md,
+        "`crates/python/bench/overhead.py` (Python {}, numpy {}): a planner step called from Python \
+         (`Planner.command(observation)`, 20,000 calls, best of 7) against the same step called from \
+         Rust in a loop (`Planner._repeat`); the observation updated in place each step with the \
+         robot's state (`update(step, position, velocity)`), and with the obstacles too (an `(n, 5)` \
+         float64 array).\n",
+        v["python"].as_str().unwrap_or("?"),
+        v["numpy"].as_str().unwrap_or("?")
+    )?;
+    writeln!(md, "| planner | obstacles | Rust step | `command` from Python | + state update | + obstacles update | overhead of `command` (target < 2 µs) |")?;
+    writeln!(md, "|---|---:|---:|---:|---:|---:|---:|")?;
+    for s in v["steps"].as_array().into_iter().flatten() {
+        let (rust, cmd) = (f(&s["rust_ns"]), f(&s["command_ns"]));
+        writeln!(
+            md,
+            "| {} | {} | {:.0} ns | {:.0} ns | {:.0} ns | {:.0} ns | {:.0} ns: {} |",
+            s["planner"].as_str().unwrap_or("?"),
+            s["obstacles"],
+            rust,
+            cmd,
+            f(&s["update_state_ns"]),
+            f(&s["update_all_ns"]),
+            cmd - rust,
+            verdict(cmd - rust < 2000.0)
+        )?;
+    }
+    let w = &v["sweep"];
+    let (cli, py) = (f(&w["cli_s"]), f(&w["python_s"]));
+    writeln!(
+        md,
+        "\nA sweep (`{}`, {} episodes on {} threads, best of 3): `compare sweep` {cli:.2} s, \
+         `potential_fields.sweep` {py:.2} s ({:+.1}%, the DataFrames' reading included); the two \
+         `episodes.csv` are {}.",
+        w["spec"].as_str().unwrap_or("?"),
+        w["episodes"],
+        w["threads"],
+        (py / cli - 1.0) * 100.0,
+        if w["identical"].as_bool() == Some(true) { "byte-identical" } else { "**different**" }
+    )?;
+    Ok(())
 }
 
 fn ci() -> anyhow::Result<()> {

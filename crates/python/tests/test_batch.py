@@ -154,3 +154,31 @@ def test_two_threads_run_episodes_at_once_with_the_same_results():
     for batch in results:
         for ep in batch:
             assert np.array_equal(ep.x, reference.x) and np.array_equal(ep.y, reference.y)
+
+
+def test_ctrl_c_stops_a_sweep_which_resumes_to_the_bytes_of_one_run(tmp_path):
+    import _thread
+
+    spec = {
+        "name": "interrupted",
+        "scenarios": [{"random": {"count": 600, "seed": 5, "obstacles": [3, 12], "radius": [0.2, 0.6],
+                                  "moving_fraction": 0.25, "speed": [0.5, 2.0], "clearance": 0.3}}],
+        "planners": ["wilschut/corrected", "dwa", "orca"],
+    }
+    whole = pf.sweep(spec, out=tmp_path / "whole", batch=100, progress=False)
+    seen = []
+
+    def interrupt_when_started(done, total):
+        seen.append(done)
+        if done >= 200 and len(seen) < 1000:
+            _thread.interrupt_main()  # as Ctrl-C would
+
+    with pytest.raises(KeyboardInterrupt):
+        pf.sweep(spec, out=tmp_path / "cut", batch=100, threads=1, progress=interrupt_when_started)
+    manifest = json.loads((tmp_path / "cut/manifest.json").read_text())
+    assert not manifest["complete"] and 0 < manifest["done"] < 1800
+    assert not (tmp_path / "cut/episodes.csv").exists()
+    resumed = pf.sweep(spec, out=tmp_path / "cut", batch=100, resume=True, progress=False)
+    assert resumed.resumed_from == manifest["done"]
+    assert (tmp_path / "cut/episodes.csv").read_bytes() == (tmp_path / "whole/episodes.csv").read_bytes()
+    pd.testing.assert_frame_equal(resumed.episodes, whole.episodes, check_exact=True)
