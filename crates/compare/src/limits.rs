@@ -1,7 +1,6 @@
 //! The limits that keep a run from exhausting the machine: one set of flags, shared by every
 //! command that reads scenarios, and the hint that names the flag in a message.
 
-use harness::error::input;
 use world::Limits;
 
 /// `--max-obstacles` and `--max-steps-limit`.
@@ -23,13 +22,5 @@ impl LimitArgs {
 
 /// Adds the flag that raises a limit to a message that names it.
 pub fn with_hint(e: anyhow::Error) -> anyhow::Error {
-    let text = format!("{e:#}");
-    let hint = if text.contains("obstacles exceed the limit") {
-        " (raise it with --max-obstacles)"
-    } else if text.contains("steps") && text.contains("exceeds the limit") {
-        " (raise it with --max-steps-limit)"
-    } else {
-        return e;
-    };
-    input(format!("{text}{hint}"))
+    harness::error::with_limit_hint(e, "--max-obstacles", "--max-steps-limit")
 }

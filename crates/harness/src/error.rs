@@ -33,6 +33,22 @@ pub fn is_input_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| c.downcast_ref::<InputError>().is_some())
 }
 
+/// Names the option that raises a limit in a message that says one was exceeded: `obstacles`
+/// and `steps` are what the front end calls the two limits (`--max-obstacles` and
+/// `--max-steps-limit` on the command line, keywords in Python). Other errors pass unchanged.
+#[must_use]
+pub fn with_limit_hint(e: anyhow::Error, obstacles: &str, steps: &str) -> anyhow::Error {
+    let text = format!("{e:#}");
+    let option = if text.contains("obstacles exceed the limit") {
+        obstacles
+    } else if text.contains("steps") && text.contains("exceeds the limit") {
+        steps
+    } else {
+        return e;
+    };
+    input(format!("{text} (raise it with {option})"))
+}
+
 /// The process exit code for an error.
 #[must_use]
 pub fn exit_code(e: &anyhow::Error) -> i32 {

@@ -174,18 +174,8 @@ impl PyEpisodeData {
     }
 
     /// `(kind, x, y, radius)` of every ghost or virtual obstacle the planner placed.
-    fn markers(&self) -> Vec<(&'static str, f64, f64, f64)> {
-        self.recording
-            .markers
-            .iter()
-            .map(|m| {
-                let kind = match m.kind {
-                    world::MarkerKind::Ghost => "ghost",
-                    world::MarkerKind::VirtualObstacle => "virtual",
-                };
-                (kind, m.position.x, m.position.y, m.radius)
-            })
-            .collect()
+    fn markers(&self) -> Vec<Marker> {
+        self.recording.markers.iter().copied().map(marker).collect()
     }
 
     #[getter]
@@ -202,6 +192,17 @@ impl PyEpisodeData {
     fn dt(&self) -> f64 {
         self.recording.trace.dt
     }
+}
+
+/// A ghost or virtual obstacle as Python sees it: `(kind, x, y, radius)`.
+pub(crate) type Marker = (&'static str, f64, f64, f64);
+
+pub(crate) fn marker(m: world::Marker) -> Marker {
+    let kind = match m.kind {
+        world::MarkerKind::Ghost => "ghost",
+        world::MarkerKind::VirtualObstacle => "virtual",
+    };
+    (kind, m.position.x, m.position.y, m.radius)
 }
 
 /// Runs one episode of `scenario` with `planner`, as `compare run` does: the scenario's own

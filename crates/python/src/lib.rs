@@ -72,14 +72,7 @@ fn with_hint(e: anyhow::Error) -> anyhow::Error {
     if text.contains("(raise it with --max-cells)") {
         return harness::error::input(text.replace("--max-cells", "max_cells="));
     }
-    let hint = if text.contains("obstacles exceed the limit") {
-        " (raise it with max_obstacles=)"
-    } else if text.contains("steps") && text.contains("exceeds the limit") {
-        " (raise it with max_steps_limit=)"
-    } else {
-        return e;
-    };
-    harness::error::input(format!("{text}{hint}"))
+    harness::error::with_limit_hint(e, "max_obstacles=", "max_steps_limit=")
 }
 
 #[pymodule]

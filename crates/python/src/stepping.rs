@@ -236,6 +236,12 @@ pub struct PyCommand {
     names: &'static [FlagName],
 }
 
+impl PyCommand {
+    fn of(c: world::Command, names: &'static [FlagName]) -> Self {
+        PyCommand { tau_x: c.tau.x, tau_y: c.tau.y, flags: c.flags.0, twist: c.twist.map(|t| (t.v, t.omega)), names }
+    }
+}
+
 #[pymethods]
 impl PyCommand {
     /// `(tau_x, tau_y)`, N.
@@ -313,14 +319,7 @@ impl PyPlanner {
 
     /// The command for this step.
     fn command(&self, observation: PyRef<'_, PyObservation>) -> PyCommand {
-        let c = self.planner().command(&observation.view());
-        PyCommand {
-            tau_x: c.tau.x,
-            tau_y: c.tau.y,
-            flags: c.flags.0,
-            twist: c.twist.map(|t| (t.v, t.omega)),
-            names: self.names,
-        }
+        PyCommand::of(self.planner().command(&observation.view()), self.names)
     }
 
     /// Calls `command(observation)` `n` times from Rust and returns the last command: the Rust
@@ -333,13 +332,7 @@ impl PyPlanner {
         for _ in 0..n {
             last = Some(std::hint::black_box(planner.command(std::hint::black_box(&view))));
         }
-        last.map(|c| PyCommand {
-            tau_x: c.tau.x,
-            tau_y: c.tau.y,
-            flags: c.flags.0,
-            twist: c.twist.map(|t| (t.v, t.omega)),
-            names: self.names,
-        })
+        last.map(|c| PyCommand::of(c, self.names))
     }
 
     /// The planner's label (`wilschut/corrected+safe`).
@@ -361,15 +354,9 @@ impl PyPlanner {
     }
 
     /// `(kind, x, y, radius)` of every ghost or virtual obstacle the planner holds now.
-    fn markers(&self) -> Vec<(&'static str, f64, f64, f64)> {
+    fn markers(&self) -> Vec<crate::episode::Marker> {
         let mut out = Vec::new();
-        self.planner().markers(&mut |m| {
-            let kind = match m.kind {
-                world::MarkerKind::Ghost => "ghost",
-                world::MarkerKind::VirtualObstacle => "virtual",
-            };
-            out.push((kind, m.position.x, m.position.y, m.radius));
-        });
+        self.planner().markers(&mut |m| out.push(crate::episode::marker(m)));
         out
     }
 
