@@ -13,6 +13,7 @@ use harness::settings::Settings;
 use harness::{episode, io};
 use reports::columns::{metric_cells, trace_csv, METRIC_COLUMNS};
 use reports::plot;
+use reports::replay::{replay_html, ReplayRun};
 use reports::table::{Cell, Exporter, Markdown, Table};
 use studies::benchmarks::plan::{ArgStyle, Plan, Request};
 use studies::benchmarks::{self, entrants, BenchmarkRobot};
@@ -46,6 +47,9 @@ enum Command {
     Barn(BarnArgs),
     /// Run the planners on the DynaBARN worlds (moving obstacles), with the challenge's rules.
     Dynabarn(DynabarnArgs),
+    /// Write an interactive replay of planners on a scenario (or of one cell of a sweep): one
+    /// self-contained HTML file that opens from disk in any current browser.
+    Replay(ReplayArgs),
 }
 
 /// Reads a planner label, listing the known ones when it is not.
@@ -113,6 +117,13 @@ struct BenchmarkOptions {
     /// ... and the top speed, m/s (default 0.5, the published baseline's).
     #[arg(long, value_name = "M/S")]
     v_max: Option<f64>,
+    /// Run only this world (its number), for `--replay`.
+    #[arg(long, value_name = "N")]
+    world: Option<u32>,
+    /// Write an interactive replay of every chosen entrant on `--world N` (under the first
+    /// chosen condition) instead of the tables.
+    #[arg(long, value_name = "FILE.html")]
+    replay: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -138,6 +149,12 @@ struct DynabarnArgs {
 
 /// The entrants and conditions of a benchmark run, checked before any world is read.
 fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan> {
+    match (options.world, &options.replay) {
+        (Some(_), None) => return Err(input("--world: only with --replay FILE.html")),
+        (None, Some(_)) => return Err(input("--replay: name the world with --world N")),
+        (_, Some(path)) => io::check_output_file(path)?,
+        (None, None) => {}
+    }
     let settings = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
     Request {
         entrants: options.entrants.clone().unwrap_or_else(|| entrants::default_file(name)),
@@ -152,7 +169,39 @@ fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan
     .plan()
 }
 
+/// `--world N --replay FILE`: every chosen entrant of the first chosen condition on world N,
+/// recorded into one replay.
+fn benchmark_replay(
+    name: &str,
+    worlds: &[benchmarks::World],
+    plan: &Plan,
+    world: u32,
+    path: &std::path::Path,
+) -> anyhow::Result<()> {
+    let w = worlds.iter().find(|w| w.id == world).ok_or_else(|| {
+        let (lo, hi) = (worlds.first().map_or(0, |w| w.id), worlds.last().map_or(0, |w| w.id));
+        input(format!("--world: {name} has no world {world} (worlds {lo} to {hi})"))
+    })?;
+    let c = &plan.conditions[0];
+    let entrants: Vec<&entrants::Entrant> =
+        plan.entrants.iter().filter(|e| c.entrants.is_empty() || c.entrants.contains(&e.label())).collect();
+    if entrants.is_empty() {
+        return Err(input(format!("--planner: no chosen entrant runs under the condition {}", c.name)));
+    }
+    io::check_output_file(path)?;
+    let adapted = c.apply(std::slice::from_ref(w)).remove(0);
+    let runs = entrants
+        .iter()
+        .map(|e| Ok((e.label(), benchmarks::record(&adapted, e)?)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let title = format!("{name} world {world}, {}", c.name);
+    write_replay(path, &adapted.scenario, &runs, &title)
+}
+
 fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions, plan: Plan) -> anyhow::Result<()> {
+    if let (Some(world), Some(path)) = (options.world, &options.replay) {
+        return benchmark_replay(name, worlds, &plan, world, path);
+    }
     let Plan { entrants: chosen, conditions } = plan;
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
     io::prepare_output_dir(&out)?;
@@ -322,6 +371,9 @@ struct RunArgs {
     /// Drive on through obstacles instead of ending the episode at the first contact.
     #[arg(long)]
     no_stop_on_collision: bool,
+    /// Also write the episode as an interactive replay (one HTML file).
+    #[arg(long, value_name = "FILE.html")]
+    replay: Option<PathBuf>,
     /// Run on for this many seconds past the arrival, judging contacts in the window (the
     /// report watches its chapter 7 runs past arrival); time, path and smoothness stay those
     /// of the task, up to the arrival.
@@ -373,6 +425,9 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }
+    if let Some(path) = &args.replay {
+        io::check_output_file(path)?;
+    }
     let config = SimConfig {
         stop_on_collision: !args.no_stop_on_collision,
         max_steps: args.max_steps,
@@ -396,7 +451,117 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         let file = dir.join(format!("{}__{}.svg", scenario.name, name.replace('/', "_")));
         io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
     }
+    if let Some(path) = &args.replay {
+        let name = label.to_string();
+        write_replay(path, &scenario, &[(name, rec)], &format!("{} — {label}", scenario.name))?;
+    }
     Ok(())
+}
+
+/// Writes the replay of `runs` (label, recording) on `scenario` to `path`, atomically.
+fn write_replay(
+    path: &std::path::Path,
+    scenario: &world::Scenario,
+    runs: &[(String, harness::episode::Recording)],
+    title: &str,
+) -> anyhow::Result<()> {
+    let runs: Vec<ReplayRun<'_>> = runs.iter().map(|(l, r)| ReplayRun { label: l, recording: r }).collect();
+    let html = replay_html(scenario, &runs, title)?;
+    io::write_atomic(path, html.as_bytes())?;
+    eprintln!("wrote the replay {} ({} KB)", path.display(), html.len().div_ceil(1024));
+    Ok(())
+}
+
+#[derive(Debug, clap::Args)]
+struct ReplayArgs {
+    /// A scenario file, in the project's format or the appendix style (or `--sweep` and `--cell`).
+    scenario: Option<PathBuf>,
+    /// A planner to replay (repeatable: they replay in lock-step); see `compare planners`.
+    #[arg(long = "planner", value_parser = planner_label)]
+    planners: Vec<PlannerLabel>,
+    /// A planner setting, `key=value` (repeatable), `planner.key` or bare.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
+    /// Override the scenario's step limit.
+    #[arg(long)]
+    max_steps: Option<u64>,
+    /// Drive on through obstacles instead of ending the episode at the first contact.
+    #[arg(long)]
+    no_stop_on_collision: bool,
+    /// Replay one episode of this sweep file (with `--cell`, the `cell` column of its
+    /// `episodes.csv`) instead of a scenario.
+    #[arg(long, value_name = "SWEEP.json")]
+    sweep: Option<PathBuf>,
+    /// The sweep's cell to replay.
+    #[arg(long)]
+    cell: Option<u64>,
+    /// The replay file to write.
+    #[arg(long, value_name = "FILE.html")]
+    out: PathBuf,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
+    if let Some(spec) = &args.sweep {
+        return replay_cell(args, spec);
+    }
+    let Some(path) = &args.scenario else {
+        return Err(input("replay: name a scenario file, or a sweep with --sweep and --cell"));
+    };
+    if args.cell.is_some() {
+        return Err(input("--cell: only with --sweep"));
+    }
+    if args.planners.is_empty() {
+        return Err(input("--planner: name at least one planner to replay"));
+    }
+    if args.max_steps == Some(0) {
+        return Err(input("--max-steps: must be at least 1"));
+    }
+    let scenario = io::read_scenario(path, &args.limits.limits()).map_err(limits::with_hint)?;
+    let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
+    let source = path.display().to_string();
+    let blueprints = args
+        .planners
+        .iter()
+        .map(|l| harness::registry::resolve_for_scenario(*l, &scenario, &source, &extra, "--set"))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    io::check_output_file(&args.out)?;
+    let runs: Vec<(String, harness::episode::Recording)> = args
+        .planners
+        .iter()
+        .zip(&blueprints)
+        .map(|(label, b)| {
+            let config = SimConfig {
+                stop_on_collision: !args.no_stop_on_collision,
+                max_steps: args.max_steps,
+                completion: b.completion(),
+                settle_steps: 0,
+            };
+            (label.to_string(), episode::record_episode(&scenario, &mut b.build(), config))
+        })
+        .collect();
+    let names: Vec<&str> = runs.iter().map(|(l, _)| l.as_str()).collect();
+    write_replay(&args.out, &scenario, &runs, &format!("{} — {}", scenario.name, names.join(", ")))
+}
+
+/// The replay of one cell of a sweep: its scenario (axes applied) and its planner.
+fn replay_cell(args: &ReplayArgs, spec: &std::path::Path) -> anyhow::Result<()> {
+    use studies::sweep::{Sweep, SweepLimits};
+    if args.scenario.is_some() || !args.planners.is_empty() || !args.settings.is_empty() {
+        return Err(input("--sweep: the cell names its scenario, planner and settings; give no other"));
+    }
+    let cell = args.cell.ok_or_else(|| input("--sweep: name the episode with --cell N (the cell column)"))?;
+    let limits = SweepLimits { scenario: args.limits.limits(), max_cells: u64::MAX };
+    let sweep = Sweep::load(spec, &limits).map_err(limits::with_hint)?;
+    let job = sweep.cell_job(cell).map_err(|e| harness::error::input_in(spec, format!("--cell: {e:#}")))?;
+    io::check_output_file(&args.out)?;
+    let b = &job.planner;
+    let config = SimConfig { completion: b.completion(), max_steps: args.max_steps.or(job.sim.max_steps), ..job.sim };
+    let rec = episode::record_episode(&job.scenario, &mut b.build(), config);
+    let label = b.label().to_string();
+    let title = format!("sweep {}, cell {cell}: {} — {label}", sweep.name, job.scenario.name);
+    write_replay(&args.out, &job.scenario, &[(label, rec)], &title)
 }
 
 fn barn(a: &BarnArgs) -> anyhow::Result<()> {
@@ -423,6 +588,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => sweep(a),
         Command::Barn(a) => barn(a),
         Command::Dynabarn(a) => dynabarn(a),
+        Command::Replay(a) => replay(a),
         Command::Merge(a) => {
             studies::sweep::merge(&a.out, &a.shards).map(|n| eprintln!("merged {n} episodes into {}", a.out.display()))
         }

@@ -28,6 +28,9 @@ pub struct Recording {
     pub target: Vec<Vec2>,
     /// Every distinct ghost or virtual obstacle the planner placed, in order of appearance.
     pub markers: Vec<Marker>,
+    /// When each marker was held: `(marker, first step, last step)`, in order of appearance;
+    /// a marker that vanishes and comes back has a span for each stay (for replays).
+    pub marker_spans: Vec<(Marker, u64, u64)>,
     /// What the planner draws around obstacles.
     pub ranges: Ranges,
     /// The names of the flags the planner sets, for traces and the measures built on them.
@@ -49,16 +52,34 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
     let mut obstacles = vec![sim.obstacles().iter().map(|o| o.position).collect::<Vec<_>>()];
     let mut target = vec![sim.target().position];
     let mut markers: Vec<Marker> = Vec::new();
+    let mut spans: Vec<(Marker, u64, u64)> = Vec::new();
+    // The spans held at the last step, and at this one.
+    let (mut held, mut holding): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+    let same = |a: &Marker, b: &Marker| a.kind == b.kind && (a.position - b.position).norm() < 1e-9;
     while sim.finished().is_none() {
-        trace.records.push(sim.step(planner));
+        let record = sim.step(planner);
+        let step = record.step;
+        trace.records.push(record);
         obstacles.push(sim.obstacles().iter().map(|o| o.position).collect());
         target.push(sim.target().position);
+        holding.clear();
         planner.markers(&mut |m| {
-            let seen = markers.iter().any(|h| (h.position - m.position).norm() < 1e-9);
-            if !seen {
+            if !markers.iter().any(|h| (h.position - m.position).norm() < 1e-9) {
                 markers.push(m);
             }
+            // Held on from the last step: its span goes on; otherwise a new stay begins.
+            match held.iter().copied().find(|&i| same(&spans[i].0, &m)) {
+                Some(i) => {
+                    spans[i].2 = step;
+                    holding.push(i);
+                }
+                None => {
+                    spans.push((m, step, step));
+                    holding.push(spans.len() - 1);
+                }
+            }
         });
+        std::mem::swap(&mut held, &mut holding);
     }
     let result = sim.result();
     let metrics = MetricsWorkspace::new().metrics(&trace, &result, &scenario.robot.params());
@@ -69,6 +90,7 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         obstacles,
         target,
         markers,
+        marker_spans: spans,
         ranges: planner.ranges(),
         flag_names: planner.flag_names(),
     }

@@ -1,6 +1,7 @@
 //! What the studies write: tables behind one [`table::Exporter`] trait (one small type per
 //! format: [`table::Markdown`], [`table::Csv`]), the metric columns every results table
-//! carries ([`columns`]), and SVG figures of recorded episodes ([`plot`]).
+//! carries ([`columns`]), SVG figures of recorded episodes ([`plot`]), and interactive replays
+//! of them, one self-contained HTML file each ([`replay`]).
 //!
 //! ```
 //! use reports::table::{Cell, Csv, Exporter, Markdown, Table};
@@ -13,4 +14,5 @@
 
 pub mod columns;
 pub mod plot;
+pub mod replay;
 pub mod table;

@@ -486,8 +486,15 @@ impl Sweep {
         unreachable!("scenario index {index} beyond the sweep")
     }
 
-    /// The job of cell `i`.
-    pub(crate) fn cell_job(&self, i: u64) -> anyhow::Result<Job<'_>> {
+    /// The job of cell `i` (a bad index is bad input).
+    pub fn cell_job(&self, i: u64) -> anyhow::Result<Job<'_>> {
+        if i >= self.cells() {
+            return Err(input(format!(
+                "cell {i}: the sweep has {} cells, 0 to {}",
+                self.cells(),
+                self.cells().saturating_sub(1)
+            )));
+        }
         let c = self.decode(i);
         let mut scenario = self.scenario(c.scenario);
         for (a, d) in self.axes.iter().zip(&c.digits) {
