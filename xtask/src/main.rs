@@ -7,7 +7,8 @@
 //! - `bench`: criterion benchmarks and timed measurements into `results/performance.md`;
 //! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate;
 //! - `python [PYTEST ARGS]`: the Python package built into a virtual environment
-//!   (`target/python-venv`) and its pytest tests run.
+//!   (`target/python-venv`) and its pytest tests run;
+//! - `browser [PYTEST ARGS]`: the replay page tested in headless Chromium (Playwright).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -700,6 +701,24 @@ fn python_env() -> anyhow::Result<PathBuf> {
     Ok(py)
 }
 
+/// The replay page in a real browser: Debian's Chromium driven by Playwright
+/// (`crates/reports/tests/browser`), from the virtual environment of `cargo xtask python`.
+fn browser(pytest_args: &[&str]) -> anyhow::Result<()> {
+    let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
+    if !Path::new(&chromium).exists() {
+        bail!("{chromium}: no Chromium here (apt-get install chromium, or set CHROMIUM)");
+    }
+    let py = python_env()?;
+    // Playwright drives the system's Chromium (`executable_path`): it downloads no browser.
+    let mut c = Command::new(&py);
+    c.current_dir(root()).args(["-m", "pip", "install", "--quiet", "playwright>=1.40", "pillow>=10"]);
+    run(c)?;
+    let mut c = Command::new(&py);
+    c.current_dir(root()).env("CHROMIUM", &chromium);
+    c.args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "crates/reports/tests/browser"]).args(pytest_args);
+    run(c)
+}
+
 /// What calling the core from Python costs: `crates/python/bench/overhead.py`.
 fn bench_python(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
@@ -788,8 +807,9 @@ fn main() -> std::process::ExitCode {
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
         Some("benchmarks") => benchmarks(),
         Some("python") => python(&rest),
+        Some("browser") => browser(&rest),
         _ => {
-            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests");
+            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python|browser>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests\n  browser   test the replay page in headless Chromium (Playwright)");
             return std::process::ExitCode::from(2);
         }
     };

@@ -430,10 +430,11 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
 
 /// A case as data, for the Python package's tests (`crates/python/tests/test_errors.py`), which
 /// replay the cases that have a Python form and expect the same message. Files too large to
-/// keep are left out (their body is `null`).
+/// keep are left out (their body is `null`); the checkout's path is `<repo>`.
 fn catalogue_entry(case: &Case, message: &str) -> serde_json::Value {
+    let repo = root().display().to_string();
     let (file, body) = match &case.file {
-        Some((name, body)) if body.len() <= 20_000 => (Some(*name), Some(body.as_str())),
+        Some((name, body)) if body.len() <= 20_000 => (Some(*name), Some(body.replace(&repo, "<repo>"))),
         Some((name, _)) => (Some(*name), None),
         None => (None, None),
     };
@@ -441,7 +442,7 @@ fn catalogue_entry(case: &Case, message: &str) -> serde_json::Value {
         "title": case.title,
         "file": file,
         "body": body,
-        "args": case.args,
+        "args": case.args.iter().map(|a| a.replace(&repo, "<repo>")).collect::<Vec<_>>(),
         "message": message.strip_prefix("error: ").unwrap_or(message),
     })
 }

@@ -121,8 +121,9 @@ def test_bad_input_raises_the_binarys_message(case, tmp_path):
     if case["file"] and case["body"] is None:
         pytest.skip("the case's file is too large to keep in the catalogue")
     if case["file"]:
-        (tmp_path / case["file"]).write_text(case["body"])
-    fill = lambda a: a.replace("{file}", str(tmp_path / (case["file"] or "none"))).replace("{dir}", str(tmp_path))
+        (tmp_path / case["file"]).write_text(case["body"].replace("<repo>", str(ROOT)))
+    fill = lambda a: (a.replace("{file}", str(tmp_path / (case["file"] or "none")))
+                      .replace("{dir}", str(tmp_path)).replace("<repo>", str(ROOT)))
     args = [fill(a) for a in case["args"]]
     flags, positional = options(args[1:])
     cwd = os.getcwd()
