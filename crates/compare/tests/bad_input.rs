@@ -250,6 +250,54 @@ fn bench_case(title: &'static str, args: &[&str], expect: &'static [&'static str
     Case { title, file: None, args: a, expect }
 }
 
+/// Replays: each would write the page to `{dir}/out`.
+fn replay_cases() -> Vec<Case> {
+    let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let dt = root().join("bench-scenarios/sweeps/dt.json").display().to_string();
+    let entrants = root().join("bench-scenarios/studies/dynabarn_entrants.json").display().to_string();
+    let keyframes = root().join("reference/benchmarks/dynabarn/dynabarn_keyframes.csv").display().to_string();
+    vec![
+        Case {
+            title: "replay with no planner",
+            file: Some(("scenario.json", GOOD.into())),
+            args: args(&["replay", "{file}", "--out", "{dir}/out"]),
+            expect: &["--planner", "name at least one planner"],
+        },
+        Case {
+            title: "replay of a cell beyond the sweep",
+            file: None,
+            args: args(&["replay", "--sweep", &dt, "--cell", "60", "--out", "{dir}/out"]),
+            expect: &["dt.json", "--cell", "the sweep has 60 cells, 0 to 59"],
+        },
+        Case {
+            title: "a benchmark world without a replay",
+            file: None,
+            args: args(&["dynabarn", "--world", "3", "--out", "{dir}/out"]),
+            expect: &["--world", "only with --replay"],
+        },
+        Case {
+            title: "a benchmark world that does not exist",
+            file: None,
+            args: args(&[
+                "dynabarn",
+                "--entrants",
+                &entrants,
+                "--keyframes",
+                &keyframes,
+                "--world",
+                "3",
+                "--planner",
+                "dwa",
+                "--condition",
+                "ideal",
+                "--replay",
+                "{dir}/out",
+            ]),
+            expect: &["--world", "dynabarn has no world 3 (worlds 1 to 59)"],
+        },
+    ]
+}
+
 /// The challenge's conditions: the robot, the lidar, the conditions of an entrants file.
 fn condition_cases() -> Vec<Case> {
     let mut entrants: serde_json::Value = serde_json::from_str(
@@ -374,6 +422,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
         .chain(settle_and_readings_cases())
         .chain(planner_setting_cases())
         .chain(condition_cases())
+        .chain(replay_cases())
         .collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     let mut catalogue = Vec::new();

@@ -13,7 +13,7 @@ from conftest import ROOT
 
 CATALOGUE = json.loads((ROOT / "docs/errors.json").read_text())
 
-# Cases with no Python form: the package has no trace file, no merge and no reproduce.
+# Cases with no Python form: the package has no trace file, no merge, no reproduce and no replay.
 NO_PYTHON_FORM = {
     "unwritable trace file",
     "merge of an unfinished shard",
@@ -21,6 +21,10 @@ NO_PYTHON_FORM = {
     "merge with a shard missing",
     "a study's negative settling window",
     "a reading whose first value is not the default",
+    "replay with no planner",
+    "replay of a cell beyond the sweep",
+    "a benchmark world without a replay",
+    "a benchmark world that does not exist",
 }
 
 # How the binary's flags read in Python's messages.
