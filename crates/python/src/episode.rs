@@ -90,6 +90,8 @@ pub struct PyEpisodeData {
     recording: Recording,
     label: String,
     scenario: String,
+    /// The scenario it ran, for replays.
+    world: std::sync::Arc<world::Scenario>,
 }
 
 /// Every real of the metrics as the tables have it: `None` where a table shows no value.
@@ -183,6 +185,12 @@ impl PyEpisodeData {
         &self.label
     }
 
+    /// The scenario the episode ran.
+    #[getter]
+    fn scenario_object(&self) -> PyScenario {
+        PyScenario { inner: self.world.clone(), source: None }
+    }
+
     #[getter]
     fn scenario(&self) -> &str {
         &self.scenario
@@ -242,7 +250,35 @@ pub fn run(
     };
     let config = SimConfig { stop_on_collision, max_steps, completion: blueprint.completion(), settle_steps };
     let recording = py.detach(|| record_episode(&sc, &mut blueprint.build(), config));
-    Ok(PyEpisodeData { recording, label: label.to_string(), scenario: sc.name.clone() })
+    Ok(PyEpisodeData { recording, label: label.to_string(), scenario: sc.name.clone(), world: sc.clone() })
+}
+
+/// Writes the replay page of `episodes` (of one scenario, played in lock-step) to `path`, as
+/// `compare replay` does; returns its size in bytes.
+#[pyfunction]
+#[pyo3(signature = (path, episodes, *, title = None))]
+pub fn replay(
+    path: std::path::PathBuf,
+    episodes: Vec<PyRef<'_, PyEpisodeData>>,
+    title: Option<&str>,
+) -> PyResult<usize> {
+    let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
+    let Some(first) = episodes.first() else {
+        return Err(bad("replay: give at least one episode".into()));
+    };
+    if let Some(other) = episodes.iter().find(|e| *e.world != *first.world) {
+        return Err(bad(format!(
+            "replay: the episodes ran different scenarios ({:?} and {:?}): a replay plays one",
+            first.scenario, other.scenario
+        )));
+    }
+    let runs: Vec<reports::replay::ReplayRun<'_>> =
+        episodes.iter().map(|e| reports::replay::ReplayRun { label: &e.label, recording: &e.recording }).collect();
+    let names: Vec<&str> = episodes.iter().map(|e| e.label.as_str()).collect();
+    let title = title.map_or_else(|| format!("{} — {}", first.scenario, names.join(", ")), str::to_string);
+    let html = reports::replay::replay_html(&first.world, &runs, &title).map_err(|e| to_py(&e, Kind::Input))?;
+    harness::io::write_atomic(&path, html.as_bytes()).map_err(|e| to_py(&e, Kind::Input))?;
+    Ok(html.len())
 }
 
 /// Every registered planner: `(id, profiles)`.

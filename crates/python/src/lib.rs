@@ -90,6 +90,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(episode::run, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planners, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planner_config, m)?)?;
+    m.add_function(wrap_pyfunction!(episode::replay, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(batch::benchmark, m)?)?;
     Ok(())

@@ -110,3 +110,21 @@ def test_episode_arrays_and_frames(in_root):
     assert safe.planner == "orca+safe"
     assert safe.flagged("safety-active").sum() > 0
     assert safe.metrics["infeasible_safety_steps"] == int(safe.flagged("safety-infeasible").sum())
+
+
+def test_a_replay_from_python_is_compares_byte_for_byte(compare, tmp_path, in_root):
+    path = ROOT / "bench-scenarios/mfile_move1_diag_headon.json"
+    labels = ["mouton", "wilschut/corrected", "dwa+safe"]
+    cli = tmp_path / "cli.html"
+    args = [str(compare), "replay", str(path), "--out", str(cli)]
+    for p in labels:
+        args += ["--planner", p]
+    subprocess.run(args, check=True, capture_output=True)
+    sc = pf.Scenario.load(path)
+    episodes = [pf.run(sc, p) for p in labels]
+    out = episodes[0].replay(tmp_path / "py.html", *episodes[1:])
+    assert out.read_bytes() == cli.read_bytes()
+    other = pf.run("bench-scenarios/ch8_1_one_obstacle.json", "mouton")
+    with pytest.raises(pf.InputError, match="different scenarios"):
+        pf.replay(tmp_path / "mixed.html", episodes[0], other)
+    assert not (tmp_path / "mixed.html").exists()

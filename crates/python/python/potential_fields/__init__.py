@@ -61,6 +61,7 @@ __all__ = [
     "dynabarn",
     "planner_config",
     "planners",
+    "replay",
     "run",
     "scenario",
     "sweep",
@@ -229,6 +230,12 @@ class Episode:
             raise KeyError(f"{self.planner} sets no flag called {name!r} (known: {known})")
         return (self.flags & bits[0]) != 0
 
+    def replay(self, path: PathLike, *others: "Episode", title: Optional[str] = None) -> Path:
+        """Writes an interactive replay of this episode (and of ``others``, episodes of the same
+        scenario, in lock-step) to ``path``: one self-contained HTML file, as ``compare replay``
+        writes it. Returns the path."""
+        return replay(path, self, *others, title=title)
+
     def to_pandas(self):
         """The trace as a pandas DataFrame, one row per step."""
         pd = _pandas("Episode.to_pandas()")
@@ -276,6 +283,13 @@ def run(
         **kwargs,
     )
     return Episode(data)
+
+
+def replay(path: PathLike, *episodes: Episode, title: Optional[str] = None) -> Path:
+    """Writes an interactive replay of ``episodes`` (of one scenario, played in lock-step) to
+    ``path``: one self-contained HTML file that opens from disk in any current browser."""
+    _core.replay(os.fspath(path), [e._data for e in episodes], title=title)
+    return Path(path)
 
 
 def _pandas(what: str):

@@ -22,6 +22,7 @@ __all__ = [
     "run",
     "planners",
     "planner_config",
+    "replay",
     "sweep",
     "benchmark",
 ]
@@ -87,6 +88,8 @@ class EpisodeData:
     def markers(self) -> list[tuple[str, float, float, float]]: ...
     @property
     def planner(self) -> str: ...
+    @property
+    def scenario_object(self) -> Scenario: ...
     @property
     def scenario(self) -> str: ...
     @property
@@ -195,6 +198,7 @@ def run(
     **kwargs: Any,
 ) -> EpisodeData: ...
 def planners() -> list[tuple[str, list[str]]]: ...
+def replay(path: _Path, episodes: Sequence[EpisodeData], *, title: Optional[str] = None) -> int: ...
 def planner_config(
     planner: str,
     *,
