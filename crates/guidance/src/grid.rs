@@ -5,6 +5,34 @@ use world::{ObstacleState, Real, Vec2};
 /// A cell, by column and row.
 pub type Cell = (i32, i32);
 
+/// Where a grid's cells lie, apart from what they hold.
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    origin: Vec2,
+    resolution: Real,
+    width: i32,
+    height: i32,
+}
+
+impl Shape {
+    /// Sets every cell of `cells` whose centre lies within `r` of `centre`.
+    fn paint(&self, cells: &mut [bool], centre: Vec2, r: Real) {
+        let cell_of = |p: Vec2| {
+            let q = (p - self.origin) / self.resolution;
+            (q.x.floor() as i32, q.y.floor() as i32)
+        };
+        let (lo, hi) = (cell_of(centre - Vec2::new(r, r)), cell_of(centre + Vec2::new(r, r)));
+        for j in lo.1.max(0)..=hi.1.min(self.height - 1) {
+            for i in lo.0.max(0)..=hi.0.min(self.width - 1) {
+                let c = self.origin + Vec2::new(Real::from(i) + 0.5, Real::from(j) + 0.5) * self.resolution;
+                if (c - centre).norm_squared() <= r * r {
+                    cells[(j * self.width + i) as usize] = true;
+                }
+            }
+        }
+    }
+}
+
 /// Free and blocked cells over a rectangle.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Grid {
@@ -13,6 +41,9 @@ pub struct Grid {
     pub width: i32,
     pub height: i32,
     blocked: Vec<bool>,
+    /// Whether the grid keeps a map of the obstacles at rest seen so far (`seen`).
+    memory: bool,
+    seen: Vec<bool>,
 }
 
 impl Grid {
@@ -33,6 +64,36 @@ impl Grid {
         self.height = (size.y.ceil() as i32).max(1);
         self.blocked.clear();
         self.blocked.resize((self.width * self.height) as usize, false);
+        self.seen.clear();
+        if self.memory {
+            self.seen.resize(self.blocked.len(), false);
+        }
+    }
+
+    /// Keep a map of the obstacles at rest seen from now on ([`Grid::remember`]), or not;
+    /// either way the map starts empty.
+    pub fn set_memory(&mut self, on: bool) {
+        self.memory = on;
+        self.seen.clear();
+        if on {
+            self.seen.resize(self.blocked.len(), false);
+        }
+    }
+
+    /// Adds the obstacles at rest among `obstacles` to the map that [`Grid::mark`] keeps
+    /// blocked (with memory on; otherwise nothing).
+    pub fn remember(&mut self, obstacles: &[ObstacleState], inflate: Real) {
+        if !self.memory {
+            return;
+        }
+        let shape = self.shape();
+        for o in obstacles.iter().filter(|o| o.velocity == Vec2::zeros()) {
+            shape.paint(&mut self.seen, o.position, o.radius + inflate);
+        }
+    }
+
+    fn shape(&self) -> Shape {
+        Shape { origin: self.origin, resolution: self.resolution, width: self.width, height: self.height }
     }
 
     #[must_use]
@@ -63,19 +124,18 @@ impl Grid {
         self.is_blocked(self.cell_of(p))
     }
 
-    /// Blocks every cell whose centre lies within `inflate` of an obstacle's surface.
+    /// Blocks every cell whose centre lies within `inflate` of an obstacle's surface, and, with
+    /// memory on, every cell of the map of obstacles seen at rest.
     pub fn mark(&mut self, obstacles: &[ObstacleState], inflate: Real) {
-        self.blocked.fill(false);
+        if self.memory {
+            self.remember(obstacles, inflate);
+            self.blocked.copy_from_slice(&self.seen);
+        } else {
+            self.blocked.fill(false);
+        }
+        let shape = self.shape();
         for o in obstacles {
-            let r = o.radius + inflate;
-            let (lo, hi) = (self.cell_of(o.position - Vec2::new(r, r)), self.cell_of(o.position + Vec2::new(r, r)));
-            for j in lo.1.max(0)..=hi.1.min(self.height - 1) {
-                for i in lo.0.max(0)..=hi.0.min(self.width - 1) {
-                    if (self.centre((i, j)) - o.position).norm_squared() <= r * r {
-                        self.blocked[(j * self.width + i) as usize] = true;
-                    }
-                }
-            }
+            shape.paint(&mut self.blocked, o.position, o.radius + inflate);
         }
     }
 
@@ -182,6 +242,28 @@ mod tests {
         }));
         g.mark(&closed, 0.1);
         assert!(g.astar(s, t, 1_000_000).is_none());
+    }
+
+    #[test]
+    fn the_map_keeps_obstacles_at_rest_once_seen_and_forgets_moving_ones() {
+        let mut g = Grid::covering(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0), 0.1);
+        let still = ObstacleState { position: Vec2::new(1.0, 1.0), velocity: Vec2::zeros(), radius: 0.2 };
+        let moving = ObstacleState { position: Vec2::new(3.0, 3.0), velocity: Vec2::new(0.5, 0.0), radius: 0.2 };
+        g.mark(&[still, moving], 0.1);
+        assert!(g.blocked_at(still.position) && g.blocked_at(moving.position));
+        // Out of sight: without memory both are gone.
+        g.mark(&[], 0.1);
+        assert!(!g.blocked_at(still.position) && !g.blocked_at(moving.position));
+        g.set_memory(true);
+        g.mark(&[still, moving], 0.1);
+        g.mark(&[], 0.1);
+        assert!(g.blocked_at(still.position), "an obstacle at rest is remembered");
+        assert!(!g.blocked_at(moving.position), "a moving one is not");
+        assert!(!g.blocked_at(Vec2::new(1.0, 1.4)), "no wider than it was inflated");
+        // A new cover starts a new map.
+        g.reshape(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0), 0.1);
+        g.mark(&[], 0.1);
+        assert!(!g.blocked_at(still.position));
     }
 
     #[test]

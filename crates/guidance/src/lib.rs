@@ -39,6 +39,11 @@ pub struct GuidanceConfig {
     pub margin: Real,
     /// A* gives up after expanding this many cells (no path: the real target is given).
     pub max_expansions: u32,
+    /// Keep every obstacle at rest that was ever perceived on the grid: a map built as the
+    /// robot goes, for a planner that sees only what a lidar sees now. The path is then also
+    /// checked against the map at every replanning period. Off by default (with exact
+    /// obstacles it changes nothing but the cost).
+    pub remember: bool,
 }
 
 impl Default for GuidanceConfig {
@@ -51,6 +56,7 @@ impl Default for GuidanceConfig {
             replan_period: 1.0,
             margin: 1.0,
             max_expansions: 250_000,
+            remember: false,
         }
     }
 }
@@ -292,7 +298,7 @@ impl<P: Planner> Guided<P> {
         if distance > self.config.stray_distance || (end - obs.target.position).norm() > self.config.stray_distance {
             return true;
         }
-        due && self.moving_obstacles && self.blocked_ahead(obs)
+        due && (self.moving_obstacles || self.config.remember) && self.blocked_ahead(obs)
     }
 
     /// Whether the grid of the obstacles as they are now blocks the path ahead.
@@ -334,6 +340,7 @@ impl<P: Planner> Planner for Guided<P> {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.replans = Replans::default();
         self.moving_obstacles = initial.obstacles.iter().any(|o| o.velocity != Vec2::zeros());
+        self.grid.set_memory(self.config.remember);
         self.cover(initial);
         self.plan(initial);
         self.inner.reset(initial);
@@ -342,6 +349,9 @@ impl<P: Planner> Planner for Guided<P> {
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         // Keyframed obstacles may start at rest.
         self.moving_obstacles |= obs.obstacles.iter().any(|o| o.velocity != Vec2::zeros());
+        if self.config.remember {
+            self.grid.remember(obs.obstacles, obs.limits.radius + self.config.clearance);
+        }
         match self.carrot(obs) {
             None => {
                 let path = if self.path.points.len() >= 2 {

@@ -24,6 +24,7 @@ const CAUTIOUS: GuidanceConfig = GuidanceConfig {
     replan_period: 1.0,
     margin: 1.0,
     max_expansions: 250_000,
+    remember: false,
 };
 
 /// Runs `planner` guided and records the guidance after every step.
