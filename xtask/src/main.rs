@@ -382,9 +382,9 @@ fn bench_lidar(md: &mut String) -> anyhow::Result<()> {
     if let (Some(scan), Some(exact)) = (scan, exact) {
         writeln!(
             md,
-            "\nThe noise costs {:.1} µs of the scan: a Box-Muller pair (a logarithm, a square root, a sine and a\n\
-             cosine) for every two returns. A cheaper Gaussian (a ziggurat) would meet the target; it changes\n\
-             every lidar run's draws, so it waits for the next benchmark run.",
+            "\nThe noise costs {:.1} µs of the scan: one ziggurat normal per return (Marsaglia & Tsang 2000;\n\
+             about 99% of draws are one 64-bit draw, a table look-up and a comparison). The casting tries\n\
+             near obstacles first and skips beams they already stopped.",
             (scan - exact) / 1000.0
         )?;
     }

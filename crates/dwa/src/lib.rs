@@ -149,6 +149,19 @@ struct Near {
     contact: Real,
     /// The obstacle's radius (for the clearance term, from the robot's centre).
     radius: Real,
+    /// `|offset|` and `|velocity|`: no rollout of speed `v` over the horizon `T` brings the
+    /// two centres nearer than `distance − (v + drift)·T`.
+    distance: Real,
+    drift: Real,
+}
+
+/// The largest drift, contact and radius among the gathered obstacles: with the obstacles in
+/// order of distance, a rollout stops at the first one beyond which none can matter.
+#[derive(Debug, Clone, Copy, Default)]
+struct NearBounds {
+    drift: Real,
+    contact: Real,
+    radius: Real,
 }
 
 /// A sample's motion, as the score reads it.
@@ -179,13 +192,14 @@ pub struct Dwa {
     /// The control period, s (the simulator's step).
     step: Real,
     near: Vec<Near>,
+    bounds: NearBounds,
     last: Choice,
 }
 
 impl Dwa {
     #[must_use]
     pub fn new(config: DwaConfig) -> Self {
-        Dwa { config, step: 0.0, near: Vec::new(), last: Choice::default() }
+        Dwa { config, step: 0.0, near: Vec::new(), bounds: NearBounds::default(), last: Choice::default() }
     }
 
     #[must_use]
@@ -220,9 +234,18 @@ impl Dwa {
             let reach = reach_robot + velocity.norm() * c.horizon + contact.max(o.radius + range);
             let offset = p - o.position;
             if offset.norm_squared() <= reach * reach {
-                self.near.push(Near { offset, velocity, contact, radius: o.radius });
+                let (distance, drift) = (offset.norm(), velocity.norm());
+                self.near.push(Near { offset, velocity, contact, radius: o.radius, distance, drift });
             }
         }
+        // In place, so the step stays free of allocation; a rollout's result does not depend
+        // on the order (each of its terms is a minimum).
+        self.near.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+        self.bounds = self.near.iter().fold(NearBounds::default(), |b, n| NearBounds {
+            drift: b.drift.max(n.drift),
+            contact: b.contact.max(n.contact),
+            radius: b.radius.max(n.radius),
+        });
     }
 
     /// Rolls `v` out against the gathered obstacles.
@@ -231,7 +254,15 @@ impl Dwa {
         // Fox's clearance (braking) reads the way to contact, not the closest approach.
         let surface = c.reject == Reject::Horizon || c.inflation.is_some();
         let mut r = Rollout::clear(c.clearance_range);
+        let speed = v.norm();
         for n in &self.near {
+            let b = &self.bounds;
+            if r.unaffected(n.distance - (speed + b.drift) * c.horizon, b.contact, b.radius, surface) {
+                break;
+            }
+            if r.unaffected(n.distance - (v - n.velocity).norm() * c.horizon, n.contact, n.radius, surface) {
+                continue;
+            }
             r.add_with(n.offset, v - n.velocity, n.contact, n.radius, c.horizon, surface);
         }
         r

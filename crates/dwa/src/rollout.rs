@@ -51,6 +51,17 @@ impl Rollout {
         Rollout { time_to_contact: Real::INFINITY, surface_distance: range, separation_rate: Real::INFINITY }
     }
 
+    /// Whether an obstacle whose centre stays at least `gap` from the robot's over the
+    /// rollout would change nothing: it cannot touch (`contact`) nor come nearer than the
+    /// surface distance found so far. The gap is shrunk by 1e-9 m for the closed forms'
+    /// rounding, so the skip never hides what [`Rollout::add_segment`] would record.
+    #[inline]
+    #[must_use]
+    pub fn unaffected(&self, gap: Real, contact: Real, radius: Real, surface: bool) -> bool {
+        let gap = gap - 1e-9;
+        gap > contact && (!surface || gap >= self.surface_distance + radius)
+    }
+
     /// Adds an obstacle at offset `d0` (robot minus obstacle) closing at relative velocity
     /// `w` (robot minus obstacle). Distances are compared squared: the square root is taken
     /// only for an obstacle that can lower the closest surface distance found so far.

@@ -22,6 +22,43 @@ pub const HEADING_TIME: Real = 1.0;
 /// Chords per arc.
 pub const ARC_CHORDS: u32 = 10;
 
+/// A lower bound on the distance from a point to the arc a sample holds over the horizon.
+struct ArcBound {
+    /// The arc's length, `|v|·T`: it stays within that of its start.
+    length: Real,
+    /// The circle the arc runs on (centre relative to the robot, radius), when it has one
+    /// that the arithmetic can hold; else the heading, for the arc's tangent line.
+    circle: Option<(Vec2, Real)>,
+    heading: Vec2,
+    /// How far the arc departs from its tangent line, `L²/(2R)`.
+    bow: Real,
+}
+
+impl ArcBound {
+    fn new(heading: Real, twist: Twist, horizon: Real) -> Self {
+        let length = twist.v.abs() * horizon;
+        let e = drive::unit(heading);
+        let radius = if twist.omega == 0.0 { Real::INFINITY } else { (twist.v / twist.omega).abs() };
+        // Past 10⁴ m the circle's `| |q − C| − R |` would cancel away its millimetres.
+        if radius > 1e4 {
+            let bow = if radius.is_finite() { length * length / (2.0 * radius) } else { 0.0 };
+            return ArcBound { length, circle: None, heading: e, bow };
+        }
+        let left = Vec2::new(-e.y, e.x) * (twist.v / twist.omega);
+        ArcBound { length, circle: Some((left, radius)), heading: e, bow: 0.0 }
+    }
+
+    /// The bound for an obstacle at `offset` (robot minus obstacle) and `distance` = |offset|.
+    fn gap(&self, offset: Vec2, distance: Real) -> Real {
+        let q = -offset;
+        let beside = match self.circle {
+            Some((centre, radius)) => ((q - centre).norm() - radius).abs(),
+            None => self.heading.perp(&q).abs() - self.bow,
+        };
+        (distance - self.length).max(beside)
+    }
+}
+
 impl Dwa {
     /// Rolls the arc of `twist` out from the robot's pose against the gathered obstacles;
     /// returns the rollout and the arc's mean velocity.
@@ -31,19 +68,39 @@ impl Dwa {
         let mut r = Rollout::clear(c.clearance_range);
         let dt = c.horizon / Real::from(ARC_CHORDS);
         let sagitta = (twist.v * dt * twist.omega * dt).abs() / 8.0;
-        let (mut p, mut heading) = (obs.robot.position, obs.robot.heading);
-        for k in 0..ARC_CHORDS {
-            let t = dt * Real::from(k);
-            let (next, h) = drive::integrate(p, heading, twist, dt);
-            let velocity = (next - p) / dt;
-            let moved = p - obs.robot.position;
-            for n in &self.near {
+        // Each chord: how far the robot has moved at its start, and its velocity. Chord k
+        // points along θ + (k + ½)·ω·Δ (`drive::integrate`), so its direction is the first
+        // one turned k times by ω·Δ: one sine-cosine per arc, not one per chord.
+        let mut chords = [(Vec2::zeros(), Vec2::zeros()); ARC_CHORDS as usize];
+        let turn = twist.omega * dt;
+        let (st, ct) = turn.sin_cos();
+        let first = drive::unit(obs.robot.heading + 0.5 * turn);
+        let chord_velocity = drive::integrate(Vec2::zeros(), 0.0, twist, dt).0.norm() * twist.v.signum() / dt;
+        let (mut moved, mut direction) = (Vec2::zeros(), first);
+        for chord in &mut chords {
+            let velocity = direction * chord_velocity;
+            *chord = (moved, velocity);
+            moved += velocity * dt;
+            direction = Vec2::new(ct * direction.x - st * direction.y, st * direction.x + ct * direction.y);
+        }
+        let arc = ArcBound::new(obs.robot.heading, twist, c.horizon);
+        for n in &self.near {
+            let b = &self.bounds;
+            if r.unaffected(n.distance - arc.length - b.drift * c.horizon, b.contact + sagitta, b.radius, surface) {
+                break;
+            }
+            // The chords stray inside the arc by at most the sagitta.
+            let gap = arc.gap(n.offset, n.distance) - sagitta - n.drift * c.horizon;
+            if r.unaffected(gap, n.contact + sagitta, n.radius, surface) {
+                continue;
+            }
+            for (k, &(moved, velocity)) in chords.iter().enumerate() {
+                let t = dt * Real::from(k as u32);
                 let d0 = n.offset + moved - n.velocity * t;
                 r.add_segment(d0, velocity - n.velocity, n.contact + sagitta, n.radius, dt, t, surface);
             }
-            (p, heading) = (next, h);
         }
-        (r, (p - obs.robot.position) / c.horizon)
+        (r, moved / c.horizon)
     }
 
     /// The motion the score reads, on the arc of `twist`.

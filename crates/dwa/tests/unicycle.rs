@@ -82,3 +82,69 @@ fn an_arc_rollout_finds_the_contact_on_the_arc() {
         }
     }
 }
+
+#[test]
+fn the_culled_arc_rollout_equals_every_chord_against_every_obstacle() {
+    // Clutter at rest and moving round the robot; arcs of every speed and turn in the window
+    // and beyond; with and without the clearance term. The rollout, which skips obstacles its
+    // bounds rule out and turns its chords by recurrence, must find what rolling every chord
+    // (by `drive::integrate`) against every obstacle finds.
+    let mut rng = world::rng::SplitMix64(3);
+    for (case, predict) in [(0, false), (1, true), (2, true)] {
+        let mut s = scene();
+        s.obstacles = (0..80)
+            .map(|_| {
+                let (x, y, r) = (rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0), rng.uniform(0.02, 0.4));
+                let (vx, vy) = if case > 0 { (rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)) } else { (0.0, 0.0) };
+                ObstacleSpec::moving(x, y, vx, vy, r)
+            })
+            .filter(|o| Vec2::from(o.initial_state().position).norm() > o.initial_state().radius + 0.25)
+            .collect();
+        s.robot.position = [0.0, 0.0];
+        // At top speed, so that the obstacles the planner gathers are those any arc of speed
+        // up to v_max can reach.
+        s.robot.velocity = [1.0, 0.0];
+        s.field = world::Field { left: -10.0, bottom: -10.0, right: 10.0, top: 10.0 };
+        let config = DwaConfig {
+            predict_obstacles: predict,
+            inflation: (case == 2).then_some(dwa::Inflation { radius: 0.5, scaling: 10.0 }),
+            ..DwaConfig::default()
+        };
+        let mut p = VelocityControl::new(Dwa::new(config));
+        let sim = Simulator::new(&s, &mut p, SimConfig::default());
+        let obs = sim.observation();
+        let mut dwa = Dwa::new(config);
+        let surface = config.inflation.is_some();
+        for k in 0..300 {
+            let twist =
+                Twist { v: rng.uniform(-1.0, 1.0), omega: if k % 10 == 0 { 0.0 } else { rng.uniform(-4.0, 4.0) } };
+            let got = dwa.rollout_of_twist(&obs, twist);
+            let want = brute_force(&obs, &config, twist, surface);
+            let same = |a: Real, b: Real| a == b || (a - b).abs() < 1e-9;
+            assert!(same(got.time_to_contact, want.time_to_contact), "case {case}, {twist:?}: {got:?} vs {want:?}");
+            assert!(same(got.separation_rate, want.separation_rate), "case {case}, {twist:?}: {got:?} vs {want:?}");
+            assert!(same(got.surface_distance, want.surface_distance), "case {case}, {twist:?}: {got:?} vs {want:?}");
+        }
+    }
+}
+
+fn brute_force(obs: &world::Observation<'_>, c: &DwaConfig, twist: Twist, surface: bool) -> dwa::Rollout {
+    let chords = dwa::ARC_CHORDS;
+    let dt = c.horizon / Real::from(chords);
+    let sagitta = (twist.v * dt * twist.omega * dt).abs() / 8.0;
+    let curve = 0.5 * obs.limits.a_max * obs.dt * obs.dt;
+    let mut r = dwa::Rollout::clear(c.clearance_range);
+    let (mut p, mut heading) = (obs.robot.position, obs.robot.heading);
+    for k in 0..chords {
+        let t = dt * Real::from(k);
+        let (next, h) = drive::integrate(p, heading, twist, dt);
+        for o in obs.obstacles {
+            let velocity = if c.predict_obstacles { o.velocity } else { Vec2::zeros() };
+            let contact = o.radius + obs.limits.radius + c.safety_margin + curve;
+            let d0 = p - (o.position + velocity * t);
+            r.add_segment(d0, (next - p) / dt - velocity, contact + sagitta, o.radius, dt, t, surface);
+        }
+        (p, heading) = (next, h);
+    }
+    r
+}

@@ -22,12 +22,37 @@ impl Shape {
             (q.x.floor() as i32, q.y.floor() as i32)
         };
         let (lo, hi) = (cell_of(centre - Vec2::new(r, r)), cell_of(centre + Vec2::new(r, r)));
+        let (first, last) = (lo.0.max(0), hi.0.min(self.width - 1));
+        if first > last {
+            return;
+        }
         for j in lo.1.max(0)..=hi.1.min(self.height - 1) {
-            for i in lo.0.max(0)..=hi.0.min(self.width - 1) {
+            let inside = |i: i32| {
                 let c = self.origin + Vec2::new(Real::from(i) + 0.5, Real::from(j) + 0.5) * self.resolution;
-                if (c - centre).norm_squared() <= r * r {
-                    cells[(j * self.width + i) as usize] = true;
-                }
+                (c - centre).norm_squared() <= r * r
+            };
+            // A row meets the disc in one run of cells: guess its ends from the chord, then
+            // move each to where the exact test (the one above) changes, and fill between.
+            let dy = self.origin.y + (Real::from(j) + 0.5) * self.resolution - centre.y;
+            let half = (r * r - dy * dy).max(0.0).sqrt();
+            // Only a guess, so truncation stands in for rounding (a library call).
+            let guess = |x: Real| (((x - self.origin.x) / self.resolution) as i32).clamp(first, last);
+            let (mut a, mut b) = (guess(centre.x - half), guess(centre.x + half));
+            while a > first && inside(a - 1) {
+                a -= 1;
+            }
+            while a <= b && !inside(a) {
+                a += 1;
+            }
+            while b < last && inside(b + 1) {
+                b += 1;
+            }
+            while b >= a && !inside(b) {
+                b -= 1;
+            }
+            if a <= b {
+                let row = (j * self.width) as usize;
+                cells[row + a as usize..=row + b as usize].fill(true);
             }
         }
     }
@@ -215,6 +240,31 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn painting_a_disc_row_by_row_sets_exactly_the_cells_whose_centres_it_holds() {
+        let shape = Shape { origin: Vec2::new(-1.3, 0.7), resolution: 0.05, width: 97, height: 61 };
+        let mut rng = world::rng::SplitMix64(9);
+        let mut cells = vec![false; (shape.width * shape.height) as usize];
+        for k in 0..3_000 {
+            cells.fill(false);
+            let centre = Vec2::new(rng.uniform(-1.6, 3.9), rng.uniform(0.4, 4.1));
+            // Radii from below a cell to beyond the grid, and some at a cell centre's distance.
+            let r = if k % 7 == 0 { 0.05 * Real::from(k % 11) } else { rng.uniform(0.0, 1.2) };
+            shape.paint(&mut cells, centre, r);
+            for j in 0..shape.height {
+                for i in 0..shape.width {
+                    let c = shape.origin + Vec2::new(Real::from(i) + 0.5, Real::from(j) + 0.5) * shape.resolution;
+                    let want = (c - centre).norm_squared() <= r * r;
+                    assert_eq!(
+                        cells[(j * shape.width + i) as usize],
+                        want,
+                        "disc {k} at {centre:?}, r {r}: cell ({i}, {j})"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_star_goes_round_a_wall_and_never_through_a_blocked_cell() {

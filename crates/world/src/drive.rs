@@ -124,9 +124,15 @@ pub fn along_arc(position: Vec2, heading: Real, twist: Twist, t: Real) -> Vec2 {
 /// `d(t)` is Lipschitz with constant `L = |v| + |vo|`, so on `[a, b]` it is at least
 /// `(d(a) + d(b))/2 − L·(b − a)/2`; intervals whose bound cannot beat the best sample are
 /// dropped, the others halved, until `L·(b − a) ≤ tolerance`.
+///
+/// An obstacle at rest is the common case (every BARN world): its distance to an arc of less
+/// than a quarter turn has a closed form, [`distance_to_arc`].
 #[must_use]
 pub fn arc_min_distance(position: Vec2, heading: Real, twist: Twist, c0: Vec2, vo: Vec2, dt: Real) -> Real {
     const TOLERANCE: Real = 1e-9;
+    if vo == Vec2::zeros() && (twist.omega * dt).abs() < std::f64::consts::FRAC_PI_2 {
+        return distance_to_arc(position, heading, twist, c0, dt);
+    }
     let d = |t: Real| (c0 + vo * t - along_arc(position, heading, twist, t)).norm();
     let lipschitz = twist.v.abs() + vo.norm();
     let (d0, d1) = (d(0.0), d(dt));
@@ -151,4 +157,33 @@ pub fn arc_min_distance(position: Vec2, heading: Real, twist: Twist, c0: Vec2, v
         top += 2;
     }
     best
+}
+
+/// The distance from a point `q` at rest to the arc of a step shorter than a quarter turn.
+///
+/// The robot's centre turns about `C = p₀ + (v/ω)·(−sin θ, cos θ)` at radius `|v/ω|`. Where
+/// `q − C` points into the arc's angular sector (for less than half a turn, the cone between
+/// `p₀ − C` and `p₁ − C`), the nearest point is the arc's point on that ray, at
+/// `| |q − C| − |v/ω| |`; elsewhere it is an end. An arc that turns less than 1e-7 rad over the
+/// step is taken as its chord, the distance to that segment less the sagitta (under 1e-9 m).
+fn distance_to_arc(position: Vec2, heading: Real, twist: Twist, q: Vec2, dt: Real) -> Real {
+    let end = along_arc(position, heading, twist, dt);
+    let turn = twist.omega * dt;
+    if turn.abs() < 1e-7 {
+        let chord = end - position;
+        let length2 = chord.norm_squared();
+        let s = if length2 > 0.0 { ((q - position).dot(&chord) / length2).clamp(0.0, 1.0) } else { 0.0 };
+        // The arc lies within its sagitta of the chord: less, so that contact is never missed.
+        let sagitta = (twist.v * dt * turn).abs() / 8.0;
+        return (q - (position + chord * s)).norm() - sagitta;
+    }
+    let signed_radius = twist.v / twist.omega;
+    let centre = position + Vec2::new(-heading.sin(), heading.cos()) * signed_radius;
+    let (from, to, w) = (position - centre, end - centre, q - centre);
+    let sense = turn.signum();
+    if sense * from.perp(&w) >= 0.0 && sense * w.perp(&to) >= 0.0 {
+        (w.norm() - signed_radius.abs()).abs()
+    } else {
+        (q - position).norm().min((q - end).norm())
+    }
 }

@@ -40,6 +40,80 @@ fn a_known_scan_of_a_known_world_equals_the_analytic_ranges() {
     assert!((scan.ranges[4] - 2.0).abs() < 1e-12);
 }
 
+/// Every beam cast against every obstacle, the way a reader checks the lidar by hand.
+fn brute_force_ranges(config: &LidarConfig, origin: Vec2, heading: Real, world: &[ObstacleState]) -> Vec<Real> {
+    (0..config.beams)
+        .map(|i| {
+            let a = heading - 0.5 * config.fov + config.spacing() * Real::from(i);
+            let (sa, ca) = a.sin_cos();
+            let direction = Vec2::new(ca, sa);
+            let nearest = world
+                .iter()
+                .filter_map(|o| {
+                    let rel = o.position - origin;
+                    let b = direction.dot(&rel);
+                    let disc = b * b - (rel.norm_squared() - o.radius * o.radius);
+                    (disc >= 0.0 && b > 0.0).then(|| b - disc.sqrt())
+                })
+                .fold(Real::INFINITY, Real::min);
+            if nearest > config.range_max {
+                Real::INFINITY
+            } else {
+                nearest
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn the_beam_window_never_skips_a_beam_that_hits() {
+    // Random clutter around the sensor, near and far, small and large, at every heading: the
+    // windowed cast returns what casting every beam at every obstacle returns.
+    let config = LidarConfig { noise: 0.0, ..LidarConfig::default() };
+    let lidar = Lidar::new(config);
+    let mut rng = world::rng::SplitMix64(11);
+    let mut scan = Scan::default();
+    let (mut hits, mut compared) = (0, 0);
+    for _ in 0..40 {
+        let world: Vec<ObstacleState> = (0..60)
+            .map(|_| {
+                let d = rng.uniform(0.3, 32.0);
+                let a = rng.uniform(-3.2, 3.2);
+                obstacle(d * a.cos(), d * a.sin(), rng.uniform(0.01, 0.28).min(0.9 * d))
+            })
+            .collect();
+        let origin = Vec2::new(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+        let heading = rng.uniform(-7.0, 7.0);
+        lidar.exact(origin, heading, &world, &mut scan);
+        let expected = brute_force_ranges(&config, scan.origin, heading, &world);
+        for (i, (got, want)) in scan.ranges.iter().zip(&expected).enumerate() {
+            assert!(
+                got == want || (got - want).abs() < 1e-9,
+                "beam {i} at heading {heading}: windowed {got}, every obstacle {want}"
+            );
+            hits += usize::from(want.is_finite());
+            compared += 1;
+        }
+    }
+    assert!(hits > compared / 20, "the worlds must be hit: {hits} of {compared}");
+}
+
+#[test]
+fn the_fast_arctangent_errs_by_less_than_its_margin() {
+    let mut worst: Real = 0.0;
+    for k in 0..200_000 {
+        let a = -std::f64::consts::PI + std::f64::consts::TAU * Real::from(k) / 200_000.0;
+        for r in [1e-3, 1.0, 37.0] {
+            let (y, x) = (r * a.sin(), r * a.cos());
+            let mut err = (world::sensing::lidar::fast_atan2(y, x) - y.atan2(x)).abs();
+            err = err.min((err - std::f64::consts::TAU).abs());
+            worst = worst.max(err);
+        }
+    }
+    assert!(worst < 1.2e-5, "{worst}");
+    assert_eq!(world::sensing::lidar::fast_atan2(0.0, 0.0), 0.0);
+}
+
 #[test]
 fn noise_and_dropout_are_seeded_and_bounded() {
     let config = LidarConfig { noise: 0.01, dropout: 0.25, seed: 7, ..LidarConfig::default() };
@@ -106,6 +180,36 @@ fn the_swept_distance_on_an_arc_matches_dense_sampling() {
     }
     // Sampling misses at most L·dt/20000 ≈ 2e-6 m; the exact minimum is never further below.
     assert!(worst < 3e-6, "{worst}");
+}
+
+#[test]
+fn the_distance_from_an_arc_to_an_obstacle_at_rest_matches_dense_sampling() {
+    // The closed form for obstacles at rest: points beside the arc, behind it, ahead of it,
+    // inside and outside its circle, for turns from none to nearly a quarter turn a step.
+    let mut rng = world::rng::SplitMix64(5);
+    let (mut worst, mut inside): (Real, usize) = (0.0, 0);
+    for k in 0..2_000 {
+        let (p, h) = (Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)), rng.uniform(-4.0, 4.0));
+        let omega = match k % 4 {
+            0 => 0.0,
+            1 => rng.uniform(-1e-6, 1e-6),
+            _ => rng.uniform(-48.0, 48.0),
+        };
+        let twist = Twist { v: rng.uniform(-2.0, 2.0), omega };
+        let dt = 1.0 / 32.0;
+        let mid = drive::along_arc(p, h, twist, 0.5 * dt);
+        let q = mid + Vec2::new(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+        let got = arc_min_distance(p, h, twist, q, Vec2::zeros(), dt);
+        let samples = 20_000;
+        let (dense, at) = (0..=samples)
+            .map(|i| ((q - drive::along_arc(p, h, twist, dt * i as Real / samples as Real)).norm(), i))
+            .fold((Real::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+        inside += usize::from(at > 0 && at < samples);
+        assert!(got <= dense + 1e-12, "case {k}: {got} above the sampled {dense}");
+        worst = worst.max(dense - got);
+    }
+    assert!(worst < 3e-6, "{worst}");
+    assert!(inside > 300, "the nearest point must often lie inside the arc: {inside}");
 }
 
 /// Drives the point ahead of the axle along `reference` (position and velocity at time t).

@@ -12,6 +12,9 @@
 //! distance `D` with radius `r` can only meet the beams within `asin(r/D)` of its bearing, so
 //! only those are cast against it. That angular interval is the index; a grid over the plane
 //! would cull nothing at a 30 m range in worlds of 5 × 14 m (BARN) or 22 × 20 m (DynaBARN).
+//! Obstacles are cast in rings of distance, nearest first, and a beam is tried against an
+//! obstacle only while its range so far exceeds the obstacle's nearest distance, so what the
+//! near ones hide costs a comparison. The noise is a ziggurat normal ([`SplitMix64::normal`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -162,8 +165,20 @@ impl Lidar {
         out.ranges.resize(self.beams.len(), Real::INFINITY);
         out.directions.clear();
         out.directions.extend(self.beams.iter().map(|&(ca, sa)| Vec2::new(ch * ca - sh * sa, sh * ca + ch * sa)));
-        for o in obstacles {
-            self.cast(out, o);
+        let heading = Vec2::new(ch, sh);
+        // Near obstacles first, so that the beams they stop skip what lies behind (a beam is
+        // tried against an obstacle only if its range so far exceeds the obstacle's nearest
+        // distance): rings, not a sort, to keep the scan free of allocation and O(obstacles).
+        let mut inner = 0.0;
+        for outer in OCCLUSION_RINGS {
+            let (inner2, outer2) = (inner * inner, outer * outer);
+            for o in obstacles {
+                let d2 = (o.position - out.origin).norm_squared();
+                if d2 >= inner2 && d2 < outer2 {
+                    self.cast(out, o, heading);
+                }
+            }
+            inner = outer;
         }
         for r in &mut out.ranges {
             if *r > c.range_max {
@@ -173,7 +188,7 @@ impl Lidar {
     }
 
     /// Casts the beams `o` subtends against it, keeping each beam's nearest hit.
-    fn cast(&self, out: &mut Scan, o: &ObstacleState) {
+    fn cast(&self, out: &mut Scan, o: &ObstacleState, heading: Vec2) {
         let rel = o.position - out.origin;
         let d2 = rel.norm_squared();
         let r2 = o.radius * o.radius;
@@ -182,24 +197,29 @@ impl Lidar {
             out.ranges.iter_mut().for_each(|r| *r = 0.0);
             return;
         }
-        let d = d2.sqrt();
-        if d - o.radius > self.config.range_max {
+        let reach = self.config.range_max + o.radius;
+        if d2 > reach * reach {
             return;
         }
         let (pi, tau) = (std::f64::consts::PI, std::f64::consts::TAU);
-        let mut bearing = (rel.y.atan2(rel.x) - out.heading).rem_euclid(tau);
-        if bearing > pi {
-            bearing -= tau;
-        }
-        let half = (o.radius / d).asin();
+        // Only which beams to try is bounded here, so both angles may err outwards: the
+        // bearing by `fast_atan2`'s error, the half-width as tan(asin(r/D)) ≥ asin(r/D). Each
+        // beam tried is then cast exactly.
+        let bearing = fast_atan2(heading.perp(&rel), heading.dot(&rel));
+        let half = o.radius / (d2 - r2).sqrt() + ATAN2_MARGIN;
+        let nearest = d2.sqrt() - o.radius;
         let n = self.beams.len() as i64;
+        let per_beam = 1.0 / out.spacing;
         // Beam i sits at first + i·spacing; the obstacle covers [bearing − half, bearing + half]
         // modulo a full turn: shifted by a turn only where that interval crosses ±π.
         let shifts = [(0.0, true), (tau, bearing - half < -pi), (-tau, bearing + half > pi)];
         for (shift, _) in shifts.into_iter().filter(|s| s.1) {
-            let lo = ((bearing - half + shift - out.first) / out.spacing).ceil() as i64;
-            let hi = ((bearing + half + shift - out.first) / out.spacing).floor() as i64;
+            let lo = ceil((bearing - half + shift - out.first) * per_beam);
+            let hi = floor((bearing + half + shift - out.first) * per_beam);
             for i in lo.max(0)..=hi.min(n - 1) {
+                if out.ranges[i as usize] <= nearest {
+                    continue;
+                }
                 let b = out.directions[i as usize].dot(&rel);
                 let disc = b * b - (d2 - r2);
                 if disc < 0.0 || b <= 0.0 {
@@ -218,8 +238,6 @@ impl Lidar {
     /// for the same scan).
     fn corrupt(&mut self, ranges: &mut [Real]) {
         let c = self.config;
-        // Box-Muller draws two at a time; the second waits for the next return.
-        let mut spare: Option<Real> = None;
         for r in ranges {
             if !r.is_finite() {
                 continue;
@@ -228,17 +246,63 @@ impl Lidar {
                 *r = Real::INFINITY;
                 continue;
             }
-            let noisy = if c.noise > 0.0 {
-                let z = spare.take().unwrap_or_else(|| {
-                    let (a, b) = self.rng.normal_pair();
-                    spare = Some(b);
-                    a
-                });
-                *r + c.noise * z
-            } else {
-                *r
-            };
+            let noisy = if c.noise > 0.0 { *r + c.noise * self.rng.normal() } else { *r };
             *r = noisy.clamp(c.range_min, c.range_max);
         }
+    }
+}
+
+/// The outer radii of the rings the obstacles are cast in, m; the last holds every obstacle.
+const OCCLUSION_RINGS: [Real; 3] = [1.0, 3.0, Real::INFINITY];
+
+/// `x.ceil()` and `x.floor()` as integers, inline (the library calls cost more than the cast
+/// of a far obstacle). Beyond ±2⁶² the value saturates, as `as` does; a beam index never is.
+#[inline]
+fn floor(x: Real) -> i64 {
+    let t = x as i64;
+    if (t as Real) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
+#[inline]
+fn ceil(x: Real) -> i64 {
+    let t = x as i64;
+    if (t as Real) < x {
+        t + 1
+    } else {
+        t
+    }
+}
+
+/// What the beam window is widened by, rad: eight times `fast_atan2`'s largest error, and 1.5% of
+/// the UST-10's beam spacing.
+const ATAN2_MARGIN: Real = 1e-4;
+
+/// `atan2(y, x)` to within 1.2e-5 rad (Hastings' polynomial for the arctangent on [0, 1],
+/// "Approximations for Digital Computers", 1955, as tabulated by Abramowitz & Stegun 4.4.49,
+/// folded out to the four quadrants). The lidar uses it only to choose which beams to cast.
+#[must_use]
+pub fn fast_atan2(y: Real, x: Real) -> Real {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (small, large) = if ay <= ax { (ay, ax) } else { (ax, ay) };
+    if large == 0.0 {
+        return 0.0;
+    }
+    let t = small / large;
+    let t2 = t * t;
+    let mut a = t * (0.999_866_0 + t2 * (-0.330_299_5 + t2 * (0.180_141_0 + t2 * (-0.085_133_0 + t2 * 0.020_835_1))));
+    if ay > ax {
+        a = std::f64::consts::FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = std::f64::consts::PI - a;
+    }
+    if y < 0.0 {
+        -a
+    } else {
+        a
     }
 }

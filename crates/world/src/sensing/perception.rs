@@ -153,7 +153,7 @@ impl Perception {
                 let Some(p) = scan.point(i) else { break };
                 if let Some(last) = self.points.last() {
                     let gap = self.config.cluster_gap + 3.0 * scan.spacing * scan.ranges[i];
-                    if (p - last).norm() > gap {
+                    if (p - last).norm_squared() > gap * gap {
                         break;
                     }
                 }
@@ -176,7 +176,9 @@ impl Perception {
         let mut k = 0;
         while k < self.points.len() {
             let mut end = k;
-            while end + 1 < self.points.len() && (self.points[end + 1] - self.points[k]).norm() <= cfg.chunk_length {
+            while end + 1 < self.points.len()
+                && (self.points[end + 1] - self.points[k]).norm_squared() <= cfg.chunk_length * cfg.chunk_length
+            {
                 end += 1;
             }
             self.circles.push(wall_piece(&self.points[k..=end], origin, cfg.min_radius));
@@ -219,15 +221,22 @@ fn fit_round(points: &[Vec2], origin: Vec2, cfg: &PerceptionConfig) -> Option<Ci
     }
     let r = r2.sqrt();
     let centre = mean + centre_rel;
-    let rms = (points.iter().map(|p| ((p - centre).norm() - r).powi(2)).sum::<Real>() / n).sqrt();
     let beyond = (centre - origin).norm() > (mean - origin).norm();
     // A real cylinder shows an arc whose chord is nearly its diameter; a gently curved wall
     // fits a large circle with a short chord, which would reach far beside the returns.
     let chord = (points[points.len() - 1] - points[0]).norm();
-    if r > cfg.max_fit_radius || rms > cfg.fit_tolerance || !beyond || chord < 1.5 * r {
+    // The cheap tests first: most clusters in clutter are walls, and fail one of them.
+    if r > cfg.max_fit_radius || !beyond || chord < 1.5 * r {
         return None;
     }
-    let radius = points.iter().map(|p| (p - centre).norm()).fold(r.max(cfg.min_radius), Real::max);
+    let rms = (points.iter().map(|p| ((p - centre).norm() - r).powi(2)).sum::<Real>() / n).sqrt();
+    if rms > cfg.fit_tolerance {
+        return None;
+    }
+    // One square root for the farthest return (the root is monotone and correctly rounded, so
+    // this is the largest of the distances exactly).
+    let radius =
+        points.iter().map(|p| (p - centre).norm_squared()).fold(0.0, Real::max).sqrt().max(r.max(cfg.min_radius));
     Some(Circle { centre, radius, round: true })
 }
 
@@ -252,6 +261,6 @@ fn wall_piece(points: &[Vec2], origin: Vec2, min_radius: Real) -> Circle {
         normal = -normal;
     }
     let centre = middle + normal * (WALL_DEPTH * length);
-    let radius = points.iter().map(|p| (p - centre).norm()).fold(min_radius, Real::max);
+    let radius = points.iter().map(|p| (p - centre).norm_squared()).fold(0.0, Real::max).sqrt().max(min_radius);
     Circle { centre, radius, round: false }
 }
