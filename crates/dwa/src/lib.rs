@@ -257,11 +257,9 @@ impl Dwa {
         let speed = v.norm();
         for n in &self.near {
             let b = &self.bounds;
+            // (A skip per obstacle would cost a square root, as much as the closed form.)
             if r.unaffected(n.distance - (speed + b.drift) * c.horizon, b.contact, b.radius, surface) {
                 break;
-            }
-            if r.unaffected(n.distance - (v - n.velocity).norm() * c.horizon, n.contact, n.radius, surface) {
-                continue;
             }
             r.add_with(n.offset, v - n.velocity, n.contact, n.radius, c.horizon, surface);
         }
