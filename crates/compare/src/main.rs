@@ -183,8 +183,7 @@ fn benchmark_replay(
         input(format!("--world: {name} has no world {world} (worlds {lo} to {hi})"))
     })?;
     let c = &plan.conditions[0];
-    let entrants: Vec<&entrants::Entrant> =
-        plan.entrants.iter().filter(|e| c.entrants.is_empty() || c.entrants.contains(&e.label())).collect();
+    let entrants: Vec<&entrants::Entrant> = c.chosen(&plan.entrants).collect();
     if entrants.is_empty() {
         return Err(input(format!("--planner: no chosen entrant runs under the condition {}", c.name)));
     }

@@ -172,12 +172,7 @@ pub fn benchmark(
     harness::io::prepare_output_dir(&out).map_err(fail)?;
     // Every chosen condition's episodes, for the progress bar.
     let per_condition = |c: &benchmarks::Condition| {
-        let n = if c.entrants.is_empty() {
-            plan.entrants.len()
-        } else {
-            plan.entrants.iter().filter(|e| c.entrants.contains(&e.label())).count()
-        };
-        (n * worlds.len()) as u64
+        (c.chosen(&plan.entrants).count() * worlds.len()) as u64
     };
     let total: u64 = plan.conditions.iter().map(per_condition).sum();
     // Where each condition that has entrants writes its tables.

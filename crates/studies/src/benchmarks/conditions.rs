@@ -6,6 +6,7 @@ use serde::Deserialize;
 use world::sensing::{LidarSensing, PerceptionConfig, Representation};
 use world::{DiffDrive, Drive, Sensing};
 
+use super::entrants::Entrant;
 use super::worlds::World;
 
 /// The robot of a condition.
@@ -89,6 +90,11 @@ impl Condition {
             v_max: None,
             entrants: Vec::new(),
         }
+    }
+
+    /// The entrants that run under this condition: its own list's, else every one.
+    pub fn chosen<'e>(&self, entrants: &'e [Entrant]) -> impl Iterator<Item = &'e Entrant> + use<'_, 'e> {
+        entrants.iter().filter(|e| self.entrants.is_empty() || self.entrants.contains(&e.label()))
     }
 
     #[must_use]

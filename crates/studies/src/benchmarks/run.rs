@@ -257,11 +257,7 @@ pub fn run_conditions(
     let mut ideal = String::new();
     let mut columns: Vec<(String, Vec<Entrant>, Vec<Run>)> = Vec::new();
     for c in conditions {
-        let chosen: Vec<Entrant> = if c.entrants.is_empty() {
-            entrants.to_vec()
-        } else {
-            entrants.iter().filter(|e| c.entrants.contains(&e.label())).cloned().collect()
-        };
+        let chosen: Vec<Entrant> = c.chosen(entrants).cloned().collect();
         if chosen.is_empty() {
             continue;
         }
