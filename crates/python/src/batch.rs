@@ -171,9 +171,7 @@ pub fn benchmark(
     let worlds = loaded.map_err(fail)?;
     harness::io::prepare_output_dir(&out).map_err(fail)?;
     // Every chosen condition's episodes, for the progress bar.
-    let per_condition = |c: &benchmarks::Condition| {
-        (c.chosen(&plan.entrants).count() * worlds.len()) as u64
-    };
+    let per_condition = |c: &benchmarks::Condition| (c.chosen(&plan.entrants).count() * worlds.len()) as u64;
     let total: u64 = plan.conditions.iter().map(per_condition).sum();
     // Where each condition that has entrants writes its tables.
     let folders: Vec<(String, PathBuf)> =
