@@ -126,7 +126,7 @@ pub fn along_arc(position: Vec2, heading: Real, twist: Twist, t: Real) -> Vec2 {
 /// dropped, the others halved, until `L·(b − a) ≤ tolerance`.
 ///
 /// An obstacle at rest is the common case (every BARN world): its distance to an arc of less
-/// than a quarter turn has a closed form, [`distance_to_arc`].
+/// than a quarter turn has a closed form (`distance_to_arc`, below).
 #[must_use]
 pub fn arc_min_distance(position: Vec2, heading: Real, twist: Twist, c0: Vec2, vo: Vec2, dt: Real) -> Real {
     const TOLERANCE: Real = 1e-9;
