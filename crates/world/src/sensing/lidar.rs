@@ -173,9 +173,10 @@ impl Lidar {
         for outer in OCCLUSION_RINGS {
             let (inner2, outer2) = (inner * inner, outer * outer);
             for o in obstacles {
-                let d2 = (o.position - out.origin).norm_squared();
+                let rel = o.position - out.origin;
+                let d2 = rel.norm_squared();
                 if d2 >= inner2 && d2 < outer2 {
-                    self.cast(out, o, heading);
+                    self.cast(out, o, rel, d2, heading);
                 }
             }
             inner = outer;
@@ -187,10 +188,9 @@ impl Lidar {
         }
     }
 
-    /// Casts the beams `o` subtends against it, keeping each beam's nearest hit.
-    fn cast(&self, out: &mut Scan, o: &ObstacleState, heading: Vec2) {
-        let rel = o.position - out.origin;
-        let d2 = rel.norm_squared();
+    /// Casts the beams `o` subtends against it, keeping each beam's nearest hit; `rel` is its
+    /// centre seen from the sensor and `d2 = |rel|²`.
+    fn cast(&self, out: &mut Scan, o: &ObstacleState, rel: Vec2, d2: Real, heading: Vec2) {
         let r2 = o.radius * o.radius;
         if d2 <= r2 {
             // The sensor is inside the obstacle: every beam sees it at once.
