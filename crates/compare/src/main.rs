@@ -143,6 +143,10 @@ struct DynabarnArgs {
     /// The obstacles' keyframes, CSV with columns world,obstacle,plugin,r,duration_s,t,x,y.
     #[arg(long)]
     keyframes: Option<PathBuf>,
+    /// Instead of the entrants, write what each world allows a robot that knows every
+    /// obstacle's future (`hindsight.md`, `hindsight-worlds.md` and their CSVs).
+    #[arg(long)]
+    hindsight: bool,
     #[command(flatten)]
     options: BenchmarkOptions,
 }
@@ -574,8 +578,39 @@ fn barn(a: &BarnArgs) -> anyhow::Result<()> {
 fn dynabarn(a: &DynabarnArgs) -> anyhow::Result<()> {
     let robot = BenchmarkRobot::default();
     let keys = a.keyframes.clone().unwrap_or_else(|| benchmarks::default_file("dynabarn/dynabarn_keyframes.csv"));
+    if a.hindsight {
+        return dynabarn_hindsight(&keys, &robot, &a.options);
+    }
     let plan = plan_benchmark("dynabarn", &a.options)?;
     benchmarks::load_dynabarn(&keys, &robot).and_then(|w| benchmark("dynabarn", &w, &a.options, plan))
+}
+
+/// `compare dynabarn --hindsight`: the bound of `studies::benchmarks::hindsight`.
+fn dynabarn_hindsight(keys: &std::path::Path, robot: &BenchmarkRobot, o: &BenchmarkOptions) -> anyhow::Result<()> {
+    let chosen = [
+        ("--entrants", o.entrants.is_some()),
+        ("--set", !o.settings.is_empty()),
+        ("--planner", !o.planners.is_empty()),
+        ("--export-scenarios", o.export_scenarios.is_some()),
+        ("--condition", !o.conditions.is_empty()),
+        ("--robot", o.robot.is_some()),
+        ("--sensing", o.sensing.is_some()),
+        ("--v-max", o.v_max.is_some()),
+        ("--world", o.world.is_some()),
+        ("--replay", o.replay.is_some()),
+    ];
+    if let Some((flag, _)) = chosen.iter().find(|c| c.1) {
+        return Err(input(format!("{flag}: not with --hindsight, which runs no entrant")));
+    }
+    let out = o.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks/dynabarn"));
+    let worlds = benchmarks::load_dynabarn(keys, robot)?;
+    io::prepare_output_dir(&out)?;
+    let table =
+        benchmarks::hindsight::run_and_write(&worlds, &benchmarks::hindsight::HindsightConfig::default(), &out)?;
+    if !o.quiet {
+        print!("{table}");
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -24,6 +24,7 @@ use safety::{Safe, SafetyConfig};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use spacetime::{SpaceTime, SpaceTimeConfig};
 use world::planner::StraightLine;
 use world::{CompletionRule, ConfigError, Planner, VelocityControl};
 
@@ -74,6 +75,8 @@ registry! {
     Orca => "orca", OrcaConfig;
     /// Khatib's (1986) artificial potential field (`khatib`).
     Khatib => "khatib", KhatibConfig;
+    /// A receding-horizon search over space and time among predicted obstacles (`spacetime`).
+    SpaceTime => "spacetime", SpaceTimeConfig;
 }
 
 impl PlannerId {
@@ -160,6 +163,15 @@ impl PlannerConfig for OrcaConfig {
     }
     fn build(&self) -> Box<dyn Planner + Send> {
         Box::new(VelocityControl::new(Orca::new(*self)))
+    }
+}
+
+impl PlannerConfig for SpaceTimeConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        SpaceTimeConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(VelocityControl::new(SpaceTime::new(*self)))
     }
 }
 

@@ -14,6 +14,7 @@
 
 pub mod conditions;
 pub mod entrants;
+pub mod hindsight;
 pub mod plan;
 mod run;
 mod worlds;

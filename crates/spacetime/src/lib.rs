@@ -1,0 +1,15 @@
+//! A search over space and time for a velocity-limited robot among moving discs.
+//!
+//! - [`search`]: the reachable cells, layer by layer, with each cell's first move.
+//! - [`hindsight`]: the earliest arrival in a world for a robot that knows every
+//!   obstacle's future, which bounds what any planner can reach there.
+//! - [`planner`]: `spacetime`, the same search over a short horizon among obstacles
+//!   predicted at constant velocity, replanned as the robot goes.
+
+pub mod hindsight;
+pub mod planner;
+pub mod search;
+
+pub use hindsight::{hindsight, Bound, Hindsight, HindsightConfig, PathFollower};
+pub use planner::{SpaceTime, SpaceTimeConfig};
+pub use search::{Found, Lattice, Query, Search};
