@@ -312,6 +312,8 @@ impl PlannerLabel {
     pub const DWA: PlannerLabel = PlannerLabel { id: PlannerId::Dwa, profile: None, guided: false, safe: false };
     pub const ORCA: PlannerLabel = PlannerLabel { id: PlannerId::Orca, profile: None, guided: false, safe: false };
     pub const KHATIB: PlannerLabel = PlannerLabel { id: PlannerId::Khatib, profile: None, guided: false, safe: false };
+    pub const SPACETIME: PlannerLabel =
+        PlannerLabel { id: PlannerId::SpaceTime, profile: None, guided: false, safe: false };
 
     /// The same planner with global guidance.
     #[must_use]

@@ -81,6 +81,7 @@ fn planner_steps_do_not_allocate() {
             PlannerLabel::KHATIB,
             PlannerLabel::KHATIB.safe(),
             PlannerLabel::CORRECTED.safe(),
+            PlannerLabel::SPACETIME,
         ] {
             // Every option that keeps state between steps, on and off.
             for on in [false, true] {

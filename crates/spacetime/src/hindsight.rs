@@ -7,13 +7,16 @@
 //! readings bracket the grid's effect:
 //!
 //! - [`Bound::Optimistic`]: a cell is blocked only where the robot's disc overlaps an
-//!   obstacle at the layer's instant. Contacts between layers are not looked for, so this
-//!   may arrive where no robot could: an upper bound, up to the grid's resolution.
-//! - [`Bound::Conservative`]: the discs are inflated by what can happen between two layers
-//!   (the obstacle's own motion for half a layer, the robot's for half a move; a full layer's
-//!   motion where a keyframed obstacle jumps back to its first keyframe), plus a margin for a
-//!   controller that follows the path. A path found here is free of contact at every
-//!   instant, for a robot that moves at constant speed between cell centres.
+//!   obstacle at the layer's instant, and a move reaches any cell of the square round the
+//!   robot's reach (so no direction is slower than the robot, and the diagonals faster).
+//!   Contacts between layers are not looked for, so this may arrive where no robot could:
+//!   an upper bound, up to the grid's resolution (a gap narrower than a cell may be missed).
+//! - [`Bound::Conservative`]: a move reaches only the cells within the robot's reach, and the
+//!   discs are inflated by what can happen between two layers (the obstacle's own motion for
+//!   half a layer, the robot's for half a move; a full layer's motion where a keyframed
+//!   obstacle jumps back to its first keyframe), plus a margin for a controller that follows
+//!   the path. A path found here is free of contact at every instant, for a robot that moves
+//!   at constant speed between cell centres.
 //!
 //! Neither reading knows the acceleration limit. [`Hindsight::path`] gives the path at the
 //! layers' instants, and [`PathFollower`] drives the simulator's robot along it, which
@@ -110,7 +113,14 @@ pub fn hindsight(scenario: &Scenario, bound: Bound, config: &HindsightConfig) ->
         ny: ((hi.y - origin.y) / cell).floor() as usize + 1,
     };
     let reach = s.robot.v_max * dt;
-    let mut search = Search::new(lattice, reach);
+    // The moves: every cell within the square of side `2·reach` for the optimistic reading
+    // (in no direction slower than the robot), within the disc of radius `reach` for the
+    // conservative one (in no direction faster).
+    let moves = match bound {
+        Bound::Optimistic => reach * std::f64::consts::SQRT_2,
+        Bound::Conservative => reach,
+    };
+    let mut search = Search::new(lattice, moves);
     let speeds: Vec<Real> = s.obstacles.iter().map(top_speed).collect();
     let horizon = s.time_limit.unwrap_or(s.max_steps as Real * s.dt).min(s.max_steps as Real * s.dt);
     let query = Query {

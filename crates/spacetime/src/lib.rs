@@ -1,4 +1,6 @@
-//! A search over space and time for a velocity-limited robot among moving discs.
+#![doc = include_str!("../README.md")]
+//!
+//! The modules:
 //!
 //! - [`search`]: the reachable cells, layer by layer, with each cell's first move.
 //! - [`hindsight`]: the earliest arrival in a world for a robot that knows every
