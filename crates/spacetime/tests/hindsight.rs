@@ -49,7 +49,7 @@ fn crossing() -> Scenario {
 #[test]
 fn a_crossing_obstacle_is_dodged_by_a_path_that_keeps_clear() {
     let s = crossing();
-    let mut straight = StraightLine::default();
+    let mut straight = StraightLine;
     let blind = Simulator::run(&s, &mut straight, SimConfig::default(), &mut Trace::new());
     assert_eq!(blind.outcome, Outcome::Collided, "the straight line must meet the obstacle");
 

@@ -39,7 +39,7 @@ fn it_dodges_obstacles_a_straight_line_meets() {
         ObstacleSpec::moving(-3.0, 2.0, 1.0, 0.0, 0.5),
     ] {
         let s = corridor(vec![obstacle.clone()]);
-        let (blind, _) = run(&s, &mut StraightLine::default());
+        let (blind, _) = run(&s, &mut StraightLine);
         assert_eq!(blind.outcome, Outcome::Collided, "{obstacle:?}: the straight line must meet it");
         let (r, trace) = run(&s, &mut VelocityControl::new(SpaceTime::new(SpaceTimeConfig::default())));
         assert_eq!(r.outcome, Outcome::Reached, "{obstacle:?}");
