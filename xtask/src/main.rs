@@ -667,6 +667,12 @@ fn benchmarks() -> anyhow::Result<()> {
         let table: String = side.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
         splice_readme(&format!("{name}-conditions"), &table)?;
     }
+    // What DynaBARN's worlds allow a robot that knows the obstacles' future.
+    let out = "results/benchmarks/dynabarn";
+    compare(&["dynabarn", "--hindsight", "--out", out, "--quiet"])?;
+    let bound = std::fs::read_to_string(root().join(out).join("hindsight.md"))?;
+    let table: String = bound.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
+    splice_readme("dynabarn-hindsight", &table)?;
     Ok(())
 }
 

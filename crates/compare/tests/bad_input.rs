@@ -318,6 +318,28 @@ fn condition_cases() -> Vec<Case> {
             &["dynabarn", "--sensing", "sonar"],
             &["--sensing", "no sensing is called \"sonar\"", "lidar-points"],
         ),
+        Case {
+            title: "entrant under a condition that does not name it",
+            file: Some((
+                "entrants.json",
+                std::fs::read_to_string(root().join("bench-scenarios/studies/dynabarn_entrants.json")).unwrap(),
+            )),
+            args: [
+                "dynabarn",
+                "--entrants",
+                "{file}",
+                "--planner",
+                "orca+safe",
+                "--condition",
+                "challenge",
+                "--out",
+                "{dir}/out",
+                "--quiet",
+            ]
+            .map(String::from)
+            .to_vec(),
+            expect: &["--planner", "no chosen entrant runs under challenge", "--robot"],
+        },
         bench_case(
             "bad top speed",
             &["dynabarn", "--robot", "jackal", "--v-max=-1"],

@@ -73,6 +73,19 @@ impl Request {
             e.settings.extend(&self.settings);
             e.blueprint().map_err(|err| input(format!("{set}: {err:#}")))?;
         }
+        // A condition runs only the entrants it names; a run where none of them is chosen
+        // would write nothing.
+        if conditions.iter().all(|c| c.chosen(&chosen).next().is_none()) {
+            let names: Vec<&str> = conditions.iter().map(|c| c.name.as_str()).collect();
+            return Err(input(format!(
+                "{}: no chosen entrant runs under {} (a condition runs the entrants it names; {}, {} and {} run any)",
+                self.style.name("--planner"),
+                names.join(", "),
+                self.style.name("--robot"),
+                self.style.name("--sensing"),
+                self.style.name("--v-max"),
+            )));
+        }
         Ok(Plan { entrants: chosen, conditions })
     }
 
