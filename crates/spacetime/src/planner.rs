@@ -62,8 +62,11 @@ impl SpaceTimeConfig {
     }
 }
 
-/// The grid is at most this many cells a side (4 million cells); a longer horizon is cut to it.
-const MAX_SIDE: usize = 2001;
+/// The grid is at most this many cells a side (160,801 cells): a horizon beyond it is cut.
+const MAX_SIDE: usize = 401;
+/// A move reaches at most this many cells (about 200 moves): a robot faster than that for
+/// the cell and the layer is planned for as if it were that slow.
+const MAX_MOVE_CELLS: Real = 8.0;
 
 pub const DOOMED: CommandFlags = CommandFlags(1);
 pub const RELAXED: CommandFlags = CommandFlags(2);
@@ -152,10 +155,12 @@ impl VelocityPlanner for SpaceTime {
     fn reset(&mut self, initial: &Observation<'_>) {
         let c = self.config;
         let reach = initial.limits.v_max * c.horizon;
-        self.half = ((reach / c.cell).ceil() as usize + 1).min(MAX_SIDE / 2);
+        // `as` saturates: a non-finite or huge reach is cut to the largest grid.
+        self.half = ((reach / c.cell).ceil() as usize).saturating_add(1).min(MAX_SIDE / 2);
         let side = 2 * self.half + 1;
         let lattice = Lattice { origin: initial.robot.position, cell: c.cell, nx: side, ny: side };
-        self.search = Some(Search::new(lattice, initial.limits.v_max * c.layer_dt));
+        let reach = (initial.limits.v_max * c.layer_dt).min(MAX_MOVE_CELLS * c.cell);
+        self.search = Some(Search::new(lattice, reach));
         self.last = VelocityCommand::default();
     }
 
