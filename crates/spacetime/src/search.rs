@@ -306,7 +306,8 @@ impl Search {
             .find(|&c| set[c] != UNREACHED && (self.lattice.centre(c) - goal).norm_squared() <= radius * radius)
     }
 
-    /// The reachable cell of `now` nearest `goal` (the first in index order on a tie).
+    /// The reachable cell of `now` nearest `goal` (the first in index order on a tie). `now`
+    /// holds at least one cell within `b`.
     fn nearest(&self, b: Bounds, goal: Vec2) -> (usize, Real) {
         let nx = self.lattice.nx;
         let mut best = (usize::MAX, Real::INFINITY);
@@ -317,7 +318,8 @@ impl Search {
                     continue;
                 }
                 let d = (self.lattice.centre(c) - goal).norm_squared();
-                if d < best.1 {
+                // The first cell stands even where no distance compares (a goal at infinity).
+                if best.0 == usize::MAX || d < best.1 {
                     best = (c, d);
                 }
             }

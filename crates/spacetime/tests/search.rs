@@ -85,6 +85,17 @@ fn a_way_blocked_everywhere_is_doomed_at_the_last_free_layer() {
 }
 
 #[test]
+fn a_goal_no_distance_reaches_still_gives_a_first_move() {
+    let mut s = Search::new(lattice(10, 10, 0.1), 0.2);
+    for goal in [Vec2::new(1e200, 0.0), Vec2::new(Real::NAN, 0.0), Vec2::new(Real::INFINITY, 1.0)] {
+        let q = Query { start: Vec2::new(0.5, 0.5), goal, goal_radius: 0.1, layers: 5 };
+        let found = s.run(&q, |_, _| {});
+        assert!(matches!(found, Found::Horizon { .. }), "{goal}: {found:?}");
+        assert!(found.first().is_some_and(|c| c < 100), "{goal}: {found:?}");
+    }
+}
+
+#[test]
 fn a_start_off_the_grid_is_trapped() {
     let mut s = Search::new(lattice(10, 10, 0.1), 0.2);
     let q = Query { start: Vec2::new(-1.0, 0.0), goal: Vec2::zeros(), goal_radius: 0.1, layers: 5 };
