@@ -2,10 +2,10 @@
 //!
 //! The modules:
 //!
-//! - [`search`]: the reachable cells, layer by layer, with each cell's first move.
-//! - [`hindsight`]: the earliest arrival in a world for a robot that knows every
+//! - [`search`](mod@search): the reachable cells, layer by layer, with each cell's first move.
+//! - [`hindsight`](mod@hindsight): the earliest arrival in a world for a robot that knows every
 //!   obstacle's future, which bounds what any planner can reach there.
-//! - [`planner`]: `spacetime`, the same search over a short horizon among obstacles
+//! - [`planner`](mod@planner): `spacetime`, the same search over a short horizon among obstacles
 //!   predicted at constant velocity, replanned as the robot goes.
 
 pub mod hindsight;
