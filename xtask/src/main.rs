@@ -285,6 +285,7 @@ fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     bench_steps(&mut md)?;
     bench_safety(&mut md)?;
     bench_lidar(&mut md)?;
+    bench_spacetime(&mut md)?;
     bench_baselines(&mut md)?;
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
@@ -418,6 +419,19 @@ fn bench_safety(md: &mut String) -> anyhow::Result<()> {
             verdict(filter.is_some_and(|f| f <= target))
         )?;
     }
+    Ok(())
+}
+
+/// `spacetime`'s plan among DynaBARN's moving cylinders.
+fn bench_spacetime(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    writeln!(md, "\n## `spacetime` (criterion median)\n\nOne plan of the space-time planner with its defaults (a grid of 43 × 43 cells of 0.1 m, 10\nlayers of 0.4 s, 13 moves), ten seconds into DynaBARN world 1 (6 moving cylinders and the\nwalls); a step whose way is doomed plans up to three times.\n")?;
+    let plan = criterion_median("spacetime/plan_dynabarn-1");
+    writeln!(
+        md,
+        "| plan | |\n|---:|---|\n| {} | no target set |",
+        plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0))
+    )?;
     Ok(())
 }
 

@@ -72,6 +72,26 @@ fn lidar(c: &mut Criterion) {
     g.finish();
 }
 
+/// `spacetime` among DynaBARN's moving cylinders: one plan from the state ten seconds into
+/// world 1 (the benchmark robot at 0.5 m/s, the planner's defaults), every step planning.
+fn spacetime(c: &mut Criterion) {
+    use world::{Planner, SimConfig, Simulator};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/benchmarks/dynabarn");
+    let robot = studies::benchmarks::BenchmarkRobot::default();
+    let worlds = studies::benchmarks::load_dynabarn(&root.join("dynabarn_keyframes.csv"), &robot).unwrap();
+    let w = &worlds[0];
+    let blueprint = workload::blueprint_for(&w.scenario, PlannerLabel::SPACETIME);
+    let mut planner = blueprint.build();
+    let mut sim = Simulator::new(&w.scenario, &mut *planner, SimConfig::default());
+    for _ in 0..320 {
+        sim.step(&mut *planner);
+    }
+    let obs = sim.observation();
+    let mut g = c.benchmark_group("spacetime");
+    g.bench_function(format!("plan/dynabarn-{}", w.id), |b| b.iter(|| planner.command(&obs)));
+    g.finish();
+}
+
 fn episodes(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenarios");
     let mut g = c.benchmark_group("episode");
@@ -125,5 +145,5 @@ fn sweeps(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&tmp);
 }
 
-criterion_group!(benches, steps, safety, lidar, episodes, sweeps);
+criterion_group!(benches, steps, safety, lidar, spacetime, episodes, sweeps);
 criterion_main!(benches);
