@@ -66,6 +66,13 @@ fn run_polled<T: Send>(
     })
 }
 
+/// Where a benchmark file lies by default in the checkout at `root`: `compare`'s own rule
+/// (the vendored copy under `reference/benchmarks`, else `../shared/benchmarks`).
+#[pyfunction]
+pub fn benchmark_file(root: PathBuf, relative: &str) -> PathBuf {
+    benchmarks::default_file_in(&root, relative)
+}
+
 /// Runs a sweep into `out`: the file at `path`, or the sweep given as JSON `text` (its paths
 /// relative to `base`). Returns `(cells, resumed_from)`.
 #[pyfunction]

@@ -93,5 +93,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(episode::replay, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(batch::benchmark, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::benchmark_file, m)?)?;
     Ok(())
 }

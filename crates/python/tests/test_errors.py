@@ -36,6 +36,8 @@ KEYWORDS = [
     ("--sensing:", "sensing:"),
     ("--v-max:", "v_max:"),
     ("--condition:", "conditions:"),
+    ("--planner:", "planners:"),
+    ("--robot, --sensing and --v-max", "robot, sensing and v_max"),
     ("--max-obstacles)", "max_obstacles=)"),
     ("--max-steps-limit)", "max_steps_limit=)"),
     ("--max-cells)", "max_cells=)"),
@@ -97,6 +99,7 @@ def replay(command, flags, positional, folder):
         run(
             root=ROOT,
             entrants=one(flags, "entrants"),
+            planners=flags.get("planner", []),
             robot=one(flags, "robot"),
             sensing=one(flags, "sensing"),
             v_max=one(flags, "v-max", float),

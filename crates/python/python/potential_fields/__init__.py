@@ -482,8 +482,7 @@ def _root(root: Optional[PathLike]) -> Path:
 
 
 def _vendored(root: Path, relative: str) -> Path:
-    vendored = root / "reference/benchmarks" / relative
-    return vendored if vendored.exists() else root / "../shared/benchmarks" / relative
+    return Path(_core.benchmark_file(str(root), relative))
 
 
 def barn(

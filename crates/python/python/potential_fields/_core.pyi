@@ -3,6 +3,7 @@ own names (`potential_fields.Scenario`, `potential_fields.run`); `run`, `sweep` 
 `benchmark` here are the thin functions the Python half wraps."""
 
 import os
+from pathlib import Path
 from typing import Any, Callable, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
@@ -25,6 +26,7 @@ __all__ = [
     "replay",
     "sweep",
     "benchmark",
+    "benchmark_file",
 ]
 
 _Path = Union[str, "os.PathLike[str]"]
@@ -208,6 +210,7 @@ def planner_config(
     settings: Optional[Mapping[str, Any]] = None,
     **kwargs: Any,
 ) -> str: ...
+def benchmark_file(root: _Path, relative: str) -> Path: ...
 def sweep(
     out: _Path,
     *,

@@ -196,10 +196,16 @@ pub fn load_dynabarn(keyframes: &Path, robot: &BenchmarkRobot) -> anyhow::Result
 /// The default location of a benchmark file: the vendored copy, or the shared folder.
 #[must_use]
 pub fn default_file(relative: &str) -> PathBuf {
-    let vendored = PathBuf::from("reference/benchmarks").join(relative);
+    default_file_in(Path::new(""), relative)
+}
+
+/// [`default_file`] for a checkout at `root` (the Python package's `root=`).
+#[must_use]
+pub fn default_file_in(root: &Path, relative: &str) -> PathBuf {
+    let vendored = root.join("reference/benchmarks").join(relative);
     if vendored.exists() {
         vendored
     } else {
-        PathBuf::from("../shared/benchmarks").join(relative)
+        root.join("../shared/benchmarks").join(relative)
     }
 }
