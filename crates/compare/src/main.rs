@@ -350,6 +350,21 @@ struct ScenariosArgs {
     out: PathBuf,
 }
 
+/// The flags `run` and `replay` share: how the episodes run.
+#[derive(Debug, clap::Args)]
+struct EpisodeArgs {
+    /// A planner setting, `key=value` (repeatable): a dotted path into the planner's
+    /// configuration (`escape.gain=0.2`; `compare planners ID` prints them all).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
+    /// Override the scenario's step limit.
+    #[arg(long)]
+    max_steps: Option<u64>,
+    /// Drive on through obstacles instead of ending the episode at the first contact.
+    #[arg(long)]
+    no_stop_on_collision: bool,
+}
+
 #[derive(Debug, clap::Args)]
 struct RunArgs {
     /// A scenario file, in the project's format or the appendix style of reference/golden.
@@ -364,16 +379,8 @@ struct RunArgs {
     /// settings are `guidance.*`.
     #[arg(long)]
     guided: bool,
-    /// A planner setting, `key=value` (repeatable): a dotted path into the planner's
-    /// configuration (`escape.gain=0.2`; `compare planners ID` prints them all).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    settings: Vec<String>,
-    /// Override the scenario's step limit.
-    #[arg(long)]
-    max_steps: Option<u64>,
-    /// Drive on through obstacles instead of ending the episode at the first contact.
-    #[arg(long)]
-    no_stop_on_collision: bool,
+    #[command(flatten)]
+    episode: EpisodeArgs,
     /// Also write the episode as an interactive replay (one HTML file).
     #[arg(long, value_name = "FILE.html")]
     replay: Option<PathBuf>,
@@ -402,7 +409,7 @@ fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(
         None => args.planner,
     };
     label.guided |= args.guided || args.planner.guided;
-    let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
+    let extra = Settings::from_assignments(&args.episode.settings).map_err(|e| input(format!("--set {e}")))?;
     let source = args.scenario.display().to_string();
     let blueprint = harness::registry::resolve_for_scenario(label, scenario, &source, &extra, "--set")?;
     Ok((label, blueprint))
@@ -411,7 +418,7 @@ fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(
 fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scenario = io::read_scenario(&args.scenario, &args.limits.limits()).map_err(limits::with_hint)?;
     let (label, blueprint) = run_blueprint(args, &scenario)?;
-    if args.max_steps == Some(0) {
+    if args.episode.max_steps == Some(0) {
         return Err(input("--max-steps: must be at least 1"));
     }
     let settle_steps = match args.settle {
@@ -432,8 +439,8 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         io::check_output_file(path)?;
     }
     let config = SimConfig {
-        stop_on_collision: !args.no_stop_on_collision,
-        max_steps: args.max_steps,
+        stop_on_collision: !args.episode.no_stop_on_collision,
+        max_steps: args.episode.max_steps,
         completion: blueprint.completion(),
         settle_steps,
     };
@@ -482,15 +489,8 @@ struct ReplayArgs {
     /// A planner to replay (repeatable: they replay in lock-step); see `compare planners`.
     #[arg(long = "planner", value_parser = planner_label)]
     planners: Vec<PlannerLabel>,
-    /// A planner setting, `key=value` (repeatable), `planner.key` or bare.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    settings: Vec<String>,
-    /// Override the scenario's step limit.
-    #[arg(long)]
-    max_steps: Option<u64>,
-    /// Drive on through obstacles instead of ending the episode at the first contact.
-    #[arg(long)]
-    no_stop_on_collision: bool,
+    #[command(flatten)]
+    episode: EpisodeArgs,
     /// Replay one episode of this sweep file (with `--cell`, the `cell` column of its
     /// `episodes.csv`) instead of a scenario.
     #[arg(long, value_name = "SWEEP.json")]
@@ -518,11 +518,11 @@ fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
     if args.planners.is_empty() {
         return Err(input("--planner: name at least one planner to replay"));
     }
-    if args.max_steps == Some(0) {
+    if args.episode.max_steps == Some(0) {
         return Err(input("--max-steps: must be at least 1"));
     }
     let scenario = io::read_scenario(path, &args.limits.limits()).map_err(limits::with_hint)?;
-    let extra = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
+    let extra = Settings::from_assignments(&args.episode.settings).map_err(|e| input(format!("--set {e}")))?;
     let source = path.display().to_string();
     let blueprints = args
         .planners
@@ -536,8 +536,8 @@ fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
         .zip(&blueprints)
         .map(|(label, b)| {
             let config = SimConfig {
-                stop_on_collision: !args.no_stop_on_collision,
-                max_steps: args.max_steps,
+                stop_on_collision: !args.episode.no_stop_on_collision,
+                max_steps: args.episode.max_steps,
                 completion: b.completion(),
                 settle_steps: 0,
             };
@@ -551,7 +551,7 @@ fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
 /// The replay of one cell of a sweep: its scenario (axes applied) and its planner.
 fn replay_cell(args: &ReplayArgs, spec: &std::path::Path) -> anyhow::Result<()> {
     use studies::sweep::{Sweep, SweepLimits};
-    if args.scenario.is_some() || !args.planners.is_empty() || !args.settings.is_empty() {
+    if args.scenario.is_some() || !args.planners.is_empty() || !args.episode.settings.is_empty() {
         return Err(input("--sweep: the cell names its scenario, planner and settings; give no other"));
     }
     let cell = args.cell.ok_or_else(|| input("--sweep: name the episode with --cell N (the cell column)"))?;
@@ -560,7 +560,8 @@ fn replay_cell(args: &ReplayArgs, spec: &std::path::Path) -> anyhow::Result<()> 
     let job = sweep.cell_job(cell).map_err(|e| harness::error::input_in(spec, format!("--cell: {e:#}")))?;
     io::check_output_file(&args.out)?;
     let b = &job.planner;
-    let config = SimConfig { completion: b.completion(), max_steps: args.max_steps.or(job.sim.max_steps), ..job.sim };
+    let config =
+        SimConfig { completion: b.completion(), max_steps: args.episode.max_steps.or(job.sim.max_steps), ..job.sim };
     let rec = episode::record_episode(&job.scenario, &mut b.build(), config);
     let label = b.label().to_string();
     let title = format!("sweep {}, cell {cell}: {} — {label}", sweep.name, job.scenario.name);
