@@ -8,9 +8,13 @@
 //!
 //! - [`Bound::Optimistic`]: a cell is blocked only where the robot's disc overlaps an
 //!   obstacle at the layer's instant, and a move reaches any cell of the square round the
-//!   robot's reach (so no direction is slower than the robot, and the diagonals faster).
-//!   Contacts between layers are not looked for, so this may arrive where no robot could:
-//!   an upper bound, up to the grid's resolution (a gap narrower than a cell may be missed).
+//!   robot's reach at its top speed in the simulator, `v_max + ½·a_max·dt` (the simulator
+//!   moves it by `v·dt + ½·a·dt²` before it clamps the speed), so no direction is slower than
+//!   the robot and the diagonals are faster. Contacts between layers are not looked for, and
+//!   arrival is a cell centre within half a cell's diagonal of the tolerance, so this may
+//!   arrive where no robot could: an upper bound, up to the grid's resolution (a gap
+//!   narrower than a cell may be missed). Its layers are one cell's travel apart (0.094 s
+//!   for DynaBARN's robot).
 //! - [`Bound::Conservative`]: a move reaches only the cells within the robot's reach, and the
 //!   discs are inflated by what can happen between two layers (the obstacle's own motion for
 //!   half a layer, the robot's for half a move; a full layer's motion where a keyframed
@@ -99,7 +103,7 @@ fn obstacle_at(spec: &ObstacleSpec, t: Real, dt: Real) -> (Vec2, bool) {
 #[must_use]
 pub fn hindsight(scenario: &Scenario, bound: Bound, config: &HindsightConfig) -> Hindsight {
     let s = scenario;
-    let (dt, cell) = (config.layer_dt, config.cell);
+    let cell = config.cell;
     let start = Vec2::from(s.robot.position);
     // A grid over the field (and the start), with the start on a cell centre.
     let f = &s.field;
@@ -112,25 +116,36 @@ pub fn hindsight(scenario: &Scenario, bound: Bound, config: &HindsightConfig) ->
         nx: ((hi.x - origin.x) / cell).floor() as usize + 1,
         ny: ((hi.y - origin.y) / cell).floor() as usize + 1,
     };
-    let reach = s.robot.v_max * dt;
-    // The moves: every cell within the square of side `2·reach` for the optimistic reading
-    // (in no direction slower than the robot), within the disc of radius `reach` for the
-    // conservative one (in no direction faster).
-    let moves = match bound {
-        Bound::Optimistic => reach * std::f64::consts::SQRT_2,
-        Bound::Conservative => reach,
+    let (dt, reach, moves, goal_radius) = match bound {
+        Bound::Optimistic => {
+            // The simulator moves the robot by up to `v_max·dt + ½·a_max·dt²` a step, so its
+            // top speed is `v_max + ½·a_max·dt`. The layers are a whole number of cells at
+            // that speed apart; a move reaches any cell of the square round that reach (in no
+            // direction slower than the robot), and any cell centre within half a diagonal
+            // of the tolerance arrives.
+            let top = s.robot.v_max + 0.5 * s.robot.a_max * s.dt;
+            let k = (config.layer_dt * top / cell).round().max(1.0);
+            let reach = k * cell;
+            (
+                reach / top,
+                reach,
+                reach * std::f64::consts::SQRT_2,
+                s.completion_tolerance + cell * std::f64::consts::FRAC_1_SQRT_2,
+            )
+        }
+        Bound::Conservative => {
+            // Moves within the disc of the reach (in no direction faster than the robot), and
+            // arrival a cell inside the tolerance, so that a robot that follows the path with
+            // a little lag still ends within it.
+            let reach = s.robot.v_max * config.layer_dt;
+            (config.layer_dt, reach, reach, (s.completion_tolerance - cell).max(0.0))
+        }
     };
     let mut search = Search::new(lattice, moves);
     let speeds: Vec<Real> = s.obstacles.iter().map(top_speed).collect();
     let horizon = s.time_limit.unwrap_or(s.max_steps as Real * s.dt).min(s.max_steps as Real * s.dt);
-    let query = Query {
-        start,
-        goal: Vec2::from(s.target.position),
-        // A cell's width inside the tolerance, so that a robot that follows the path with a
-        // little lag still ends within it.
-        goal_radius: (s.completion_tolerance - cell).max(0.0),
-        layers: (horizon / dt).floor() as usize,
-    };
+    let query =
+        Query { start, goal: Vec2::from(s.target.position), goal_radius, layers: (horizon / dt).floor() as usize };
     let words = (lattice.nx * lattice.ny).div_ceil(64);
     let mut layers: Vec<Vec<u64>> = Vec::new();
     let found = search.run_observed(

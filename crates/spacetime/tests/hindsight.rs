@@ -27,16 +27,24 @@ fn corridor(obstacles: Vec<ObstacleSpec>) -> Scenario {
 fn an_empty_world_is_crossed_in_the_straight_line_time() {
     let s = corridor(vec![]);
     let config = HindsightConfig::default();
-    // The search's goal is a cell inside the tolerance: x ≥ 11 − 0.95, 9.05 m away, which at
-    // 0.05 m a layer is 181 layers of 0.1 s.
-    for bound in [Bound::Optimistic, Bound::Conservative] {
-        let h = hindsight(&s, bound, &config);
-        assert_eq!(h.arrival, Some(18.1), "{bound:?}");
-        assert_eq!(h.path.len(), 182);
-        assert_eq!(h.path[0], Vec2::new(1.0, 2.0));
-        let end = *h.path.last().unwrap();
-        assert!((end - Vec2::new(11.0, 2.0)).norm() <= 0.95 + 1e-9, "{end}");
-    }
+    // Conservative: the goal is a cell inside the tolerance, x ≥ 11 − 0.95, 9.05 m away,
+    // which at 0.05 m a layer is 181 layers of 0.1 s.
+    let h = hindsight(&s, Bound::Conservative, &config);
+    assert_eq!(h.arrival, Some(18.1));
+    assert_eq!(h.path.len(), 182);
+    assert_eq!(h.path[0], Vec2::new(1.0, 2.0));
+    let end = *h.path.last().unwrap();
+    assert!((end - Vec2::new(11.0, 2.0)).norm() <= 0.95 + 1e-9, "{end}");
+    // Optimistic: any cell centre within 1 + 0.035 m, the first at x = 10, 9 m away: 180
+    // layers, each a cell's travel at the simulator's top speed, 0.5 + ½·2/32 = 0.53125 m/s.
+    let h = hindsight(&s, Bound::Optimistic, &config);
+    let layer = 0.05 / 0.53125;
+    assert!((h.arrival.unwrap() - 180.0 * layer).abs() < 1e-9, "{:?}", h.arrival);
+    assert!((h.layer_dt - layer).abs() < 1e-15);
+    // No robot of the simulator beats it: the straight line, at full force from the start.
+    let r = Simulator::run(&s, &mut StraightLine, SimConfig::default(), &mut Trace::new());
+    assert_eq!(r.outcome, Outcome::Reached);
+    assert!(r.arrival_step.unwrap() as Real * s.dt >= h.arrival.unwrap(), "{:?} steps", r.arrival_step);
 }
 
 /// An obstacle (radius 0.5 m, 1.5 m/s) that crosses the corridor where and when a robot

@@ -2,7 +2,7 @@
 //! when its way is doomed, it holds its command between plans, and it refuses bad constants.
 
 use spacetime::planner::DOOMED;
-use spacetime::{SpaceTime, SpaceTimeConfig};
+use spacetime::{hindsight, Bound, HindsightConfig, SpaceTime, SpaceTimeConfig};
 use world::planner::StraightLine;
 use world::{
     Field, Observation, ObstacleSpec, Outcome, Planner, Scenario, SimConfig, Simulator, Trace, VelocityControl,
@@ -44,6 +44,10 @@ fn it_dodges_obstacles_a_straight_line_meets() {
         let (r, trace) = run(&s, &mut VelocityControl::new(SpaceTime::new(SpaceTimeConfig::default())));
         assert_eq!(r.outcome, Outcome::Reached, "{obstacle:?}");
         assert!(trace.records.iter().all(|k| k.flags.0 == 0), "{obstacle:?}: flagged while it had a free way");
+        // No planner beats the bound of a robot that knows the future.
+        let bound = hindsight(&s, Bound::Optimistic, &HindsightConfig::default()).arrival.unwrap();
+        let arrival = r.arrival_step.unwrap() as f64 * s.dt;
+        assert!(arrival >= bound, "{obstacle:?}: arrived at {arrival} s, the bound says {bound} s");
     }
 }
 

@@ -90,7 +90,12 @@ pub fn world_table(rows: &[HindsightRow]) -> Table {
 #[must_use]
 pub fn overall_table(rows: &[HindsightRow], config: &HindsightConfig) -> Table {
     let mut t = Table::new(
-        format!("hindsight: over {} worlds (grid {} m, layers {} s apart)", rows.len(), config.cell, config.layer_dt),
+        format!(
+            "hindsight: over {} worlds (cells of {} m; layers {} s apart, the optimistic reading's a cell's travel)",
+            rows.len(),
+            config.cell,
+            config.layer_dt
+        ),
         &["reading", "worlds", "success", "collision", "mean time s", "score", "score 4x (2022-23)"],
     );
     let n = rows.len() as f64;
