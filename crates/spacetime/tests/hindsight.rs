@@ -8,20 +8,8 @@ use spacetime::{hindsight, Bound, HindsightConfig, PathFollower};
 use world::planner::StraightLine;
 use world::{Field, ObstacleSpec, Outcome, Real, Scenario, SimConfig, Simulator, Trace, Vec2, VelocityControl};
 
-/// A corridor 12 m long: the robot (radius 0.27 m, 0.5 m/s, 2 m/s²) from (1, 2) to (11, 2).
-fn corridor(obstacles: Vec<ObstacleSpec>) -> Scenario {
-    let mut s = Scenario::report("corridor", obstacles);
-    s.field = Field { left: 0.0, bottom: 0.0, right: 12.0, top: 4.0 };
-    s.robot.position = [1.0, 2.0];
-    s.robot.radius = 0.27;
-    s.robot.v_max = 0.5;
-    s.robot.a_max = 2.0;
-    s.robot.tau0 = Some(2.0);
-    s.target.position = [11.0, 2.0];
-    s.completion_tolerance = 1.0;
-    s.max_steps = 32 * 60;
-    s
-}
+mod common;
+use common::corridor;
 
 #[test]
 fn an_empty_world_is_crossed_in_the_straight_line_time() {

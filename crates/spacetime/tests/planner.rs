@@ -5,23 +5,12 @@ use spacetime::planner::DOOMED;
 use spacetime::{hindsight, Bound, HindsightConfig, SpaceTime, SpaceTimeConfig};
 use world::planner::StraightLine;
 use world::{
-    Field, Observation, ObstacleSpec, Outcome, Planner, Scenario, SimConfig, Simulator, Trace, VelocityControl,
+    Observation, ObstacleSpec, Outcome, Planner, Scenario, SimConfig, Simulator, Trace, VelocityControl,
     VelocityPlanner,
 };
 
-fn corridor(obstacles: Vec<ObstacleSpec>) -> Scenario {
-    let mut s = Scenario::report("corridor", obstacles);
-    s.field = Field { left: 0.0, bottom: 0.0, right: 12.0, top: 4.0 };
-    s.robot.position = [1.0, 2.0];
-    s.robot.radius = 0.27;
-    s.robot.v_max = 0.5;
-    s.robot.a_max = 2.0;
-    s.robot.tau0 = Some(2.0);
-    s.target.position = [11.0, 2.0];
-    s.completion_tolerance = 1.0;
-    s.max_steps = 32 * 60;
-    s
-}
+mod common;
+use common::corridor;
 
 fn run(s: &Scenario, p: &mut dyn Planner) -> (world::EpisodeResult, Trace) {
     let mut trace = Trace::new();
