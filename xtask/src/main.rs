@@ -425,7 +425,7 @@ fn bench_safety(md: &mut String) -> anyhow::Result<()> {
 /// `spacetime`'s plan among DynaBARN's moving cylinders.
 fn bench_spacetime(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    writeln!(md, "\n## `spacetime` (criterion median)\n\nOne plan of the space-time planner with its defaults (a grid of 43 × 43 cells of 0.1 m, 10\nlayers of 0.4 s, 13 moves), ten seconds into DynaBARN world 1 (6 moving cylinders and the\nwalls); a step whose way is doomed plans up to three times.\n")?;
+    writeln!(md, "\n## `spacetime` (criterion median)\n\nOne plan of the space-time planner with its defaults (a grid of 43 × 43 cells of 0.1 m, 10\nlayers of 0.4 s, 13 moves), ten seconds into DynaBARN world 1 (6 moving cylinders and the\nwalls); a step whose way is doomed plans twice.\n")?;
     let plan = criterion_median("spacetime/plan_dynabarn-1");
     writeln!(
         md,

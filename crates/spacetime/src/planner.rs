@@ -173,14 +173,12 @@ impl VelocityPlanner for SpaceTime {
         if matches!(found, Found::Trapped | Found::Doomed { .. }) {
             // The margins leave no way through: look again with the obstacles at their bare
             // size, and keep whichever way stays free longer.
+            // A `Found` carries its own first move, and both plans lay the grid at the same
+            // place, so the one kept needs no second search.
             let bare = self.plan(obs, 0.0);
             if depth(bare) > depth(found) {
                 flags = RELAXED;
                 found = bare;
-            } else {
-                // `search` holds the bare plan's labels now; plan again to get the first
-                // plan's back.
-                found = self.plan(obs, 1.0);
             }
         }
         if matches!(found, Found::Doomed { .. }) {
