@@ -8,11 +8,12 @@
 use std::path::Path;
 
 use rayon::prelude::*;
-use reports::table::{Cell, Csv, Exporter, Markdown, Table};
+use reports::table::{Cell, Table};
 pub use spacetime::HindsightConfig;
 use spacetime::{hindsight, Bound, PathFollower};
 use world::{Outcome, SimConfig, Simulator, Trace, VelocityControl};
 
+use super::run::write_table;
 use super::worlds::{score, score_2022, World};
 
 /// One world's answers.
@@ -134,10 +135,6 @@ pub fn run_and_write(worlds: &[World], config: &HindsightConfig, out: &Path) -> 
     let rows = hindsight_rows(worlds, config);
     let per_world = world_table(&rows);
     let overall = overall_table(&rows, config);
-    harness::io::write_atomic(&out.join("hindsight-worlds.md"), Markdown { heading: 1 }.render(&per_world).as_bytes())?;
-    harness::io::write_atomic(&out.join("hindsight-worlds.csv"), Csv.render(&per_world).as_bytes())?;
-    let md = Markdown { heading: 1 }.render(&overall);
-    harness::io::write_atomic(&out.join("hindsight.md"), md.as_bytes())?;
-    harness::io::write_atomic(&out.join("hindsight.csv"), Csv.render(&overall).as_bytes())?;
-    Ok(md)
+    write_table(out, "hindsight-worlds", &per_world)?;
+    write_table(out, "hindsight", &overall)
 }

@@ -144,13 +144,18 @@ fn write_runs(
 ) -> anyhow::Result<String> {
     let per_world = world_table(&format!("{title}: every world"), runs, entrants);
     let overall = overall_table(&format!("{title}: over {} worlds", worlds.len()), runs, entrants);
-    harness::io::write_atomic(&out.join("worlds.md"), Markdown { heading: 1 }.render(&per_world).as_bytes())?;
-    harness::io::write_atomic(&out.join("worlds.csv"), Csv.render(&per_world).as_bytes())?;
-    let overall_md = Markdown { heading: 1 }.render(&overall);
-    harness::io::write_atomic(&out.join("overall.md"), overall_md.as_bytes())?;
-    harness::io::write_atomic(&out.join("overall.csv"), Csv.render(&overall).as_bytes())?;
+    write_table(out, "worlds", &per_world)?;
+    let overall_md = write_table(out, "overall", &overall)?;
     write_figures(name, worlds, entrants, runs, out)?;
     Ok(overall_md)
+}
+
+/// Writes `table` as `out/STEM.md` and `out/STEM.csv`, each atomically; returns the Markdown.
+pub(crate) fn write_table(out: &Path, stem: &str, table: &Table) -> anyhow::Result<String> {
+    let md = Markdown { heading: 1 }.render(table);
+    harness::io::write_atomic(&out.join(format!("{stem}.md")), md.as_bytes())?;
+    harness::io::write_atomic(&out.join(format!("{stem}.csv")), Csv.render(table).as_bytes())?;
+    Ok(md)
 }
 
 /// Per world: every entrant's outcome, time and score.
@@ -282,9 +287,7 @@ pub fn run_conditions(
         return Ok((ideal, String::new()));
     }
     let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns);
-    let md = Markdown { heading: 1 }.render(&table);
-    harness::io::write_atomic(&out.join("conditions.md"), md.as_bytes())?;
-    harness::io::write_atomic(&out.join("conditions.csv"), Csv.render(&table).as_bytes())?;
+    let md = write_table(out, "conditions", &table)?;
     Ok((ideal, md))
 }
 
