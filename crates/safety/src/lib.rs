@@ -27,6 +27,22 @@ pub enum BarrierKind {
     Mixed,
 }
 
+/// When the barrier condition is imposed: how the filter treats the simulator's sampling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Condition {
+    /// `h` one step ahead, the acceleration held over the step, projected on the direction
+    /// to the obstacle: `h(t + dt) ≥ (1 − γ dt) h(t)`, solved exactly (`barrier::one_step`).
+    /// Needs only the margin `½ (a_max + b) dt²`. Braking barrier only: the cone and mixed
+    /// barriers keep the continuous condition.
+    #[default]
+    OneStep,
+    /// The continuous condition `ḣ ≥ −γ h` at the sample (the form of Wang, Ames &
+    /// Egerstedt), with the top-speed margin `(v_max + v_obstacle) dt + ½ a_max dt²` (the
+    /// filter's only condition before stop 27).
+    Continuous,
+}
+
 /// The filter's constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -39,9 +55,11 @@ pub struct SafetyConfig {
     /// `γ` of the barrier condition `ḣ ≥ −γ h`, 1/s: how fast the robot may use up its
     /// braking margin. Larger lets it pass closer; it must stay well below `1/dt`.
     pub gamma: Real,
-    /// The safety distance beyond contact, m. `None`: the sampled-data margin
-    /// `(v_max + v_obstacle) dt + ½ a_max dt²` (crate README), with the fastest obstacle seen
-    /// so far.
+    /// How the barrier condition meets the sampling (crate README, *The guarantee*).
+    pub condition: Condition,
+    /// The safety distance beyond contact, m. `None`: the sampled-data margin the condition
+    /// needs, `½ (a_max + b) dt²` for the one-step braking condition and `(v_max +
+    /// v_obstacle) dt + ½ a_max dt²` otherwise, with the fastest obstacle seen so far.
     pub margin: Option<Real>,
     /// The share of `a_max` the barrier counts on for braking. The rest is kept in hand:
     /// it absorbs what the held acceleration does between samples, and leaves the robot
@@ -57,6 +75,7 @@ impl Default for SafetyConfig {
             barrier: BarrierKind::Braking,
             horizon: 3.0,
             gamma: 8.0,
+            condition: Condition::OneStep,
             margin: None,
             braking_share: 0.8,
             max_constraints: 24,
@@ -148,8 +167,18 @@ impl<P: Planner> Safe<P> {
 
     /// The safety distance beyond the combined radius, m.
     fn margin(&self, obs: &Observation<'_>) -> Real {
-        let sampled = (obs.limits.v_max + self.fastest) * obs.dt + 0.5 * obs.limits.a_max * obs.dt * obs.dt;
+        let (a_max, dt) = (obs.limits.a_max, obs.dt);
+        let sampled = if self.one_step() {
+            0.5 * (1.0 + self.config.braking_share) * a_max * dt * dt
+        } else {
+            (obs.limits.v_max + self.fastest) * dt + 0.5 * a_max * dt * dt
+        };
         self.config.margin.unwrap_or(sampled)
+    }
+
+    /// Every obstacle gets the one-step braking condition.
+    fn one_step(&self) -> bool {
+        self.config.condition == Condition::OneStep && self.config.barrier == BarrierKind::Braking
     }
 
     /// The acceleration the world would give the inner command (its force limit, inertia and
@@ -182,6 +211,8 @@ impl<P: Planner> Safe<P> {
             let (gamma, sign) = (self.config.gamma, self.sign);
             let constraint = if cone {
                 barrier::cone_constraint(p, v, o, distance, braking, gamma, self.config.horizon, sign)
+            } else if self.config.condition == Condition::OneStep {
+                barrier::one_step(p, v, o, distance, braking, gamma * obs.dt, obs.dt, sign)
             } else {
                 barrier::constraint(p, v, o, distance, braking, gamma, sign)
             };

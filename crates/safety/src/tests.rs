@@ -49,10 +49,11 @@ proptest! {
     /// the target through everything) never touches an obstacle: the simulator's swept check
     /// is the judge.
     #[test]
-    fn feasible_at_every_step_means_no_collision(seed in 0u64..1_000_000, count in 1usize..10) {
+    fn feasible_at_every_step_means_no_collision(seed in 0u64..1_000_000, count in 1usize..10, continuous in any::<bool>()) {
         let s = field(seed, count);
-        let (outcome, infeasible, _) = run(&s, false);
-        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {}", s.name);
+        let condition = if continuous { Condition::Continuous } else { Condition::OneStep };
+        let (outcome, infeasible, _) = run_with(&s, false, SafetyConfig { condition, ..SafetyConfig::default() });
+        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {} ({condition:?})", s.name);
     }
 
     /// The same for the collision-cone and mixed barriers.
@@ -67,12 +68,53 @@ proptest! {
 
 #[test]
 fn the_planted_sign_defect_is_caught() {
-    // The same property with the barrier's sign flipped: it must fail somewhere.
-    let broken = (0..200u64).find(|&seed| {
-        let (outcome, infeasible, _) = run(&field(seed, 6), true);
-        outcome == Outcome::Collided && infeasible == 0
-    });
-    assert!(broken.is_some(), "a flipped barrier went unnoticed over 200 fields");
+    // The same property with the barrier's sign flipped: it must fail somewhere, under
+    // either condition.
+    for condition in [Condition::OneStep, Condition::Continuous] {
+        let config = SafetyConfig { condition, ..SafetyConfig::default() };
+        let broken = (0..200u64).find(|&seed| {
+            let (outcome, infeasible, _) = run_with(&field(seed, 6), true, config);
+            outcome == Outcome::Collided && infeasible == 0
+        });
+        assert!(broken.is_some(), "a flipped barrier went unnoticed over 200 fields ({condition:?})");
+    }
+}
+
+#[test]
+fn the_continuous_condition_with_the_one_step_margin_is_what_the_one_step_condition_prevents() {
+    // The condition at the instant, `ḣ ≥ −γh`, lets a held push carry the robot a step past
+    // the braking curve near the safety distance; the top-speed margin (0.14 to 0.19 m here)
+    // hides that, the one-step margin (4.4 mm) does not. The one-step condition needs no more.
+    let tight = |condition| SafetyConfig { condition, margin: Some(0.9 * 5.0 / 1024.0), ..SafetyConfig::default() };
+    let feasible_collisions = |config: SafetyConfig| {
+        (0..300u64)
+            .filter(|&seed| {
+                let (outcome, infeasible, _) = run_with(&field(seed, 1 + (seed % 9) as usize), false, config);
+                outcome == Outcome::Collided && infeasible == 0
+            })
+            .count()
+    };
+    assert!(feasible_collisions(tight(Condition::Continuous)) > 0);
+    assert_eq!(feasible_collisions(tight(Condition::OneStep)), 0);
+}
+
+#[test]
+fn a_gap_a_few_centimetres_wider_than_the_robot_is_crossed() {
+    // Two cylinders 6 cm further apart than the robot is wide, on the straight line to the
+    // target: the one-step condition's 4.4 mm margin leaves the gap open, the top-speed
+    // margin of the continuous condition closes it.
+    let (r, gap) = (0.5, 2.0 * Scenario::report("", vec![]).robot.radius + 0.06);
+    let half = r + 0.5 * gap;
+    let (c, u) = (2.0, std::f64::consts::FRAC_1_SQRT_2);
+    let s = Scenario::report(
+        "a narrow gap",
+        vec![ObstacleSpec::fixed(c - half * u, c + half * u, r), ObstacleSpec::fixed(c + half * u, c - half * u, r)],
+    );
+    let (outcome, infeasible, active) = run(&s, false);
+    assert_eq!((outcome, infeasible), (Outcome::Reached, 0));
+    assert!(active, "the filter slows the robot in the gap");
+    let continuous = SafetyConfig { condition: Condition::Continuous, ..SafetyConfig::default() };
+    assert_ne!(run_with(&s, false, continuous).0, Outcome::Reached);
 }
 
 #[test]
