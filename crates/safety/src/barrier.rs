@@ -55,16 +55,18 @@ pub fn constraint(
     Some((h, HalfPlane { normal: n, bound }))
 }
 
-/// The braking barrier's condition one step ahead: with the acceleration `a` held over the
-/// step of length `dt`, the gap and radial speed projected on today's direction `n` move as
-/// `s' = s + v_n dt + ½ a_n dt²` and `v_n' = v_n + a_n dt` (`a_n = nᵀa`), and the filter
-/// asks `h' = √(2 b s') + v_n' ≥ (1 − γ dt) h` with `s' ≥ 0`. The projection is a lower
-/// bound of the distance over the whole step (`|Δp(τ)| ≥ nᵀΔp(τ)`), and `h'` grows with
-/// `a_n`, so the condition is exactly a half-plane `a_n ≥ a*`. `a*` is found in closed form:
-/// with `u = v_n'`, `s' = s + ½ (v_n + u) dt`, and below `u = c = (1 − γ dt) h` the
-/// condition squares to `u² − (2c + b dt) u + c² − 2bs − b v_n dt ≤ 0`, whose smaller root
-/// is the least `u` (or `s' ≥ 0` binds first). `decay` is `γ dt`. Inside the safety distance
-/// the barrier is `h = v_n`, and the condition `v_n' ≥ (1 − γ dt) v_n`.
+/// The braking barrier's condition one step ahead. With the acceleration `a` held over the
+/// step of length `dt`, the relative position at the step's end is `q + ½ a dt²`, `q = Δp +
+/// Δv dt`; the filter projects on the direction `m = q/|q|` the next sample will see (so that
+/// motion past the obstacle counts, as the continuous condition's `(|Δv|² − v_n²)/d` does):
+/// the gap and radial speed then move to `s' = |q| − D + ½ a_m dt²` and `v' = mᵀΔv + a_m dt`
+/// (`a_m = mᵀa`), and the filter asks `h' = √(2 b s') + v' ≥ (1 − γ dt) h` with `s' ≥ 0`.
+/// A projection is a lower bound of the distance (`|x| ≥ mᵀx`), and `h'` grows with `a_m`, so
+/// the condition is exactly a half-plane `a_m ≥ a*`, found in closed form: with `u = v'`,
+/// `s' = |q| − D + ½ (u − mᵀΔv) dt`, and below `u = c = (1 − γ dt) h` the condition squares
+/// to `u² − (2c + b dt) u + c² − 2b (|q| − D) + b mᵀΔv dt ≤ 0`, whose smaller root is the
+/// least `u` (or `s' ≥ 0` binds first). `decay` is `γ dt`. Inside the safety distance the
+/// barrier is `h = v_n`, and the condition `v_n' ≥ (1 − γ dt) v_n`.
 ///
 /// Unlike the continuous condition, it cannot be met by an acceleration that is only good
 /// for an instant: near `s = 0` the square root's slope is unbounded, and `ḣ ≥ −γ h` there
@@ -88,24 +90,30 @@ pub fn one_step(
         return None;
     }
     let n = dp / d;
-    let v_n = n.dot(&(sign * (v - o.velocity)));
+    let dv = sign * (v - o.velocity);
+    let v_n = n.dot(&dv);
     let s = d - safety_distance;
     if s <= 0.0 {
         return Some((v_n, HalfPlane { normal: n, bound: -decay * v_n / dt }));
     }
     let h = (2.0 * braking * s).sqrt() + v_n;
+    let q = dp + dv * dt;
+    let reach = q.norm();
+    // Landing on the centre: no direction at the step's end; today's is as good a bound.
+    let m = if reach > 1e-12 * d { q / reach } else { n };
+    let (gap, v_m) = (m.dot(&q) - safety_distance, m.dot(&dv));
     let target = (1.0 - decay) * h;
-    let stays_out = -v_n - 2.0 * s / dt;
+    let stays_out = v_m - 2.0 * gap / dt;
     let least = if stays_out >= target {
         stays_out
     } else {
         // f(u) = √(2b s'(u)) + u rises from `stays_out` below the target to at least the
         // target at u = target, so the root lies between and the discriminant is not negative.
         let bdt = braking * dt;
-        let discriminant = 4.0 * target * bdt + bdt * bdt + 8.0 * braking * s + 4.0 * braking * v_n * dt;
+        let discriminant = 4.0 * target * bdt + bdt * bdt + 8.0 * braking * gap - 4.0 * braking * v_m * dt;
         0.5 * ((2.0 * target + bdt) - discriminant.max(0.0).sqrt())
     };
-    Some((h, HalfPlane { normal: n, bound: (least - v_n) / dt }))
+    Some((h, HalfPlane { normal: m, bound: (least - v_m) / dt }))
 }
 
 /// The collision-cone barrier (Tayal et al., *Control barrier functions in dynamic UAVs for
@@ -222,36 +230,41 @@ mod tests {
         assert!(slack_everywhere(&cone(vec2(0.0, 0.0), vec2(1.0, 0.0), &behind).1, 5.0));
     }
 
-    /// The one-step barrier along `n`, computed from the step's own formulas: the gap and
-    /// radial speed after one step of radial acceleration `a_n`.
-    fn h_after(s: Real, v_n: Real, a_n: Real, b: Real, dt: Real) -> Option<Real> {
-        let s1 = s + v_n * dt + 0.5 * a_n * dt * dt;
-        (s1 >= 0.0).then(|| (2.0 * b * s1).sqrt() + v_n + a_n * dt)
+    /// The one-step barrier along the half-plane's normal `m`, from the step's own formulas:
+    /// the projected gap and radial speed after one step of acceleration `a`.
+    fn h_after(p: Vec2, v: Vec2, o: &ObstacleState, m: Vec2, a: Vec2, b: Real, dt: Real) -> Option<Real> {
+        let end = p + v * dt + a * (0.5 * dt * dt) - (o.position + o.velocity * dt);
+        let s1 = m.dot(&end) - 0.6;
+        (s1 >= 0.0).then(|| (2.0 * b * s1).sqrt() + m.dot(&(v + a * dt - o.velocity)))
     }
 
     #[test]
     fn the_one_step_bound_is_the_least_radial_acceleration_that_keeps_the_barrier() {
         let (b, decay, dt) = (4.0, 0.25, 1.0 / 32.0);
         let cases = [
-            (vec2(1.2, 0.0), vec2(0.0, 0.0), vec2(3.0, 0.4)),   // closing fast, far
-            (vec2(0.62, 0.0), vec2(0.0, 0.0), vec2(0.7, 0.0)),  // closing, near the distance
+            (vec2(1.2, 0.0), vec2(0.0, 0.0), vec2(3.0, 0.4)),    // closing fast, far
+            (vec2(0.62, 0.0), vec2(0.0, 0.0), vec2(0.7, 0.0)),   // closing, near the distance
             (vec2(0.605, 0.0), vec2(0.0, 0.0), vec2(-0.3, 1.0)), // receding at 5 mm: s' binds
-            (vec2(1.0, 1.0), vec2(-0.5, 0.3), vec2(0.2, 0.9)),  // a moving obstacle
+            (vec2(1.0, 1.0), vec2(-0.5, 0.3), vec2(0.2, 0.9)),   // a moving obstacle
         ];
         for (o_pos, o_vel, v) in cases {
             let o = ObstacleState { position: o_pos, velocity: o_vel, radius: 0.5 };
             let p = vec2(0.0, 0.0);
             let (h, plane) = one_step(p, v, &o, 0.6, b, decay, dt, 1.0).unwrap();
-            let d = (p - o.position).norm();
-            let (s, v_n) = (d - 0.6, plane.normal.dot(&(v - o.velocity)));
+            let n = (p - o.position).normalize();
+            let (s, v_n) = ((p - o.position).norm() - 0.6, n.dot(&(v - o.velocity)));
             assert!((h - ((2.0 * b * s).sqrt() + v_n)).abs() < 1e-12);
             let target = (1.0 - decay) * h;
-            // At the bound the condition holds (with equality unless s' ≥ 0 binds); a little
-            // below it, it fails.
-            let at = h_after(s, v_n, plane.bound, b, dt).expect("s' ≥ 0 at the bound");
-            assert!(at >= target - 1e-9, "{o_pos:?}: h' {at} below {target}");
-            let below = h_after(s, v_n, plane.bound - 1e-3, b, dt);
-            assert!(below.is_none_or(|h1| h1 < target), "{o_pos:?}: holds below the bound");
+            // On the bound's line (any tangential part) the condition holds, with equality
+            // unless s' ≥ 0 binds; a little below it, it fails.
+            let m = plane.normal;
+            for t in [0.0, 1.5, -2.0] {
+                let a = m * plane.bound + vec2(-m.y, m.x) * t;
+                let at = h_after(p, v, &o, m, a, b, dt).expect("s' ≥ 0 at the bound");
+                assert!(at >= target - 1e-9, "{o_pos:?}: h' {at} below {target}");
+                let below = h_after(p, v, &o, m, a - m * 1e-3, b, dt);
+                assert!(below.is_none_or(|h1| h1 < target), "{o_pos:?}: holds below the bound");
+            }
         }
     }
 

@@ -33,7 +33,8 @@ pub enum BarrierKind {
 pub enum Condition {
     /// `h` one step ahead, the acceleration held over the step, projected on the direction
     /// to the obstacle: `h(t + dt) ≥ (1 − γ dt) h(t)`, solved exactly (`barrier::one_step`).
-    /// Needs only the margin `½ (a_max + b) dt²`. Braking barrier only: the cone and mixed
+    /// Needs only the margin `½ (a_max + b) dt²`, and a cushion `v_obstacle dt` for obstacles
+    /// that turn within a step. Braking barrier only: the cone and mixed
     /// barriers keep the continuous condition.
     #[default]
     OneStep,
@@ -58,8 +59,8 @@ pub struct SafetyConfig {
     /// How the barrier condition meets the sampling (crate README, *The guarantee*).
     pub condition: Condition,
     /// The safety distance beyond contact, m. `None`: the sampled-data margin the condition
-    /// needs, `½ (a_max + b) dt²` for the one-step braking condition and `(v_max +
-    /// v_obstacle) dt + ½ a_max dt²` otherwise, with the fastest obstacle seen so far.
+    /// needs, `½ (a_max + b) dt² + v_obstacle dt` for the one-step braking condition and
+    /// `(v_max + v_obstacle) dt + ½ a_max dt²` otherwise, with the fastest obstacle seen so far.
     pub margin: Option<Real>,
     /// The share of `a_max` the barrier counts on for braking. The rest is kept in hand:
     /// it absorbs what the held acceleration does between samples, and leaves the robot
@@ -169,7 +170,10 @@ impl<P: Planner> Safe<P> {
     fn margin(&self, obs: &Observation<'_>) -> Real {
         let (a_max, dt) = (obs.limits.a_max, obs.dt);
         let sampled = if self.one_step() {
-            0.5 * (1.0 + self.config.braking_share) * a_max * dt * dt
+            // The guarantee's own margin, and a cushion of one step of the fastest obstacle's
+            // motion for obstacles whose velocity changes within a step (which the guarantee
+            // assumes they do not; DynaBARN's do): zero among obstacles at rest.
+            0.5 * (1.0 + self.config.braking_share) * a_max * dt * dt + self.fastest * dt
         } else {
             (obs.limits.v_max + self.fastest) * dt + 0.5 * a_max * dt * dt
         };

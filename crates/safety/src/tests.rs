@@ -84,7 +84,8 @@ fn the_planted_sign_defect_is_caught() {
 fn the_continuous_condition_with_the_one_step_margin_is_what_the_one_step_condition_prevents() {
     // The condition at the instant, `ḣ ≥ −γh`, lets a held push carry the robot a step past
     // the braking curve near the safety distance; the top-speed margin (0.14 to 0.19 m here)
-    // hides that, the one-step margin (4.4 mm) does not. The one-step condition needs no more.
+    // hides that, the one-step condition's own margin (4.4 mm, without the cushion for
+    // obstacles that turn) does not. The one-step condition needs no more.
     let tight = |condition| SafetyConfig { condition, margin: Some(0.9 * 5.0 / 1024.0), ..SafetyConfig::default() };
     let feasible_collisions = |config: SafetyConfig| {
         (0..300u64)
