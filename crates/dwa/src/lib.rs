@@ -42,6 +42,20 @@ pub enum Reject {
     Braking,
 }
 
+/// What the speed term measures (crate README, *Score*).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedTerm {
+    /// `|v_stop − |v||/v_max`: any direction's speed counts (Fox et al.'s `v/v_max`, measured
+    /// against the speed from which the robot can still stop at the target).
+    #[default]
+    Magnitude,
+    /// The same, except that a sample moving away from the target (seen from where it would
+    /// stop) costs `(v_stop + |v·ĝ|)/v_max`: speed away from the target is paid for, not
+    /// rewarded. Past the target at speed, `magnitude` flies on round a wide circle.
+    Progress,
+}
+
 /// ROS's costmap cost in place of `1/d`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -76,6 +90,7 @@ pub struct DwaConfig {
     pub safety_margin: Real,
     pub predict_obstacles: bool,
     pub reject: Reject,
+    pub speed_term: SpeedTerm,
     /// For a differential-drive robot: sample `(v, ω)` on arcs (`true`, Fox et al.'s own
     /// setting) or a velocity in the plane, through the world's adapter (`false`).
     pub native_twist: bool,
@@ -99,6 +114,7 @@ impl Default for DwaConfig {
             safety_margin: 0.0,
             predict_obstacles: true,
             reject: Reject::Braking,
+            speed_term: SpeedTerm::Magnitude,
             native_twist: true,
             twist_samples: [6, 20],
         }
@@ -316,7 +332,15 @@ impl Dwa {
         // stop at the target (else at speed it flies past the target and never turns back).
         let d = (obs.target.position - obs.robot.position).norm();
         let wanted = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
-        let speed = (wanted - v_norm).abs() / obs.limits.v_max;
+        let toward = direction.dot(&to_target_stop);
+        let speed = if c.speed_term == SpeedTerm::Progress && toward < 0.0 {
+            // Moving away: the speed away adds to the shortfall (`direction` is the velocity
+            // of a holonomic sample, the unit heading of an arc's).
+            let along = v_norm * toward / (direction.norm() * to_target_stop.norm());
+            (wanted - along) / obs.limits.v_max
+        } else {
+            (wanted - v_norm).abs() / obs.limits.v_max
+        };
         let clearance = match c.inflation {
             // Fox et al.'s clearance is the way to the first contact; PythonRobotics' the
             // closest approach.
