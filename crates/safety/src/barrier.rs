@@ -20,6 +20,33 @@ use world::{ObstacleState, Real, Vec2};
 
 use crate::qp::HalfPlane;
 
+/// The robot relative to one obstacle: `Δp`, `d`, the direction `n` from the obstacle,
+/// `Δv` and its radial part `v_n`.
+struct Approach {
+    dp: Vec2,
+    d: Real,
+    n: Vec2,
+    dv: Vec2,
+    v_n: Real,
+}
+
+impl Approach {
+    /// `None` when the robot is on the obstacle's centre (no direction).
+    #[inline]
+    fn new(p: Vec2, v: Vec2, o: &ObstacleState, sign: Real) -> Option<Approach> {
+        let dp = p - o.position;
+        let d = dp.norm();
+        if d <= 0.0 || !d.is_finite() {
+            return None;
+        }
+        let n = dp / d;
+        // `sign` is 1; the tests plant a defect with −1: the relative velocity read the wrong
+        // way round, so that an approaching obstacle looks like a receding one.
+        let dv = sign * (v - o.velocity);
+        Some(Approach { dp, d, n, dv, v_n: n.dot(&dv) })
+    }
+}
+
 /// The barrier's value and its half-plane, or `None` when the robot is on the obstacle's
 /// centre (no direction). `braking` is the deceleration the barrier counts on.
 #[inline]
@@ -33,16 +60,7 @@ pub fn constraint(
     gamma: Real,
     sign: Real,
 ) -> Option<(Real, HalfPlane)> {
-    let dp = p - o.position;
-    let d = dp.norm();
-    if d <= 0.0 || !d.is_finite() {
-        return None;
-    }
-    let n = dp / d;
-    // `sign` is 1; the tests plant a defect with −1: the relative velocity read the wrong way
-    // round, so that an approaching obstacle looks like a receding one.
-    let dv = sign * (v - o.velocity);
-    let v_n = n.dot(&dv);
+    let Approach { d, n, dv, v_n, .. } = Approach::new(p, v, o, sign)?;
     let turning = ((dv.norm_squared() - v_n * v_n) / d).max(0.0);
     let s = d - safety_distance;
     let (h, bound) = if s > 0.0 {
@@ -84,14 +102,7 @@ pub fn one_step(
     dt: Real,
     sign: Real,
 ) -> Option<(Real, HalfPlane)> {
-    let dp = p - o.position;
-    let d = dp.norm();
-    if d <= 0.0 || !d.is_finite() {
-        return None;
-    }
-    let n = dp / d;
-    let dv = sign * (v - o.velocity);
-    let v_n = n.dot(&dv);
+    let Approach { dp, d, n, dv, v_n } = Approach::new(p, v, o, sign)?;
     let s = d - safety_distance;
     if s <= 0.0 {
         return Some((v_n, HalfPlane { normal: n, bound: -decay * v_n / dt }));
