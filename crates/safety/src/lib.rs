@@ -32,7 +32,8 @@ pub enum BarrierKind {
 #[serde(rename_all = "kebab-case")]
 pub enum Condition {
     /// `h` one step ahead, the acceleration held over the step, projected on the direction
-    /// to the obstacle: `h(t + dt) ≥ (1 − γ dt) h(t)`, solved exactly (`barrier::one_step`).
+    /// from the obstacle at the step's end: `h(t + dt) ≥ (1 − γ dt) h(t)`, solved exactly
+    /// (`barrier::one_step`).
     /// Needs only the margin `½ (a_max + b) dt²`, and a cushion `v_obstacle dt` for obstacles
     /// that turn within a step. Braking barrier only: the cone and mixed
     /// barriers keep the continuous condition.
@@ -53,7 +54,8 @@ pub struct SafetyConfig {
     /// Collision-cone barrier: obstacles whose closest approach is further ahead than this
     /// give no constraint, s.
     pub horizon: Real,
-    /// `γ` of the barrier condition `ḣ ≥ −γ h`, 1/s: how fast the robot may use up its
+    /// `γ` of the barrier condition `ḣ ≥ −γ h` (one step ahead, `h' ≥ (1 − γ dt) h`), 1/s: how
+    /// fast the robot may use up its
     /// braking margin. Larger lets it pass closer; it must stay well below `1/dt`.
     pub gamma: Real,
     /// How the barrier condition meets the sampling (crate README, *The guarantee*).
