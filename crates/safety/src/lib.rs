@@ -54,9 +54,9 @@ pub struct SafetyConfig {
     /// Collision-cone barrier: obstacles whose closest approach is further ahead than this
     /// give no constraint, s.
     pub horizon: Real,
-    /// `γ` of the barrier condition `ḣ ≥ −γ h` (one step ahead, `h' ≥ (1 − γ dt) h`), 1/s: how
-    /// fast the robot may use up its
-    /// braking margin. Larger lets it pass closer; it must stay well below `1/dt`.
+    /// `γ` of the barrier condition `ḣ ≥ −γ h` (one step ahead, `h' ≥ (1 − γ dt) h`), 1/s:
+    /// how fast the robot may use up its braking margin. Larger lets it pass closer; it must
+    /// stay well below `1/dt`.
     pub gamma: Real,
     /// How the barrier condition meets the sampling (crate README, *The guarantee*).
     pub condition: Condition,
