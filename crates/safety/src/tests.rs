@@ -43,6 +43,13 @@ fn run_with(s: &Scenario, planted: bool, config: SafetyConfig) -> (Outcome, u32,
     (r.outcome, infeasible, active)
 }
 
+/// The defect the filter must never have: a collision in an episode whose every step was
+/// feasible.
+fn collides_with_every_step_feasible(s: &Scenario, planted: bool, config: SafetyConfig) -> bool {
+    let (outcome, infeasible, _) = run_with(s, planted, config);
+    outcome == Outcome::Collided && infeasible == 0
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
     /// With the filter on and every step feasible, the straight-line planner (which aims at
@@ -52,8 +59,8 @@ proptest! {
     fn feasible_at_every_step_means_no_collision(seed in 0u64..1_000_000, count in 1usize..10, continuous in any::<bool>()) {
         let s = field(seed, count);
         let condition = if continuous { Condition::Continuous } else { Condition::OneStep };
-        let (outcome, infeasible, _) = run_with(&s, false, SafetyConfig { condition, ..SafetyConfig::default() });
-        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {} ({condition:?})", s.name);
+        let config = SafetyConfig { condition, ..SafetyConfig::default() };
+        prop_assert!(!collides_with_every_step_feasible(&s, false, config), "collided with every step feasible: {} ({condition:?})", s.name);
     }
 
     /// The same for the collision-cone and mixed barriers.
@@ -61,22 +68,27 @@ proptest! {
     fn feasible_at_every_step_means_no_collision_with_the_cone(seed in 0u64..1_000_000, count in 1usize..10, mixed in any::<bool>()) {
         let s = field(seed, count);
         let barrier = if mixed { BarrierKind::Mixed } else { BarrierKind::CollisionCone };
-        let (outcome, infeasible, _) = run_with(&s, false, SafetyConfig { barrier, ..SafetyConfig::default() });
-        prop_assert!(outcome != Outcome::Collided || infeasible > 0, "collided with every step feasible: {} ({barrier:?})", s.name);
+        let config = SafetyConfig { barrier, ..SafetyConfig::default() };
+        prop_assert!(!collides_with_every_step_feasible(&s, false, config), "collided with every step feasible: {} ({barrier:?})", s.name);
     }
 }
 
 #[test]
 fn the_planted_sign_defect_is_caught() {
     // The same property with the barrier's sign flipped: it must fail somewhere, under
-    // either condition.
-    for condition in [Condition::OneStep, Condition::Continuous] {
-        let config = SafetyConfig { condition, ..SafetyConfig::default() };
-        let broken = (0..200u64).find(|&seed| {
-            let (outcome, infeasible, _) = run_with(&field(seed, 6), true, config);
-            outcome == Outcome::Collided && infeasible == 0
-        });
-        assert!(broken.is_some(), "a flipped barrier went unnoticed over 200 fields ({condition:?})");
+    // either condition and with the cone.
+    let configs = [
+        SafetyConfig { condition: Condition::OneStep, ..SafetyConfig::default() },
+        SafetyConfig { condition: Condition::Continuous, ..SafetyConfig::default() },
+        SafetyConfig { barrier: BarrierKind::CollisionCone, ..SafetyConfig::default() },
+    ];
+    for config in configs {
+        let broken = (0..200u64).any(|seed| collides_with_every_step_feasible(&field(seed, 6), true, config));
+        assert!(
+            broken,
+            "a flipped barrier went unnoticed over 200 fields ({:?}, {:?})",
+            config.condition, config.barrier
+        );
     }
 }
 
@@ -89,10 +101,7 @@ fn the_continuous_condition_with_the_one_step_margin_is_what_the_one_step_condit
     let tight = |condition| SafetyConfig { condition, margin: Some(0.9 * 5.0 / 1024.0), ..SafetyConfig::default() };
     let feasible_collisions = |config: SafetyConfig| {
         (0..300u64)
-            .filter(|&seed| {
-                let (outcome, infeasible, _) = run_with(&field(seed, 1 + (seed % 9) as usize), false, config);
-                outcome == Outcome::Collided && infeasible == 0
-            })
+            .filter(|&seed| collides_with_every_step_feasible(&field(seed, 1 + (seed % 9) as usize), false, config))
             .count()
     };
     assert!(feasible_collisions(tight(Condition::Continuous)) > 0);
@@ -116,16 +125,6 @@ fn a_gap_a_few_centimetres_wider_than_the_robot_is_crossed() {
     assert!(active, "the filter slows the robot in the gap");
     let continuous = SafetyConfig { condition: Condition::Continuous, ..SafetyConfig::default() };
     assert_ne!(run_with(&s, false, continuous).0, Outcome::Reached);
-}
-
-#[test]
-fn the_planted_sign_defect_is_caught_with_the_cone() {
-    let config = SafetyConfig { barrier: BarrierKind::CollisionCone, ..SafetyConfig::default() };
-    let broken = (0..200u64).find(|&seed| {
-        let (outcome, infeasible, _) = run_with(&field(seed, 6), true, config);
-        outcome == Outcome::Collided && infeasible == 0
-    });
-    assert!(broken.is_some(), "a flipped cone barrier went unnoticed over 200 fields");
 }
 
 #[test]
