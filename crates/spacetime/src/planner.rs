@@ -14,13 +14,20 @@
 //! no move at all is free it searches again with the obstacles at their bare size (flag
 //! `relaxed`), and failing that moves straight away from the nearest obstacle (flag `flee`).
 //!
+//! With `replay` on, an obstacle that has come round its loop is predicted by replaying its
+//! own history ([`crate::replay`]) instead of at constant velocity. With `observe_first`, the
+//! robot first stands where it started, watching (flag `watching`), wherever standing stays
+//! clear over the horizon, and else takes the way that stays free nearest that place; the
+//! watch ends early once every obstacle is replayed.
+//!
 //! Cost per plan: the grid's cells × the moves × the layers, plus the painted discs; nothing
 //! is allocated after `reset`. It is not O(obstacles): the grid dominates.
 
 use serde::{Deserialize, Serialize};
 use world::config::{self, ConfigError};
-use world::{CommandFlags, FlagName, Observation, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
+use world::{CommandFlags, FlagName, Observation, ObstacleState, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
 
+use crate::replay::{Replay, ReplayConfig};
 use crate::search::{Found, Lattice, Query, Search};
 
 /// The planner's constants.
@@ -39,11 +46,28 @@ pub struct SpaceTimeConfig {
     pub growth: Real,
     /// Plan every this many steps; in between, the last command holds.
     pub replan_every: u32,
+    /// Predict the obstacles that repeat their motion by replaying it ([`crate::replay`]);
+    /// off by default: constant velocity for every obstacle.
+    #[serde(deserialize_with = "world::config::toggle::deserialize")]
+    pub replay: Option<ReplayConfig>,
+    /// Stand and watch for this long first, s, wherever standing stays clear over the
+    /// horizon (flag `watching`); 0 by default. With `replay`, the time to learn the
+    /// obstacles' motion before setting out.
+    pub observe_first: Real,
 }
 
 impl Default for SpaceTimeConfig {
     fn default() -> Self {
-        SpaceTimeConfig { cell: 0.1, layer_dt: 0.4, horizon: 4.0, margin: 0.05, growth: 0.05, replan_every: 1 }
+        SpaceTimeConfig {
+            cell: 0.1,
+            layer_dt: 0.4,
+            horizon: 4.0,
+            margin: 0.05,
+            growth: 0.05,
+            replan_every: 1,
+            replay: None,
+            observe_first: 0.0,
+        }
     }
 }
 
@@ -58,7 +82,8 @@ impl SpaceTimeConfig {
         if !(1..=1000).contains(&self.replan_every) {
             return Err(ConfigError::new("replan_every", format!("must lie in [1, 1000], got {}", self.replan_every)));
         }
-        Ok(())
+        config::within("observe_first", self.observe_first, 0.0, 1e6)?;
+        self.replay.as_ref().map_or(Ok(()), ReplayConfig::validate)
     }
 }
 
@@ -71,8 +96,9 @@ const MAX_MOVE_CELLS: Real = 8.0;
 pub const DOOMED: CommandFlags = CommandFlags(1);
 pub const RELAXED: CommandFlags = CommandFlags(2);
 pub const FLEE: CommandFlags = CommandFlags(4);
+pub const WATCHING: CommandFlags = CommandFlags(8);
 
-const FLAG_NAMES: &[FlagName] = &[(DOOMED, "doomed"), (RELAXED, "relaxed"), (FLEE, "flee")];
+const FLAG_NAMES: &[FlagName] = &[(DOOMED, "doomed"), (RELAXED, "relaxed"), (FLEE, "flee"), (WATCHING, "watching")];
 
 /// The planner; see the module docs.
 #[derive(Debug)]
@@ -81,12 +107,22 @@ pub struct SpaceTime {
     search: Option<Search>,
     half: usize,
     last: VelocityCommand,
+    replay: Option<Replay>,
+    /// Where the robot stood at the start: where it watches from.
+    home: Vec2,
 }
 
 impl SpaceTime {
     #[must_use]
     pub fn new(config: SpaceTimeConfig) -> Self {
-        SpaceTime { config, search: None, half: 0, last: VelocityCommand::default() }
+        SpaceTime {
+            config,
+            search: None,
+            half: 0,
+            last: VelocityCommand::default(),
+            replay: config.replay.map(Replay::new),
+            home: Vec2::zeros(),
+        }
     }
 
     #[must_use]
@@ -98,8 +134,9 @@ impl SpaceTime {
         (self.config.horizon / self.config.layer_dt).round().max(1.0) as usize
     }
 
-    /// Searches with the obstacles grown by `scale` times the margins.
-    fn plan(&mut self, obs: &Observation<'_>, scale: Real) -> Found {
+    /// Searches with the obstacles grown by `scale` times the margins, towards the target,
+    /// or, while watching, for the way that stays free nearest where the robot started.
+    fn plan(&mut self, obs: &Observation<'_>, scale: Real, watching: bool) -> Found {
         let c = self.config;
         let layers = self.layers();
         let half = self.half;
@@ -109,19 +146,40 @@ impl SpaceTime {
         let reach = (half as Real + 1.0) * c.cell;
         let horizon = layers as Real * c.layer_dt;
         let robot_radius = obs.limits.radius;
-        let query = Query { start: p, goal: obs.target.position, goal_radius: c.cell, layers };
+        // A negative radius is never arrived in: the search keeps the way that lasts the
+        // whole horizon.
+        let (goal, goal_radius) = if watching { (self.home, -1.0) } else { (obs.target.position, c.cell) };
+        let query = Query { start: p, goal, goal_radius, layers };
+        let replay = self.replay.as_ref();
         search.run(&query, |layer, painter| {
             let t = layer as Real * c.layer_dt;
-            for o in obs.obstacles {
+            for (i, o) in obs.obstacles.iter().enumerate() {
                 let speed = o.velocity.norm();
-                let grown = robot_radius + o.radius + scale * (c.margin + c.growth * t) + 0.5 * speed * c.layer_dt;
-                // Only what can come near the grid within the horizon.
+                let (centre, growth) = predicted(replay, &c, i, o, t);
+                let grown = robot_radius + o.radius + scale * (c.margin + growth * t) + 0.5 * speed * c.layer_dt;
+                // Only what can come near the grid within the horizon (a replayed obstacle
+                // may speed up: it is judged where it is predicted to be).
                 let gap = (o.position - p).norm() - grown - speed * horizon;
-                if gap > reach * std::f64::consts::SQRT_2 {
+                if centre == o.position + o.velocity * t && gap > reach * std::f64::consts::SQRT_2 {
                     continue;
                 }
-                painter.disc(o.position + o.velocity * t, grown);
+                painter.disc(centre, grown);
             }
+        })
+    }
+
+    /// Whether standing where the robot is stays clear of every predicted obstacle over the
+    /// horizon, with the margins.
+    fn standing_is_clear(&self, obs: &Observation<'_>) -> bool {
+        let c = self.config;
+        let p = obs.robot.position;
+        (0..=self.layers()).all(|layer| {
+            let t = layer as Real * c.layer_dt;
+            obs.obstacles.iter().enumerate().all(|(i, o)| {
+                let (centre, growth) = predicted(self.replay.as_ref(), &c, i, o, t);
+                let grown = obs.limits.radius + o.radius + c.margin + growth * t + 0.5 * o.velocity.norm() * c.layer_dt;
+                (centre - p).norm() > grown
+            })
         })
     }
 
@@ -135,6 +193,15 @@ impl SpaceTime {
             Some(o) if (p - o.position).norm() > 0.0 => (p - o.position).normalize() * obs.limits.v_max,
             _ => Vec2::zeros(),
         }
+    }
+}
+
+/// Where obstacle `i` is predicted `t` ahead, and the growth per second its prediction gets:
+/// replayed where a lag holds for it, else at constant velocity.
+fn predicted(replay: Option<&Replay>, c: &SpaceTimeConfig, i: usize, o: &ObstacleState, t: Real) -> (Vec2, Real) {
+    match replay.and_then(|r| r.predict(i, o.position, t).map(|at| (at, r.config().growth))) {
+        Some(replayed) => replayed,
+        None => (o.position + o.velocity * t, c.growth),
     }
 }
 
@@ -162,22 +229,39 @@ impl VelocityPlanner for SpaceTime {
         let reach = (initial.limits.v_max * c.layer_dt).min(MAX_MOVE_CELLS * c.cell);
         self.search = Some(Search::new(lattice, reach));
         self.last = VelocityCommand::default();
+        self.home = initial.robot.position;
+        let horizon = self.layers() as Real * c.layer_dt;
+        if let Some(r) = &mut self.replay {
+            r.reset(initial.obstacles.len(), initial.dt, horizon);
+        }
     }
 
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
+        if let Some(r) = &mut self.replay {
+            r.observe(obs.obstacles);
+        }
         if obs.step % u64::from(self.config.replan_every) != 0 {
             return self.last;
         }
-        let mut flags = CommandFlags::NONE;
-        let mut found = self.plan(obs, 1.0);
+        // Watching ends early once every obstacle is replayed.
+        let learnt = self.replay.as_ref().is_some_and(|r| r.replayed() == obs.obstacles.len());
+        let watching = obs.time < self.config.observe_first && !learnt;
+        if watching && obs.robot.velocity == Vec2::zeros() && self.standing_is_clear(obs) {
+            self.last = VelocityCommand { velocity: Vec2::zeros(), flags: WATCHING, twist: None };
+            return self.last;
+        }
+        // Else it searches for the way nearest home that lasts (a search's first move is the
+        // boldest that reaches a cell, so it is not asked when standing will do).
+        let mut flags = if watching { WATCHING } else { CommandFlags::NONE };
+        let mut found = self.plan(obs, 1.0, watching);
         if matches!(found, Found::Trapped | Found::Doomed { .. }) {
             // The margins leave no way through: look again with the obstacles at their bare
             // size, and keep whichever way stays free longer.
             // A `Found` carries its own first move, and both plans lay the grid at the same
             // place, so the one kept needs no second search.
-            let bare = self.plan(obs, 0.0);
+            let bare = self.plan(obs, 0.0, watching);
             if depth(bare) > depth(found) {
-                flags = RELAXED;
+                flags = CommandFlags(flags.0 | RELAXED.0);
                 found = bare;
             }
         }

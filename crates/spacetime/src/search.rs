@@ -113,7 +113,8 @@ impl Found {
 pub struct Query {
     pub start: Vec2,
     pub goal: Vec2,
-    /// Arrival is a cell centre within this distance of `goal`.
+    /// Arrival is a cell centre within this distance of `goal`; a negative one is never
+    /// arrived in (the search then keeps the way nearest `goal` that lasts the horizon).
     pub goal_radius: Real,
     /// The layers after the start's (the horizon is `layers·Δt`).
     pub layers: usize,
@@ -300,6 +301,9 @@ impl Search {
 
     /// The first cell of `set` (index order) within `radius` of `goal`.
     fn within(&self, b: Bounds, set: &[u32], goal: Vec2, radius: Real) -> Option<usize> {
+        if radius < 0.0 {
+            return None;
+        }
         let nx = self.lattice.nx;
         (b.j0..=b.j1)
             .flat_map(|j| (b.i0..=b.i1).map(move |i| j * nx + i))
