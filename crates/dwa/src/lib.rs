@@ -48,12 +48,18 @@ pub enum Reject {
 pub enum SpeedTerm {
     /// `|v_stop − |v||/v_max`: any direction's speed counts (Fox et al.'s `v/v_max`, measured
     /// against the speed from which the robot can still stop at the target).
-    #[default]
     Magnitude,
     /// The same, except that a sample moving away from the target (seen from where it would
     /// stop) costs `(v_stop + |v·ĝ|)/v_max`: speed away from the target is paid for, not
     /// rewarded. Past the target at speed, `magnitude` flies on round a wide circle.
     Progress,
+    /// `progress` within the radius of a full-speed turn of the target (`v_max²/a_max`: from
+    /// nearer, a robot flying past at full speed cannot turn back without leaving), and
+    /// `magnitude` beyond it, where moving away from the target is what a detour needs. At
+    /// BARN's 0.5 m/s and 2 m/s² that radius lies inside the success circle, so it is
+    /// `magnitude` there.
+    #[default]
+    ProgressNear,
 }
 
 /// ROS's costmap cost in place of `1/d`.
@@ -114,7 +120,7 @@ impl Default for DwaConfig {
             safety_margin: 0.0,
             predict_obstacles: true,
             reject: Reject::Braking,
-            speed_term: SpeedTerm::Magnitude,
+            speed_term: SpeedTerm::ProgressNear,
             native_twist: true,
             twist_samples: [6, 20],
         }
@@ -333,7 +339,12 @@ impl Dwa {
         let d = (obs.target.position - obs.robot.position).norm();
         let wanted = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
         let toward = direction.dot(&to_target_stop);
-        let speed = if c.speed_term == SpeedTerm::Progress && toward < 0.0 {
+        let progress = match c.speed_term {
+            SpeedTerm::Magnitude => false,
+            SpeedTerm::Progress => true,
+            SpeedTerm::ProgressNear => d < obs.limits.v_max * obs.limits.v_max / obs.limits.a_max,
+        };
+        let speed = if progress && toward < 0.0 {
             // Moving away: the speed away adds to the shortfall (`direction` is the velocity
             // of a holonomic sample, the unit heading of an arc's).
             let along = v_norm * toward / (direction.norm() * to_target_stop.norm());

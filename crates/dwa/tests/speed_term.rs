@@ -1,5 +1,7 @@
 //! The speed term: past the target at speed, `magnitude` keeps its speed and flies on round
-//! a wide circle; `progress` pays for speed away from the target and turns back.
+//! a wide circle; `progress` pays for speed away from the target and turns back;
+//! `progress-near`, the default, is `progress` within a full-speed turn's radius of the
+//! target and `magnitude` beyond it.
 
 use dwa::{Dwa, DwaConfig, SpeedTerm};
 use world::{Outcome, Scenario, SimConfig, Simulator, Trace, VelocityControl};
@@ -33,6 +35,31 @@ fn progress_turns_back_to_the_target_magnitude_flies_on() {
     assert!(arrival < 2.5 && farthest < 1.0, "progress: arrival {arrival} s, {farthest} m out");
     let (_, arrival, farthest) = run(SpeedTerm::Magnitude);
     assert!(arrival > 5.0 && farthest > 5.0, "magnitude: arrival {arrival} s, {farthest} m out");
+    // 0.3 m out lies well within the 3.2 m of a full-speed turn (4 m/s, 5 m/s²).
+    let (outcome, arrival, farthest) = run(SpeedTerm::ProgressNear);
+    assert_eq!(outcome, Outcome::Reached);
+    assert!(arrival < 2.5 && farthest < 1.0, "progress-near: arrival {arrival} s, {farthest} m out");
+    assert_eq!(DwaConfig::default().speed_term, SpeedTerm::ProgressNear);
+}
+
+/// The velocities of the first ten steps of `s` with the speed term `term`.
+fn first_steps(s: &Scenario, term: SpeedTerm) -> Vec<world::Vec2> {
+    let mut p = VelocityControl::new(Dwa::new(DwaConfig { speed_term: term, ..DwaConfig::default() }));
+    let mut sim = Simulator::new(s, &mut p, SimConfig::default());
+    (0..10).map(|_| sim.step(&mut p).velocity).collect()
+}
+
+#[test]
+fn beyond_a_full_speed_turn_of_the_target_progress_near_is_magnitude() {
+    // 5.5 m from the target (a full-speed turn takes 3.2 m), moving away from it at 1 m/s,
+    // as on a detour.
+    let mut s = overshoot();
+    s.robot.position = [7.5, 2.0];
+    s.robot.velocity = [1.0, 0.0];
+    let magnitude = first_steps(&s, SpeedTerm::Magnitude);
+    assert_eq!(first_steps(&s, SpeedTerm::ProgressNear), magnitude);
+    // `progress` does pay for that speed: the comparison can fail.
+    assert_ne!(first_steps(&s, SpeedTerm::Progress), magnitude);
 }
 
 #[test]
@@ -40,14 +67,7 @@ fn toward_the_target_the_two_terms_agree() {
     // A robot heading for the target from afar: no sample moves away, the choices are equal.
     let mut s = overshoot();
     s.robot.position = [0.0, 2.0];
-    let choose = |term| {
-        let mut p = VelocityControl::new(Dwa::new(DwaConfig { speed_term: term, ..DwaConfig::default() }));
-        let mut trace = Trace::new();
-        let mut sim = Simulator::new(&s, &mut p, SimConfig::default());
-        for _ in 0..10 {
-            trace.records.push(sim.step(&mut p));
-        }
-        trace.records.iter().map(|r| r.velocity).collect::<Vec<_>>()
-    };
-    assert_eq!(choose(SpeedTerm::Progress), choose(SpeedTerm::Magnitude));
+    let magnitude = first_steps(&s, SpeedTerm::Magnitude);
+    assert_eq!(first_steps(&s, SpeedTerm::Progress), magnitude);
+    assert_eq!(first_steps(&s, SpeedTerm::ProgressNear), magnitude);
 }
