@@ -215,13 +215,31 @@ pub struct Dwa {
     step: Real,
     near: Vec<Near>,
     bounds: NearBounds,
+    /// The speed term's per-step part, set with the obstacles.
+    target: TargetTerms,
     last: Choice,
+}
+
+/// What the speed term reads of the target, the same for every sample of a step.
+#[derive(Debug, Clone, Copy, Default)]
+struct TargetTerms {
+    /// The fastest speed from which the robot can still stop at the target, `v_stop`.
+    wanted: Real,
+    /// Whether speed away from the target is charged this step.
+    progress: bool,
 }
 
 impl Dwa {
     #[must_use]
     pub fn new(config: DwaConfig) -> Self {
-        Dwa { config, step: 0.0, near: Vec::new(), bounds: NearBounds::default(), last: Choice::default() }
+        Dwa {
+            config,
+            step: 0.0,
+            near: Vec::new(),
+            bounds: NearBounds::default(),
+            target: TargetTerms::default(),
+            last: Choice::default(),
+        }
     }
 
     #[must_use]
@@ -268,6 +286,17 @@ impl Dwa {
             contact: b.contact.max(n.contact),
             radius: b.radius.max(n.radius),
         });
+        // Fox et al.'s `v/v_max`, against the fastest speed from which the robot can still
+        // stop at the target (else at speed it flies past the target and never turns back).
+        let d = (obs.target.position - p).norm();
+        self.target = TargetTerms {
+            wanted: obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt()),
+            progress: match c.speed_term {
+                SpeedTerm::Magnitude => false,
+                SpeedTerm::Progress => true,
+                SpeedTerm::ProgressNear => d < obs.limits.v_max * obs.limits.v_max / obs.limits.a_max,
+            },
+        };
     }
 
     /// Rolls `v` out against the gathered obstacles.
@@ -327,27 +356,26 @@ impl Dwa {
         // A robot at rest has no heading: a velocity of a few ulps must not count as one
         // pointing at the target.
         let moving = v_norm > 1e-9 * obs.limits.v_max;
+        // The norms once, for the heading and the progress term both (the heading is
+        // nalgebra's `angle`, written out so that its norms are shared).
+        let toward = direction.dot(&to_target_stop);
+        let norms = direction.norm() * to_target_stop.norm();
         let heading = if moving && to_target_stop.norm_squared() > 0.0 {
-            direction.angle(&to_target_stop)
+            if norms == 0.0 {
+                0.0
+            } else {
+                (toward / norms).clamp(-1.0, 1.0).acos()
+            }
         } else if to_target_stop.norm_squared() > 0.0 {
             std::f64::consts::FRAC_PI_2
         } else {
             0.0
         };
-        // Fox et al.'s `v/v_max`, against the fastest speed from which the robot can still
-        // stop at the target (else at speed it flies past the target and never turns back).
-        let d = (obs.target.position - obs.robot.position).norm();
-        let wanted = obs.limits.v_max.min((2.0 * obs.limits.a_max * d).sqrt());
-        let toward = direction.dot(&to_target_stop);
-        let progress = match c.speed_term {
-            SpeedTerm::Magnitude => false,
-            SpeedTerm::Progress => true,
-            SpeedTerm::ProgressNear => d < obs.limits.v_max * obs.limits.v_max / obs.limits.a_max,
-        };
+        let TargetTerms { wanted, progress } = self.target;
         let speed = if progress && toward < 0.0 {
             // Moving away: the speed away adds to the shortfall (`direction` is the velocity
             // of a holonomic sample, the unit heading of an arc's).
-            let along = v_norm * toward / (direction.norm() * to_target_stop.norm());
+            let along = v_norm * toward / norms;
             (wanted - along) / obs.limits.v_max
         } else {
             (wanted - v_norm).abs() / obs.limits.v_max
