@@ -155,15 +155,15 @@ impl SpaceTime {
             let t = layer as Real * c.layer_dt;
             for (i, o) in obs.obstacles.iter().enumerate() {
                 let speed = o.velocity.norm();
-                let (centre, growth) = predicted(replay, &c, i, o, t);
-                let grown = robot_radius + o.radius + scale * (c.margin + growth * t) + 0.5 * speed * c.layer_dt;
+                let at = predicted(replay, &c, i, o, t);
+                let grown = at.grown(robot_radius, o, speed, &c, scale, t);
                 // Only what can come near the grid within the horizon (a replayed obstacle
                 // may speed up: it is judged where it is predicted to be).
                 let gap = (o.position - p).norm() - grown - speed * horizon;
-                if centre == o.position + o.velocity * t && gap > reach * std::f64::consts::SQRT_2 {
+                if !at.replayed && gap > reach * std::f64::consts::SQRT_2 {
                     continue;
                 }
-                painter.disc(centre, grown);
+                painter.disc(at.centre, grown);
             }
         })
     }
@@ -176,9 +176,8 @@ impl SpaceTime {
         (0..=self.layers()).all(|layer| {
             let t = layer as Real * c.layer_dt;
             obs.obstacles.iter().enumerate().all(|(i, o)| {
-                let (centre, growth) = predicted(self.replay.as_ref(), &c, i, o, t);
-                let grown = obs.limits.radius + o.radius + c.margin + growth * t + 0.5 * o.velocity.norm() * c.layer_dt;
-                (centre - p).norm() > grown
+                let at = predicted(self.replay.as_ref(), &c, i, o, t);
+                (at.centre - p).norm() > at.grown(obs.limits.radius, o, o.velocity.norm(), &c, 1.0, t)
             })
         })
     }
@@ -196,12 +195,36 @@ impl SpaceTime {
     }
 }
 
-/// Where obstacle `i` is predicted `t` ahead, and the growth per second its prediction gets:
-/// replayed where a lag holds for it, else at constant velocity.
-fn predicted(replay: Option<&Replay>, c: &SpaceTimeConfig, i: usize, o: &ObstacleState, t: Real) -> (Vec2, Real) {
+/// Where an obstacle is predicted some time ahead, and how its disc grows per second of
+/// prediction.
+struct Predicted {
+    centre: Vec2,
+    growth: Real,
+    replayed: bool,
+}
+
+impl Predicted {
+    /// The disc that blocks the robot's centre `t` ahead: the robot's radius, the margins
+    /// (`scale` times), and half a layer of the obstacle's motion.
+    fn grown(
+        &self,
+        robot_radius: Real,
+        o: &ObstacleState,
+        speed: Real,
+        c: &SpaceTimeConfig,
+        scale: Real,
+        t: Real,
+    ) -> Real {
+        robot_radius + o.radius + scale * (c.margin + self.growth * t) + 0.5 * speed * c.layer_dt
+    }
+}
+
+/// Where obstacle `i` is predicted `t` ahead: replayed where a lag holds for it, else at
+/// constant velocity.
+fn predicted(replay: Option<&Replay>, c: &SpaceTimeConfig, i: usize, o: &ObstacleState, t: Real) -> Predicted {
     match replay.and_then(|r| r.predict(i, o.position, t).map(|at| (at, r.config().growth))) {
-        Some(replayed) => replayed,
-        None => (o.position + o.velocity * t, c.growth),
+        Some((centre, growth)) => Predicted { centre, growth, replayed: true },
+        None => Predicted { centre: o.position + o.velocity * t, growth: c.growth, replayed: false },
     }
 }
 
