@@ -519,4 +519,9 @@ impl VelocityPlanner for Dwa {
     fn flag_names(&self) -> &'static [FlagName] {
         FLAG_NAMES
     }
+
+    /// Its admissible velocities are those that stop short of contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
 }

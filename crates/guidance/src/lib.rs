@@ -381,6 +381,10 @@ impl<P: Planner> Planner for Guided<P> {
     fn flag_names(&self) -> &'static [FlagName] {
         self.inner.flag_names()
     }
+
+    fn plans_to_contact(&self) -> bool {
+        self.inner.plans_to_contact()
+    }
 }
 
 #[cfg(test)]

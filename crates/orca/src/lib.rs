@@ -226,4 +226,9 @@ impl VelocityPlanner for Orca {
     fn ranges(&self) -> Ranges {
         Ranges { fixed_reach: None, influence: self.config.safety_margin }
     }
+
+    /// Its velocity obstacles are cones of contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
 }

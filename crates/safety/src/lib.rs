@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use world::config::{self, ConfigError};
 use world::math::clamp_norm;
 use world::planner::{Command, CommandFlags};
-use world::{FlagName, Marker, Mat2, Observation, Planner, Ranges, Real, Vec2};
+use world::{FlagName, Marker, Mat2, Observation, Planner, Ranges, Real, RobotParams, Vec2};
 
 use crate::qp::HalfPlane;
 
@@ -45,6 +45,24 @@ pub enum Condition {
     Continuous,
 }
 
+/// Whether the inner planner sees the robot grown by the filter's safety margin.
+///
+/// A planner that plans right up to contact (DWA) and sees the true discs drives into the
+/// margin; the filter takes the approach out of its command, and the robot stalls on the
+/// margin's edge. Seeing the grown robot, it plans round the discs the filter keeps it out
+/// of. A potential-field planner keeps its distance by its own repulsion, and growing the
+/// robot only stiffens its field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InnerMargin {
+    /// As the planner declares ([`Planner::plans_to_contact`]): DWA, ORCA and the space-time
+    /// search see the grown robot, the potential fields the true one.
+    #[default]
+    AsDeclared,
+    Always,
+    Never,
+}
+
 /// The filter's constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -70,6 +88,9 @@ pub struct SafetyConfig {
     pub braking_share: Real,
     /// At most this many binding constraints are solved exactly, the tightest first.
     pub max_constraints: usize,
+    /// Whether the inner planner sees the robot grown by the safety margin (crate README,
+    /// *The inner planner*).
+    pub inner_margin: InnerMargin,
 }
 
 impl Default for SafetyConfig {
@@ -82,6 +103,7 @@ impl Default for SafetyConfig {
             margin: None,
             braking_share: 0.8,
             max_constraints: 24,
+            inner_margin: InnerMargin::AsDeclared,
         }
     }
 }
@@ -129,6 +151,8 @@ pub struct Safe<P> {
     /// The radius of the disc of accelerations the force limit allows in every direction.
     reach: Real,
     flag_names: &'static [FlagName],
+    /// The limits the inner planner sees: the world's, with the robot grown by the margin.
+    inner_limits: Option<RobotParams>,
     diagnostics: Diagnostics,
     /// 1; −1 plants the defect the tests must catch (the barrier's sign flipped).
     sign: Real,
@@ -147,6 +171,7 @@ impl<P: Planner> Safe<P> {
             inverse_inertia: Mat2::identity(),
             reach: 0.0,
             flag_names,
+            inner_limits: None,
             diagnostics: Diagnostics::default(),
             sign: 1.0,
         }
@@ -197,12 +222,43 @@ impl<P: Planner> Safe<P> {
         clamp_norm(self.inverse_inertia * (tau - obs.limits.body_force), obs.limits.a_max)
     }
 
-    /// Collects the constraints that can bind, the tightest `max_constraints` of them.
-    fn gather(&mut self, obs: &Observation<'_>, a0: Vec2) -> Real {
-        self.planes.clear();
+    /// Keeps the fastest obstacle speed seen, which the margin needs.
+    fn watch_speeds(&mut self, obs: &Observation<'_>) {
         for o in obs.obstacles {
             self.fastest = self.fastest.max(o.velocity.norm());
         }
+    }
+
+    /// Sets the limits the inner planner sees (`inner_margin`): the world's, with the
+    /// robot grown by the margin. False when it is to see the world's own.
+    fn grow_inner_limits(&mut self, obs: &Observation<'_>) -> bool {
+        let grow = match self.config.inner_margin {
+            InnerMargin::AsDeclared => self.inner.plans_to_contact(),
+            InnerMargin::Always => true,
+            InnerMargin::Never => false,
+        };
+        if !grow {
+            return false;
+        }
+        let margin = self.margin(obs);
+        let limits = self.inner_limits.get_or_insert_with(|| obs.limits.clone());
+        limits.clone_from(obs.limits);
+        limits.radius += margin;
+        true
+    }
+
+    /// The inner planner's command, on the observation it is meant to see.
+    fn inner_command(&mut self, obs: &Observation<'_>) -> Command {
+        if !self.grow_inner_limits(obs) {
+            return self.inner.command(obs);
+        }
+        let limits = self.inner_limits.as_ref().unwrap_or(obs.limits);
+        self.inner.command(&Observation { limits, ..*obs })
+    }
+
+    /// Collects the constraints that can bind, the tightest `max_constraints` of them.
+    fn gather(&mut self, obs: &Observation<'_>, a0: Vec2) -> Real {
+        self.planes.clear();
         let margin = self.margin(obs);
         let (p, v) = (obs.robot.position, obs.robot.velocity);
         let braking = self.config.braking_share * obs.limits.a_max;
@@ -262,10 +318,17 @@ impl<P: Planner> Planner for Safe<P> {
     }
 
     fn reset(&mut self, initial: &Observation<'_>) {
-        self.inner.reset(initial);
         self.planes.clear();
         self.planes.reserve(initial.obstacles.len());
         self.fastest = 0.0;
+        self.watch_speeds(initial);
+        self.inner_limits = None;
+        if !self.grow_inner_limits(initial) {
+            self.inner.reset(initial);
+        } else {
+            let limits = self.inner_limits.as_ref().unwrap_or(initial.limits);
+            self.inner.reset(&Observation { limits, ..*initial });
+        }
         let m = initial.limits.inertia;
         self.inverse_inertia = m.try_inverse().unwrap_or_else(Mat2::identity);
         let largest = m.singular_values().max();
@@ -275,7 +338,8 @@ impl<P: Planner> Planner for Safe<P> {
     }
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {
-        let command = self.inner.command(obs);
+        self.watch_speeds(obs);
+        let command = self.inner_command(obs);
         let a0 = self.nominal(obs, command.tau);
         let min_barrier = self.gather(obs, a0);
         if self.planes.is_empty() {
@@ -308,6 +372,10 @@ impl<P: Planner> Planner for Safe<P> {
 
     fn flag_names(&self) -> &'static [FlagName] {
         self.flag_names
+    }
+
+    fn plans_to_contact(&self) -> bool {
+        self.inner.plans_to_contact()
     }
 }
 

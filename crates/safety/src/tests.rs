@@ -166,3 +166,59 @@ fn validate_names_the_field() {
     assert_eq!((c.gamma, c.margin), (3.0, Some(0.1)));
     assert!(serde_json::from_str::<SafetyConfig>(r#"{"gama": 3}"#).is_err());
 }
+
+/// Records the robot radius the planner is shown.
+struct Probe {
+    declares: bool,
+    seen: Vec<Real>,
+}
+
+impl Planner for Probe {
+    fn name(&self) -> &str {
+        "probe"
+    }
+    fn reset(&mut self, initial: &Observation<'_>) {
+        self.seen.push(initial.limits.radius);
+    }
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        self.seen.push(obs.limits.radius);
+        StraightLine.command(obs)
+    }
+    fn plans_to_contact(&self) -> bool {
+        self.declares
+    }
+}
+
+fn radii_seen(declares: bool, inner_margin: InnerMargin) -> Vec<Real> {
+    let mut s = field(3, 4);
+    s.robot.radius = 0.1;
+    s.max_steps = 5;
+    let config = SafetyConfig { inner_margin, ..SafetyConfig::default() };
+    let mut p = Safe::new(Probe { declares, seen: Vec::new() }, config);
+    Simulator::run(&s, &mut p, SimConfig::default(), &mut Trace::new());
+    p.inner().seen.clone()
+}
+
+#[test]
+fn a_planner_that_plans_to_contact_sees_the_robot_grown_by_the_margin() {
+    // The one-step margin: ½ (1 + 0.8) a_max dt² and a step of the fastest obstacle.
+    let s = field(3, 4);
+    let fastest = s.obstacles.iter().map(|o| o.initial_state().velocity.norm()).fold(0.0, Real::max);
+    let dt = s.dt;
+    let margin = 0.5 * 1.8 * s.robot.a_max * dt * dt + fastest * dt;
+    assert!(margin > 0.01, "the field has a moving obstacle");
+    for seen in [radii_seen(true, InnerMargin::AsDeclared), radii_seen(false, InnerMargin::Always)] {
+        assert_eq!(seen.len(), 6, "reset and five steps");
+        assert!(seen.iter().all(|r| (r - (0.1 + margin)).abs() < 1e-12), "{seen:?}, margin {margin}");
+    }
+    for seen in [radii_seen(false, InnerMargin::AsDeclared), radii_seen(true, InnerMargin::Never)] {
+        assert!(seen.iter().all(|&r| r == 0.1), "{seen:?}");
+    }
+}
+
+#[test]
+fn the_filter_passes_the_declaration_on() {
+    let p = Safe::new(Probe { declares: true, seen: Vec::new() }, SafetyConfig::default());
+    assert!(p.plans_to_contact());
+    assert!(!Safe::new(StraightLine, SafetyConfig::default()).plans_to_contact());
+}

@@ -310,4 +310,9 @@ impl VelocityPlanner for SpaceTime {
     fn flag_names(&self) -> &'static [FlagName] {
         FLAG_NAMES
     }
+
+    /// Its search keeps the robot's disc out of the obstacles' swept discs, to contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
 }

@@ -148,6 +148,15 @@ pub trait Planner {
     fn flag_names(&self) -> &'static [FlagName] {
         &[]
     }
+
+    /// Whether the planner plans motions right up to contact with the discs it sees (DWA's
+    /// admissible velocities, ORCA's velocity obstacles, a search in space-time), rather than
+    /// reacting to distances through a potential. A safety filter round such a planner grows
+    /// the robot the planner sees by the filter's margin, so that its plans keep out of the
+    /// band the filter forbids.
+    fn plans_to_contact(&self) -> bool {
+        false
+    }
 }
 
 impl<P: Planner + ?Sized> Planner for Box<P> {
@@ -168,6 +177,9 @@ impl<P: Planner + ?Sized> Planner for Box<P> {
     }
     fn flag_names(&self) -> &'static [FlagName] {
         (**self).flag_names()
+    }
+    fn plans_to_contact(&self) -> bool {
+        (**self).plans_to_contact()
     }
 }
 

@@ -52,6 +52,10 @@ pub trait VelocityPlanner {
     fn flag_names(&self) -> &'static [FlagName] {
         &[]
     }
+    /// As [`Planner::plans_to_contact`].
+    fn plans_to_contact(&self) -> bool {
+        false
+    }
 }
 
 /// The force that takes the robot from `velocity` towards `wanted` over `time_constant`
@@ -125,6 +129,9 @@ impl<P: VelocityPlanner> Planner for VelocityControl<P> {
     }
     fn flag_names(&self) -> &'static [FlagName] {
         self.inner.flag_names()
+    }
+    fn plans_to_contact(&self) -> bool {
+        self.inner.plans_to_contact()
     }
 }
 
