@@ -76,7 +76,72 @@ fn a_replay_holds_every_step_of_every_planner_to_the_millimetre() {
     }
     // The obstacles move, so each has a track; Mouton's virtual obstacles have spans.
     assert!(data["obstacles"].as_array().unwrap().iter().any(|o| o.get("xs").is_some()));
-    assert!(!runs[0]["markers"].as_array().unwrap().is_empty());
+    assert!(!runs[0]["markers"].as_array().unwrap().is_empty()); // A holonomic robot given the true obstacles: no heading, nothing perceived.
+    assert!(runs.iter().all(|r| r["h"].is_null() && r["seen"].is_null()));
+}
+
+/// Under the challenge's conditions a replay also holds where the Jackal faced, every step, and
+/// what the planner was given: circles fitted to the scan, near the true cylinders; the
+/// lidar's raw points every few steps, within the budget.
+#[test]
+fn a_lidar_replay_holds_the_heading_and_what_the_planner_perceived() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("c.html");
+    ok(&["barn", "--world", "17", "--planner", "dwa", "--condition", "challenge", "--replay", out.to_str().unwrap()]);
+    let data = embedded(&std::fs::read_to_string(&out).unwrap());
+    let run = &data["runs"][0];
+    let steps = run["x"].as_array().unwrap().len();
+    let h: Vec<f64> = run["h"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() / 1000.0).collect();
+    assert_eq!(h.len(), steps);
+    // It sets out facing the goal (+y) and turns on the way.
+    assert!((h[0] - std::f64::consts::FRAC_PI_2).abs() < 0.01, "{}", h[0]);
+    assert!(h.iter().any(|x| (x - h[0]).abs() > 0.3));
+    // Some 80 circles a step, so every step or every other one.
+    let seen = &run["seen"];
+    let every = seen["every"].as_u64().unwrap() as usize;
+    assert!((1..=2).contains(&every), "{every}");
+    let seen_steps = seen["steps"].as_array().unwrap();
+    assert_eq!(seen_steps.len(), steps.div_ceil(every));
+    let truth: Vec<(f64, f64, f64)> = data["obstacles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| (o["p"][0].as_f64().unwrap(), o["p"][1].as_f64().unwrap(), o["r"].as_f64().unwrap()))
+        .collect();
+    let mut circles = 0;
+    for step in seen_steps.iter().step_by(25) {
+        let flat: Vec<f64> = step.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        for c in flat.chunks(3) {
+            let off = truth.iter().map(|&(x, y, r)| (c[0] - x).hypot(c[1] - y) - r).fold(f64::INFINITY, f64::min);
+            assert!(off < 100.0, "a perceived centre {off} mm off every cylinder");
+            circles += 1;
+        }
+    }
+    assert!(circles > 1000, "{circles}");
+    // The raw points: hundreds a step, so kept every few steps, and the page stays small.
+    let points = tmp.path().join("p.html");
+    ok(&[
+        "barn",
+        "--world",
+        "17",
+        "--planner",
+        "dwa",
+        "--robot",
+        "jackal",
+        "--sensing",
+        "lidar-points",
+        "--replay",
+        points.to_str().unwrap(),
+    ]);
+    let html = std::fs::read_to_string(&points).unwrap();
+    let data = embedded(&html);
+    let seen = &data["runs"][0]["seen"];
+    let every = seen["every"].as_u64().unwrap();
+    let steps = data["runs"][0]["x"].as_array().unwrap().len() as u64;
+    assert!(every > 1);
+    assert_eq!(seen["steps"].as_array().unwrap().len() as u64, steps.div_ceil(every));
+    assert!(seen["steps"][0].as_array().unwrap().len() > 3 * 300);
+    assert!(html.len() < 3_000_000, "{} bytes", html.len());
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! One episode: run it, measure it, and record what the figures need.
 
 use world::metrics::{Metrics, MetricsWorkspace};
-use world::{EpisodeResult, Marker, Planner, Ranges, Scenario, SimConfig, Simulator, Trace, Vec2};
+use world::{EpisodeResult, Marker, Planner, Ranges, Real, Scenario, SimConfig, Simulator, Trace, Vec2};
 
 /// Runs an episode into `trace` (cleared first) and measures it.
 pub fn run_episode<P: Planner + ?Sized>(
@@ -26,6 +26,11 @@ pub struct Recording {
     pub obstacles: Vec<Vec<Vec2>>,
     /// Target position at every recorded step.
     pub target: Vec<Vec2>,
+    /// Where the robot faced at every recorded step, rad.
+    pub headings: Vec<Real>,
+    /// What the planner was given at every recorded step, as `(centre, radius)`, when it sensed
+    /// by lidar: the perceived circles or points, not the true obstacles. Empty otherwise.
+    pub perceived: Vec<Vec<(Vec2, Real)>>,
     /// Every distinct ghost or virtual obstacle the planner placed, in order of appearance.
     pub markers: Vec<Marker>,
     /// When each marker was held: `(marker, first step, last step)`, in order of appearance;
@@ -51,6 +56,14 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
     let mut trace = Trace { dt: scenario.dt, records: vec![sim.initial_record()] };
     let mut obstacles = vec![sim.obstacles().iter().map(|o| o.position).collect::<Vec<_>>()];
     let mut target = vec![sim.target().position];
+    let mut headings = vec![sim.robot().heading];
+    let mut perceived = Vec::new();
+    let mut perceive = |sim: &Simulator<'_>| {
+        if let Some(sensor) = sim.sensor() {
+            perceived.push(sensor.perceived().iter().map(|o| (o.position, o.radius)).collect());
+        }
+    };
+    perceive(&sim);
     let mut markers: Vec<Marker> = Vec::new();
     let mut spans: Vec<(Marker, u64, u64)> = Vec::new();
     // The spans held at the last step, and at this one.
@@ -62,6 +75,8 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         trace.records.push(record);
         obstacles.push(sim.obstacles().iter().map(|o| o.position).collect());
         target.push(sim.target().position);
+        headings.push(sim.robot().heading);
+        perceive(&sim);
         holding.clear();
         planner.markers(&mut |m| {
             if !markers.iter().any(|h| (h.position - m.position).norm() < 1e-9) {
@@ -89,6 +104,8 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         metrics,
         obstacles,
         target,
+        headings,
+        perceived,
         markers,
         marker_spans: spans,
         ranges: planner.ranges(),

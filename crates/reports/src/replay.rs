@@ -50,7 +50,30 @@ fn track(points: &[Vec2]) -> Value {
     }
 }
 
-fn run_data(run: &ReplayRun<'_>) -> Value {
+/// At most this many numbers of what a planner perceived go into a replay per run (about
+/// 1.8 MB): a lidar's 720 points a step are kept every few steps instead.
+const PERCEIVED_BUDGET: usize = 300_000;
+
+/// What the planner perceived, as `{every, steps}`: the flat `[x, y, r, …]` of every `every`-th
+/// step, few enough for the budget; `null` for a planner that was given the true obstacles.
+fn perceived(rec: &Recording) -> Value {
+    if rec.perceived.is_empty() {
+        return Value::Null;
+    }
+    let total: usize = rec.perceived.iter().map(|s| 3 * s.len()).sum();
+    let every = total.div_ceil(PERCEIVED_BUDGET).max(1);
+    let steps: Vec<Vec<i64>> = rec
+        .perceived
+        .iter()
+        .step_by(every)
+        .map(|s| s.iter().flat_map(|(c, r)| [mm(c.x), mm(c.y), mm(*r)]).collect())
+        .collect();
+    json!({ "every": every, "steps": steps })
+}
+
+/// `run`'s data; `turns`: the robot's heading matters (a differential drive, or a lidar that
+/// looks along it), so it goes in, in milliradians.
+fn run_data(run: &ReplayRun<'_>, turns: bool) -> Value {
     let rec = run.recording;
     let r = &rec.trace.records;
     let markers: Vec<Value> = rec
@@ -83,6 +106,8 @@ fn run_data(run: &ReplayRun<'_>) -> Value {
         "d": column(r, |s| s.distance_to_target),
         "c": r.iter().map(|s| s.clearance.map(mm)).collect::<Vec<_>>(),
         "f": r.iter().map(|s| s.flags.0).collect::<Vec<_>>(),
+        "h": (turns || !rec.perceived.is_empty()).then(|| rec.headings.iter().map(|&h| mm(h)).collect::<Vec<_>>()),
+        "seen": perceived(rec),
         "flag_names": flags,
         "markers": markers,
         "influence": mm(rec.ranges.influence),
@@ -129,7 +154,7 @@ fn data(scenario: &Scenario, runs: &[ReplayRun<'_>], title: &str) -> Value {
         "tolerance": mm(scenario.completion_tolerance),
         "obstacles": obstacles,
         "target": target,
-        "runs": runs.iter().map(run_data).collect::<Vec<_>>(),
+        "runs": runs.iter().map(|r| run_data(r, !p.drive.is_holonomic())).collect::<Vec<_>>(),
     })
 }
 

@@ -5,6 +5,7 @@ inject anything. Run by `cargo xtask browser`."""
 
 import io
 import json
+import math
 import os
 import subprocess
 from pathlib import Path
@@ -207,4 +208,39 @@ def test_a_barn_replay_plays(browser, tmp_path):
     assert page.locator("circle.obstacle").count() > 100
     page.keyboard.press("End")
     assert page.locator("circle.robot").count() >= 2
+    assert errors == []
+
+
+def embedded(path):
+    html = path.read_text()
+    start = html.index('<script id="replay-data" type="application/json">')
+    body = html[html.index(">", start) + 1:html.index("</script>", start)]
+    return json.loads(body)
+
+
+def test_a_challenge_replay_shows_the_heading_and_what_the_planner_perceived(browser, tmp_path):
+    page_file = tmp_path / "challenge.html"
+    compare("barn", "--world", "17", "--planner", "dwa", "--condition", "challenge", "--replay", page_file)
+    run = embedded(page_file)["runs"][0]
+    seen, every = run["seen"]["steps"], run["seen"]["every"]
+    page, errors = open_page(browser, page_file)
+    for k in [0, 301, len(run["x"]) // 2, len(run["x"]) - 1]:
+        page.locator("#frame").fill(str(k))
+        # The heading: a line from the robot's centre, along the recorded heading.
+        line = page.locator('line.heading[data-run="0"]')
+        x1, y1, x2, y2 = (float(line.get_attribute(a)) for a in ("x1", "y1", "x2", "y2"))
+        assert abs(x1 - run["x"][k] / 1000) <= 0.0005 and abs(y1 - run["y"][k] / 1000) <= 0.0005
+        h = run["h"][k] / 1000
+        assert abs(math.atan2(y2 - y1, x2 - x1) - math.atan2(math.sin(h), math.cos(h))) < 1e-3, (k, h)
+        # The circles the planner was given at the last recorded step, and no more.
+        flat = seen[k // every]
+        group = page.locator('g.perceived[data-run="0"]')
+        assert int(group.get_attribute("data-step")) == (k // every) * every
+        shown = group.locator("circle.seen:visible")
+        assert shown.count() == len(flat) // 3 > 0, k
+        first = shown.nth(0)
+        assert abs(float(first.get_attribute("cx")) - flat[0] / 1000) <= 0.0005
+        assert abs(float(first.get_attribute("cy")) - flat[1] / 1000) <= 0.0005
+    page.locator("#show-perceived").uncheck()
+    assert page.locator("#layer-perceived").is_hidden()
     assert errors == []
