@@ -2,7 +2,8 @@
 //!
 //! - `compare`: reproduce the report's chapter 8 into `results/chapter8/` and print the table;
 //! - `sweeps`: run the sweep presets into `results/sweeps/`;
-//! - `benchmarks`: BARN and DynaBARN into `results/benchmarks/`;
+//! - `benchmarks [--neighbourhood]`: BARN and DynaBARN into `results/benchmarks/` (or only the
+//!   best reactive BARN entrant, plain and behind the filter, at nine wall margins);
 //! - `perf [--bless]`: the instruction-count gate;
 //! - `bench`: criterion benchmarks and timed measurements into `results/performance.md`;
 //! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate;
@@ -681,6 +682,7 @@ fn benchmarks() -> anyhow::Result<()> {
         let table: String = side.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
         splice_readme(&format!("{name}-conditions"), &table)?;
     }
+    barn_neighbourhood()?;
     // What DynaBARN's worlds allow a robot that knows the obstacles' future.
     let out = "results/benchmarks/dynabarn";
     compare(&["dynabarn", "--hindsight", "--out", out, "--quiet"])?;
@@ -688,6 +690,88 @@ fn benchmarks() -> anyhow::Result<()> {
     let table: String = bound.lines().skip_while(|l| !l.starts_with('|')).map(|l| format!("{l}\n")).collect();
     splice_readme("dynabarn-hindsight", &table)?;
     Ok(())
+}
+
+/// The best reactive BARN entrant plain and behind the safety filter, at its own wall margin
+/// and at eight neighbours 0.1 mm apart: Wilschut's adaptive repulsion is chaotic in BARN's
+/// traps (a 2 mm/s change of one step's velocity decides some worlds), so one margin's
+/// success is one draw. Writes `results/benchmarks/barn/neighbourhood.md` and the README's
+/// table: each margin's success and collisions, the means, and the worlds only one of the two
+/// reached, paired.
+fn barn_neighbourhood() -> anyhow::Result<()> {
+    const PLAIN: &str = "wilschut/corrected+tuned+adaptive";
+    const SAFE: &str = "wilschut/corrected+safe+tuned+adaptive";
+    let margins = ["0.0296", "0.0297", "0.0298", "0.0299", "0.03", "0.0301", "0.0302", "0.0303", "0.0304"];
+    let mut md = String::from("| wall margin m | plain success | plain collision | +safe success | +safe collision | reached plain only | reached +safe only |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    let (mut sums, mut only) = ([0.0; 4], [0usize; 2]);
+    for m in margins {
+        let out = format!("target/barn-neighbourhood/{m}");
+        let set = format!("wilschut.safety_margin={m}");
+        compare(&[
+            "barn",
+            "--condition",
+            "ideal",
+            "--planner",
+            PLAIN,
+            "--planner",
+            SAFE,
+            "--set",
+            &set,
+            "--out",
+            &out,
+            "--quiet",
+        ])?;
+        let worlds = std::fs::read_to_string(root().join(&out).join("worlds.csv"))?;
+        // world,planner,variant,outcome,reached,collided,…: no field holds a comma.
+        let mut runs: std::collections::BTreeMap<(String, bool), (bool, bool)> = Default::default();
+        for line in worlds.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            let safe = match format!("{}+{}", f[1], f[2]).as_str() {
+                "wilschut/corrected+tuned+adaptive" => false,
+                "wilschut/corrected+safe+tuned+adaptive" => true,
+                other => bail!("{out}/worlds.csv: unexpected entrant {other}"),
+            };
+            runs.insert((f[0].to_string(), safe), (f[4] == "1", f[5] == "1"));
+        }
+        let share = |safe: bool, pick: fn(&(bool, bool)) -> bool| {
+            let mine: Vec<_> = runs.iter().filter(|((_, s), _)| *s == safe).map(|(_, r)| r).collect();
+            mine.iter().filter(|r| pick(r)).count() as f64 / mine.len().max(1) as f64
+        };
+        let row = [share(false, |r| r.0), share(false, |r| r.1), share(true, |r| r.0), share(true, |r| r.1)];
+        let mut row_only = [0usize; 2];
+        for ((world, safe), r) in &runs {
+            if !safe && runs.get(&(world.clone(), true)).is_some_and(|s| r.0 != s.0) {
+                row_only[usize::from(!r.0)] += 1;
+            }
+        }
+        md.push_str(&format!(
+            "| {m} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} |\n",
+            row[0], row[1], row[2], row[3], row_only[0], row_only[1]
+        ));
+        for k in 0..4 {
+            sums[k] += row[k];
+        }
+        only[0] += row_only[0];
+        only[1] += row_only[1];
+    }
+    let n = margins.len() as f64;
+    md.push_str(&format!(
+        "| mean | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} |\n",
+        sums[0] / n,
+        sums[1] / n,
+        sums[2] / n,
+        sums[3] / n,
+        only[0],
+        only[1]
+    ));
+    let path = root().join("results/benchmarks/barn/neighbourhood.md");
+    let tmp = path.with_extension("md.tmp");
+    std::fs::write(
+        &tmp,
+        format!("# barn: the best reactive entrant, plain and behind the filter, at nine wall margins\n\n{md}"),
+    )?;
+    std::fs::rename(&tmp, &path)?;
+    splice_readme("barn-neighbourhood", &md)
 }
 
 /// Builds the Python package from the checkout into `target/python-venv` (made if missing) with
@@ -825,11 +909,12 @@ fn main() -> std::process::ExitCode {
         Some("sweeps") => sweeps(),
         Some("perf") => perf(rest.contains(&"--bless")),
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
+        Some("benchmarks") if rest == ["--neighbourhood"] => barn_neighbourhood(),
         Some("benchmarks") => benchmarks(),
         Some("python") => python(&rest),
         Some("browser") => browser(&rest),
         _ => {
-            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python|browser>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests\n  browser   test the replay page in headless Chromium (Playwright)");
+            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python|browser>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n            (--neighbourhood: only the best reactive BARN entrant at nine wall margins)\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests\n  browser   test the replay page in headless Chromium (Playwright)");
             return std::process::ExitCode::from(2);
         }
     };
