@@ -15,6 +15,6 @@ pub mod replay;
 pub mod search;
 
 pub use hindsight::{hindsight, Bound, Hindsight, HindsightConfig, PathFollower};
-pub use planner::{SpaceTime, SpaceTimeConfig};
+pub use planner::{LastResort, SpaceTime, SpaceTimeConfig};
 pub use replay::{Replay, ReplayConfig};
 pub use search::{Found, Lattice, Query, Search};

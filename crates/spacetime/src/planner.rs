@@ -10,9 +10,11 @@
 //!
 //! The command is the velocity of the first move towards the goal, or, when the horizon does
 //! not reach it, towards the reachable cell of the last layer nearest the goal. When every way
-//! is blocked before the horizon the planner takes the way blocked last (flag `doomed`); when
-//! no move at all is free it searches again with the obstacles at their bare size (flag
-//! `relaxed`), and failing that moves straight away from the nearest obstacle (flag `flee`).
+//! is blocked before the horizon (flag `doomed`) it searches again with the obstacles at their
+//! bare size (flag `relaxed` when that way lasts longer); when still no way lasts, it *evades*
+//! (flag `flee`): of a fan of velocities, it takes the one that keeps clear of the predicted
+//! obstacles longest over the next two seconds, looked at every 0.05 s rather than in the
+//! grid's 0.4 s layers ([`LastResort`]).
 //!
 //! With `replay` on, an obstacle that has come round its loop is predicted by replaying its
 //! own history ([`crate::replay`]) instead of at constant velocity. With `observe_first`, the
@@ -54,6 +56,23 @@ pub struct SpaceTimeConfig {
     /// horizon (flag `watching`); 0 by default. With `replay`, the time to learn the
     /// obstacles' motion before setting out.
     pub observe_first: Real,
+    /// What the planner does when no way lasts the horizon, even with the obstacles bare
+    /// ([`LastResort`]).
+    pub last_resort: LastResort,
+}
+
+/// What the planner does when no way lasts the horizon (the search is doomed or trapped).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LastResort {
+    /// Of a fan of velocities, the one whose run keeps clear of the predicted obstacles
+    /// longest over the next two seconds, looked at every 0.05 s (flag `flee`): finer than the
+    /// grid's layers, whose discs carry half a layer of each obstacle's motion.
+    #[default]
+    Evade,
+    /// The way the grid found blocked last; with none, straight away from the nearest
+    /// obstacle's surface at full speed (flag `flee`). The planner's rule before stop 29.
+    Flee,
 }
 
 impl Default for SpaceTimeConfig {
@@ -67,6 +86,7 @@ impl Default for SpaceTimeConfig {
             replan_every: 1,
             replay: None,
             observe_first: 0.0,
+            last_resort: LastResort::Evade,
         }
     }
 }
@@ -93,6 +113,12 @@ const MAX_SIDE: usize = 401;
 /// the cell and the layer is planned for as if it were that slow.
 const MAX_MOVE_CELLS: Real = 8.0;
 
+/// The last resort `evade` looks this far ahead, in samples this far apart (2 s), over this
+/// many directions (every 15°).
+const EVADE_SAMPLES: usize = 40;
+const EVADE_DT: Real = 0.05;
+const EVADE_DIRECTIONS: usize = 24;
+
 pub const DOOMED: CommandFlags = CommandFlags(1);
 pub const RELAXED: CommandFlags = CommandFlags(2);
 pub const FLEE: CommandFlags = CommandFlags(4);
@@ -110,6 +136,8 @@ pub struct SpaceTime {
     replay: Option<Replay>,
     /// Where the robot stood at the start: where it watches from.
     home: Vec2,
+    /// The obstacles' predicted centres at the evasion's samples, `[sample · n + obstacle]`.
+    evade_buffer: Vec<Vec2>,
 }
 
 impl SpaceTime {
@@ -122,6 +150,7 @@ impl SpaceTime {
             last: VelocityCommand::default(),
             replay: config.replay.map(Replay::new),
             home: Vec2::zeros(),
+            evade_buffer: Vec::new(),
         }
     }
 
@@ -180,6 +209,53 @@ impl SpaceTime {
                 (at.centre - p).norm() > at.grown(obs.limits.radius, o, o.velocity.norm(), &c, 1.0, t)
             })
         })
+    }
+
+    /// The last resort `evade`: of velocities every 15° at full and half speed, and standing,
+    /// each reached at `a_max` from the present one and then held, the one that keeps the
+    /// robot's disc clear of every predicted obstacle (bare: no margins) for the most of the
+    /// next `EVADE_SAMPLES · EVADE_DT` seconds; on a tie, the one with the largest clearance.
+    fn evade(&mut self, obs: &Observation<'_>) -> Vec2 {
+        let c = self.config;
+        let n = obs.obstacles.len();
+        self.evade_buffer.resize(n * EVADE_SAMPLES, Vec2::zeros());
+        for k in 0..EVADE_SAMPLES {
+            let t = (k + 1) as Real * EVADE_DT;
+            for (i, o) in obs.obstacles.iter().enumerate() {
+                self.evade_buffer[k * n + i] = predicted(self.replay.as_ref(), &c, i, o, t).centre;
+            }
+        }
+        let (p, v0, l) = (obs.robot.position, obs.robot.velocity, obs.limits);
+        let mut best = (Vec2::zeros(), 0usize, Real::NEG_INFINITY);
+        for m in 0..=2 * EVADE_DIRECTIONS {
+            let wanted = if m == 0 {
+                Vec2::zeros()
+            } else {
+                let speed = if m <= EVADE_DIRECTIONS { l.v_max } else { 0.5 * l.v_max };
+                let a = std::f64::consts::TAU * (m % EVADE_DIRECTIONS) as Real / EVADE_DIRECTIONS as Real;
+                Vec2::new(a.cos(), a.sin()) * speed
+            };
+            let change = wanted - v0;
+            let ramp = if l.a_max > 0.0 { change.norm() / l.a_max } else { 0.0 };
+            let (mut lasted, mut clearance) = (EVADE_SAMPLES, Real::INFINITY);
+            for k in 0..EVADE_SAMPLES {
+                let t = (k + 1) as Real * EVADE_DT;
+                let r = t.min(ramp);
+                let at = p + v0 * r + change * (0.5 * r * r / ramp.max(Real::MIN_POSITIVE)) + wanted * (t - r);
+                let gap = obs.obstacles.iter().enumerate().fold(Real::INFINITY, |g, (i, o)| {
+                    g.min((self.evade_buffer[k * n + i] - at).norm() - o.radius - l.radius)
+                });
+                clearance = clearance.min(gap);
+                if gap <= 0.0 {
+                    lasted = k;
+                    break;
+                }
+            }
+            if lasted > best.1 || (lasted == best.1 && clearance > best.2) {
+                best = (wanted, lasted, clearance);
+            }
+        }
+        best.0
     }
 
     fn flee(obs: &Observation<'_>) -> Vec2 {
@@ -253,6 +329,8 @@ impl VelocityPlanner for SpaceTime {
         self.search = Some(Search::new(lattice, reach));
         self.last = VelocityCommand::default();
         self.home = initial.robot.position;
+        self.evade_buffer.clear();
+        self.evade_buffer.reserve(initial.obstacles.len() * EVADE_SAMPLES);
         let horizon = self.layers() as Real * c.layer_dt;
         if let Some(r) = &mut self.replay {
             r.reset(initial.obstacles.len(), initial.dt, horizon);
@@ -291,8 +369,16 @@ impl VelocityPlanner for SpaceTime {
         if matches!(found, Found::Doomed { .. }) {
             flags = CommandFlags(flags.0 | DOOMED.0);
         }
+        // No way lasts the horizon: `evade` leaves the grid for a finer look at the next two
+        // seconds; `flee` takes the way blocked last, or flees when there is none.
+        let evading =
+            self.config.last_resort == LastResort::Evade && matches!(found, Found::Doomed { .. } | Found::Trapped);
         let search = self.search.as_ref().expect("reset before velocity");
         let velocity = match found.first() {
+            _ if evading => {
+                flags = CommandFlags(flags.0 | FLEE.0);
+                self.evade(obs)
+            }
             Some(cell) => (search.lattice().centre(cell) - obs.robot.position) / self.config.layer_dt,
             None => {
                 flags = CommandFlags(flags.0 | FLEE.0);

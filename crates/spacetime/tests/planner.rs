@@ -111,3 +111,28 @@ fn bad_constants_are_refused_by_name() {
         assert!(e.to_string().contains(field), "{e}");
     }
 }
+
+/// Pinned against a cylinder on its left with another coming at 2 m/s from the right, along
+/// the line through both, and margins so wide that no way lasts the horizon: fleeing the
+/// nearest surface runs into the one coming (at 1.4 s); evading looks at the next two seconds
+/// and steps off its track.
+#[test]
+fn with_no_way_through_it_evades_what_comes_rather_than_fleeing_what_is_near() {
+    use spacetime::planner::FLEE;
+    use spacetime::LastResort;
+    let mut s = corridor(vec![ObstacleSpec::fixed(5.3, 2.0, 0.3), ObstacleSpec::moving(9.0, 2.0, -2.0, 0.0, 0.3)]);
+    s.robot.position = [5.9, 2.0];
+    s.target.position = [5.9, 0.5];
+    s.completion_tolerance = 0.2;
+    s.max_steps = 32 * 4;
+    let run_with = |last_resort| {
+        let config = SpaceTimeConfig { last_resort, margin: 0.5, ..SpaceTimeConfig::default() };
+        run(&s, &mut VelocityControl::new(SpaceTime::new(config)))
+    };
+    let (fled, trace) = run_with(LastResort::Flee);
+    assert_eq!(fled.outcome, Outcome::Collided);
+    assert!(trace.records.iter().any(|k| k.flags.0 & FLEE.0 != 0));
+    let (evaded, trace) = run_with(LastResort::Evade);
+    assert_ne!(evaded.outcome, Outcome::Collided);
+    assert!(trace.records.iter().any(|k| k.flags.0 & FLEE.0 != 0), "the search found a way itself");
+}
