@@ -164,6 +164,29 @@ impl PyEpisodeData {
         PyArray2::from_vec2(py, &rows).map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
     }
 
+    /// Where the robot faced at every recorded step, rad: a differential drive's heading, or
+    /// the way a holonomic robot last moved.
+    fn headings<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.recording.headings.clone())
+    }
+
+    /// What the planner was given at every recorded step under a lidar, one `(k, 3)` array of
+    /// `(x, y, radius)` a step (points have radius 0); an empty list under exact sensing.
+    fn perceived<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+        let error = |e: numpy::FromVecError| pyo3::exceptions::PyRuntimeError::new_err(e.to_string());
+        self.recording
+            .perceived
+            .iter()
+            .map(|step| {
+                if step.is_empty() {
+                    return Ok(PyArray2::zeros(py, [0, 3], false));
+                }
+                let rows: Vec<Vec<f64>> = step.iter().map(|&(c, r)| vec![c.x, c.y, r]).collect();
+                PyArray2::from_vec2(py, &rows).map_err(error)
+            })
+            .collect()
+    }
+
     /// Every metric of the results tables (`None` where a table shows no value), and the
     /// episode's counts.
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -128,3 +128,39 @@ def test_a_replay_from_python_is_compares_byte_for_byte(compare, tmp_path, in_ro
     with pytest.raises(pf.InputError, match="different scenarios"):
         pf.replay(tmp_path / "mixed.html", episodes[0], other)
     assert not (tmp_path / "mixed.html").exists()
+
+
+def test_a_differential_drive_under_a_lidar_shows_its_heading_and_what_it_perceived():
+    s = pf.scenario(
+        "jackal-lidar",
+        obstacles=[(2.0, 2.2, 0.4)],
+        start=(0.0, 0.0),
+        target=(4.0, 4.0),
+        robot={"drive": {"differential": {}}, "v_max": 0.5},
+        sensing={"lidar": {}},
+        max_steps=600,
+    )
+    ep = pf.run(s, "dwa")
+    assert ep.heading.shape == (len(ep),)
+    assert not ep.heading.flags.writeable
+    # A unicycle moves along its heading: the velocity has no part across it.
+    moving = ep.speed > 1e-6
+    assert moving.sum() > 100
+    across = ep.vx * np.sin(ep.heading) - ep.vy * np.cos(ep.heading)
+    assert np.max(np.abs(across[moving])) < 1e-9
+    assert np.ptp(ep.heading) > 0.3, "it never turned"
+    # What the planner saw: circles near the one true obstacle, never the obstacle itself.
+    assert len(ep.perceived) == len(ep)
+    assert all(p.ndim == 2 and p.shape[1] == 3 for p in ep.perceived)
+    seen = [p for p in ep.perceived if len(p)]
+    assert len(seen) > len(ep) // 2
+    truth = np.array([2.0, 2.2])
+    nearest = [np.min(np.hypot(p[:, 0] - truth[0], p[:, 1] - truth[1])) for p in seen]
+    # A fit from a few beams' sliver of the circle can be off; most are within centimetres.
+    assert np.median(nearest) < 0.02
+    assert max(nearest) < 0.5
+    assert not any(np.array_equal(p, [[2.0, 2.2, 0.4]]) for p in seen)
+    # Under exact sensing there is nothing apart from the obstacles.
+    exact = pf.run(pf.scenario("exact", obstacles=[(2.0, 2.2, 0.4)], max_steps=50), "dwa")
+    assert exact.perceived == []
+    assert exact.heading.shape == (len(exact),)

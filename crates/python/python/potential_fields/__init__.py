@@ -203,6 +203,8 @@ class Episode:
         #: ``{bit: name}`` of the flags the planner sets.
         self.flag_names: dict = dict(data.flag_names())
         self._obstacles: Optional[np.ndarray] = None
+        self._heading: Optional[np.ndarray] = None
+        self._perceived: Optional[list] = None
 
     @property
     def obstacles(self) -> np.ndarray:
@@ -210,6 +212,25 @@ class Episode:
         if self._obstacles is None:
             self._obstacles = self._data.obstacles()
         return self._obstacles
+
+    @property
+    def heading(self) -> np.ndarray:
+        """Where the robot faced at every step, rad, shape ``(steps,)``: a differential
+        drive's heading (it moves along it), or the way a holonomic robot last moved (its
+        lidar looks along it)."""
+        if self._heading is None:
+            self._heading = self._data.headings()
+            self._heading.setflags(write=False)
+        return self._heading
+
+    @property
+    def perceived(self) -> list:
+        """What the planner was given at every step under a lidar: a list with one
+        ``(k, 3)`` array of ``(x, y, radius)`` a step (the tracked circles, or the scan's
+        points with radius 0), not the true obstacles; an empty list under exact sensing."""
+        if self._perceived is None:
+            self._perceived = self._data.perceived()
+        return self._perceived
 
     @property
     def target_path(self) -> np.ndarray:
