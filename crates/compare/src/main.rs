@@ -213,12 +213,14 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
         for w in worlds {
             io::write_atomic(&dir.join(format!("{}.json", w.scenario.name)), w.scenario.to_json_pretty().as_bytes())?;
         }
+        io::settle_outputs(dir, &format!("{name}-scenarios"))?;
     }
     let run = harness::executor::Options {
         progress: (!options.quiet).then(|| name.to_string()),
         ..harness::executor::Options::default()
     };
     let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, &run)?;
+    io::settle_outputs(&out, name)?;
     if !options.quiet {
         print!("{overall}");
         if conditions.len() > 1 {
@@ -332,6 +334,7 @@ fn reproduce(args: &ReproduceArgs) -> anyhow::Result<()> {
         _ => None,
     };
     let md = chapter8::write(&rows, readings.as_ref(), &args.out, &args.scenarios)?;
+    io::settle_outputs(&args.out, "reproduce")?;
     if !args.quiet {
         print!("{md}");
         let (passed, total) = claims::tally(&claims::evaluate(&rows));
@@ -608,6 +611,7 @@ fn dynabarn_hindsight(keys: &std::path::Path, robot: &BenchmarkRobot, o: &Benchm
     io::prepare_output_dir(&out)?;
     let table =
         benchmarks::hindsight::run_and_write(&worlds, &benchmarks::hindsight::HindsightConfig::default(), &out)?;
+    io::settle_outputs(&out, "dynabarn-hindsight")?;
     if !o.quiet {
         print!("{table}");
     }

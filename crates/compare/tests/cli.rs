@@ -74,4 +74,19 @@ fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
     // World 1 has a cylinder on the straight line; world 2 does not.
     assert!(worlds.contains("1,straight-line,plain,collided,0,1,"), "{worlds}");
     assert!(worlds.contains("2,straight-line,plain,reached,1,0,"), "{worlds}");
+    // Run again with one entrant: the other's figures go, a file of the user's own stays.
+    let figures = |who: &str| -> usize {
+        std::fs::read_dir(bench.join("figures"))
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains(who))
+            .count()
+    };
+    assert!(figures("mouton") > 0 && figures("straight-line") > 0);
+    std::fs::write(bench.join("figures/mine.txt"), "notes").unwrap();
+    ok(&compare(&[&args[..], &["--out", bench.to_str().unwrap(), "--planner", "straight-line", "--quiet"]].concat()));
+    assert_eq!(figures("mouton"), 0, "a figure of an entrant this run dropped is left");
+    assert!(figures("straight-line") > 0);
+    assert!(bench.join("figures/mine.txt").is_file());
+    let ledger = std::fs::read_to_string(bench.join(".written-by-barn")).unwrap();
+    assert!(ledger.lines().any(|l| l == "overall.md") && !ledger.contains("mouton"), "{ledger}");
 }

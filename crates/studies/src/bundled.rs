@@ -164,6 +164,7 @@ pub fn write_all(golden_dir: &Path, out: &Path) -> anyhow::Result<usize> {
         io::write_atomic(&out.join(format!("{}.json", s.name)), s.to_json_pretty().as_bytes())?;
     }
     io::write_atomic(&out.join("README.md"), readme(&scenarios).as_bytes())?;
+    io::settle_outputs(out, "scenarios")?;
     Ok(scenarios.len())
 }
 
