@@ -220,7 +220,6 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
         ..harness::executor::Options::default()
     };
     let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, &run)?;
-    io::settle_outputs(&out, name)?;
     if !options.quiet {
         print!("{overall}");
         if conditions.len() > 1 {

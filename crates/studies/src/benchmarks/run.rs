@@ -249,8 +249,9 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
 /// Runs a benchmark under every condition: the ideal one (and a `custom` one from the command
 /// line) into `out`, each other into `out/NAME`, with its own entrants, and, when more than one
 /// ran, `conditions.{md,csv}` side by side; returns the first condition's `overall.md` and the
-/// side-by-side table. `options` gives the threads and the monitor; its progress label, when
-/// set, is replaced by the benchmark's and the condition's names.
+/// side-by-side table; what an earlier run of `name` wrote into `out` and this one did not is
+/// removed ([`harness::io::settle_outputs`]). `options` gives the threads and the monitor;
+/// its progress label, when set, is replaced by the benchmark's and the condition's names.
 pub fn run_conditions(
     name: &str,
     worlds: &[World],
@@ -283,11 +284,14 @@ pub fn run_conditions(
         }
         columns.push((c.name.clone(), chosen, runs));
     }
-    if columns.len() < 2 {
-        return Ok((ideal, String::new()));
-    }
-    let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns);
-    let md = write_table(out, "conditions", &table)?;
+    let md = if columns.len() < 2 {
+        String::new()
+    } else {
+        let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns);
+        write_table(out, "conditions", &table)?
+    };
+    // The folder keeps only this run's tables and figures (and other commands' files).
+    harness::io::settle_outputs(out, name)?;
     Ok((ideal, md))
 }
 
