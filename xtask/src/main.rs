@@ -3,7 +3,8 @@
 //! - `compare`: reproduce the report's chapter 8 into `results/chapter8/` and print the table;
 //! - `sweeps`: run the sweep presets into `results/sweeps/`;
 //! - `benchmarks [--neighbourhood]`: BARN and DynaBARN into `results/benchmarks/` (or only the
-//!   best reactive BARN entrant, plain and behind the filter, at nine wall margins);
+//!   best reactive BARN entrant, plain and behind the filter, at nine wall margins, and the
+//!   best DynaBARN entrant at 45 sets of horizon, margin and growth);
 //! - `perf [--bless]`: the instruction-count gate;
 //! - `bench`: criterion benchmarks and timed measurements into `results/performance.md`;
 //! - `ci`: what CI runs after the tests: formatting, lints, docs, and the performance gate;
@@ -683,6 +684,7 @@ fn benchmarks() -> anyhow::Result<()> {
         splice_readme(&format!("{name}-conditions"), &table)?;
     }
     barn_neighbourhood()?;
+    dynabarn_neighbourhood()?;
     // What DynaBARN's worlds allow a robot that knows the obstacles' future.
     let out = "results/benchmarks/dynabarn";
     compare(&["dynabarn", "--hindsight", "--out", out, "--quiet"])?;
@@ -772,6 +774,68 @@ fn barn_neighbourhood() -> anyhow::Result<()> {
     )?;
     std::fs::rename(&tmp, &path)?;
     splice_readme("barn-neighbourhood", &md)
+}
+
+/// The best DynaBARN entrant, `spacetime+replay+watch`, at 45 sets of its horizon, margin and
+/// growth around its own (4 s, 0.05 m, 0.05 m/s), to tell a plateau from one draw. Writes
+/// `results/benchmarks/dynabarn/neighbourhood.md` and the README's table: the worlds reached
+/// (even- and odd-numbered apart) at each set, and the worlds no set reaches.
+fn dynabarn_neighbourhood() -> anyhow::Result<()> {
+    const ENTRANT: &str = "spacetime+replay+watch";
+    let (horizons, margins, growths) = (["2.4", "2.8", "3.2", "3.6", "4"], ["0", "0.05", "0.1"], ["0", "0.05", "0.1"]);
+    let columns: Vec<(&str, &str)> = margins.iter().flat_map(|&m| growths.iter().map(move |&g| (m, g))).collect();
+    let mut md = String::from("| horizon s |");
+    for (m, g) in &columns {
+        md.push_str(&format!(" margin {m}, growth {g} |"));
+    }
+    md.push_str(&format!("\n|---:|{}\n", "---:|".repeat(columns.len())));
+    let (mut total, mut sets, mut lowest, mut highest) = (0usize, 0usize, usize::MAX, 0usize);
+    let mut never: Option<std::collections::BTreeSet<u32>> = None;
+    for h in horizons {
+        md.push_str(&format!("| {h} |"));
+        for (m, g) in &columns {
+            let out = format!("target/dynabarn-neighbourhood/{h}_{m}_{g}");
+            let mut args = vec!["dynabarn", "--condition", "ideal", "--planner", ENTRANT, "--out", &out, "--quiet"];
+            let set = [format!("spacetime.horizon={h}"), format!("spacetime.margin={m}"), format!("spacetime.growth={g}")];
+            for s in &set {
+                args.extend(["--set", s.as_str()]);
+            }
+            compare(&args)?;
+            let worlds = std::fs::read_to_string(root().join(&out).join("worlds.csv"))?;
+            // world,planner,variant,outcome,…: no field holds a comma.
+            let (mut even, mut odd, mut failed) = (0usize, 0usize, std::collections::BTreeSet::new());
+            for line in worlds.lines().skip(1) {
+                let f: Vec<&str> = line.split(',').collect();
+                let world: u32 = f[0].parse().with_context(|| format!("{out}/worlds.csv: world {:?}", f[0]))?;
+                match (f[3] == "reached", world % 2 == 0) {
+                    (true, true) => even += 1,
+                    (true, false) => odd += 1,
+                    (false, _) => {
+                        failed.insert(world);
+                    }
+                }
+            }
+            md.push_str(&format!(" {} ({even}/{odd}) |", even + odd));
+            never = Some(match never {
+                None => failed,
+                Some(n) => n.intersection(&failed).copied().collect(),
+            });
+            (total, sets) = (total + even + odd, sets + 1);
+            (lowest, highest) = (lowest.min(even + odd), highest.max(even + odd));
+        }
+        md.push('\n');
+    }
+    let never: Vec<String> = never.unwrap_or_default().iter().map(u32::to_string).collect();
+    md.push_str(&format!(
+        "\nWorlds reached of 40 (even-numbered / odd-numbered, of 20 each): {lowest} to {highest}, mean {:.1} over {sets} sets. Reached under none: {}.\n",
+        total as f64 / sets as f64,
+        if never.is_empty() { "none".to_string() } else { never.join(", ") }
+    ));
+    let path = root().join("results/benchmarks/dynabarn/neighbourhood.md");
+    let tmp = path.with_extension("md.tmp");
+    std::fs::write(&tmp, format!("# dynabarn: {ENTRANT} at 45 sets of horizon, margin and growth\n\n{md}"))?;
+    std::fs::rename(&tmp, &path)?;
+    splice_readme("dynabarn-neighbourhood", &md)
 }
 
 /// Builds the Python package from the checkout into `target/python-venv` (made if missing) with
@@ -909,12 +973,12 @@ fn main() -> std::process::ExitCode {
         Some("sweeps") => sweeps(),
         Some("perf") => perf(rest.contains(&"--bless")),
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
-        Some("benchmarks") if rest == ["--neighbourhood"] => barn_neighbourhood(),
+        Some("benchmarks") if rest == ["--neighbourhood"] => barn_neighbourhood().and_then(|()| dynabarn_neighbourhood()),
         Some("benchmarks") => benchmarks(),
         Some("python") => python(&rest),
         Some("browser") => browser(&rest),
         _ => {
-            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python|browser>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n            (--neighbourhood: only the best reactive BARN entrant at nine wall margins)\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests\n  browser   test the replay page in headless Chromium (Playwright)");
+            eprintln!("usage: cargo xtask <compare|sweeps|benchmarks|perf [--bless]|bench|ci|python|browser>\n  compare   reproduce chapter 8 into results/chapter8 and print the table\n  sweeps    run the sweep presets of bench-scenarios/sweeps into results/sweeps\n  benchmarks  BARN and DynaBARN, every planner and profile, into results/benchmarks\n            (--neighbourhood: only the best reactive BARN entrant at nine wall margins, and the best\n            DynaBARN entrant at 45 sets of horizon, margin and growth)\n  bench     criterion benchmarks and timed measurements into results/performance.md\n  perf      instruction counts of fixed workloads against results/perf-baseline.json (--bless: record)\n  ci        formatting, lints, docs and the performance gate\n  python    build the Python package into target/python-venv and run its pytest tests\n  browser   test the replay page in headless Chromium (Playwright)");
             return std::process::ExitCode::from(2);
         }
     };
