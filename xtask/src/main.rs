@@ -796,7 +796,8 @@ fn dynabarn_neighbourhood() -> anyhow::Result<()> {
         for (m, g) in &columns {
             let out = format!("target/dynabarn-neighbourhood/{h}_{m}_{g}");
             let mut args = vec!["dynabarn", "--condition", "ideal", "--planner", ENTRANT, "--out", &out, "--quiet"];
-            let set = [format!("spacetime.horizon={h}"), format!("spacetime.margin={m}"), format!("spacetime.growth={g}")];
+            let set =
+                [format!("spacetime.horizon={h}"), format!("spacetime.margin={m}"), format!("spacetime.growth={g}")];
             for s in &set {
                 args.extend(["--set", s.as_str()]);
             }
@@ -807,7 +808,7 @@ fn dynabarn_neighbourhood() -> anyhow::Result<()> {
             for line in worlds.lines().skip(1) {
                 let f: Vec<&str> = line.split(',').collect();
                 let world: u32 = f[0].parse().with_context(|| format!("{out}/worlds.csv: world {:?}", f[0]))?;
-                match (f[3] == "reached", world % 2 == 0) {
+                match (f[3] == "reached", world.is_multiple_of(2)) {
                     (true, true) => even += 1,
                     (true, false) => odd += 1,
                     (false, _) => {
@@ -973,7 +974,9 @@ fn main() -> std::process::ExitCode {
         Some("sweeps") => sweeps(),
         Some("perf") => perf(rest.contains(&"--bless")),
         Some("bench") => bench(rest.contains(&"--skip-criterion")),
-        Some("benchmarks") if rest == ["--neighbourhood"] => barn_neighbourhood().and_then(|()| dynabarn_neighbourhood()),
+        Some("benchmarks") if rest == ["--neighbourhood"] => {
+            barn_neighbourhood().and_then(|()| dynabarn_neighbourhood())
+        }
         Some("benchmarks") => benchmarks(),
         Some("python") => python(&rest),
         Some("browser") => browser(&rest),
