@@ -32,12 +32,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Every file this process has written through [`write_atomic`] (or named to
-/// [`record_written`]) and not yet settled.
+/// Every file this process has written through [`write_atomic`] and not yet settled.
 static WRITTEN: Mutex<BTreeSet<PathBuf>> = Mutex::new(BTreeSet::new());
 
-/// Notes that this run wrote `path` (a file written some other way than [`write_atomic`]).
-pub fn record_written(path: &Path) {
+fn record_written(path: &Path) {
     WRITTEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner).insert(path.to_path_buf());
 }
 
@@ -54,17 +52,15 @@ fn ledger_name(command: &str) -> String {
 /// keep each other's files. Only files named in a ledger, inside `dir`, are ever removed;
 /// an interrupted run never reaches this, and loses nothing. Returns the files removed.
 pub fn settle_outputs(dir: &Path, command: &str) -> anyhow::Result<Vec<PathBuf>> {
-    let mine: BTreeSet<PathBuf> = {
-        let mut written = WRITTEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        let under: Vec<PathBuf> = written.iter().filter(|p| p.starts_with(dir)).cloned().collect();
-        under
-            .into_iter()
-            .filter_map(|p| {
-                written.remove(&p);
-                p.strip_prefix(dir).ok().map(Path::to_path_buf)
-            })
-            .collect()
-    };
+    // What this run wrote under `dir`, relative to it, taken out of the process's list.
+    let mut mine = BTreeSet::new();
+    WRITTEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner).retain(|p| match p.strip_prefix(dir) {
+        Ok(relative) => {
+            mine.insert(relative.to_path_buf());
+            false
+        }
+        Err(_) => true,
+    });
     let others = other_ledgers(dir, command);
     let mut removed = Vec::new();
     for old in read_ledger(&dir.join(ledger_name(command))) {
