@@ -766,14 +766,17 @@ fn barn_neighbourhood() -> anyhow::Result<()> {
         only[0],
         only[1]
     ));
-    let path = root().join("results/benchmarks/barn/neighbourhood.md");
+    write_neighbourhood("barn", "the best reactive entrant, plain and behind the filter, at nine wall margins", &md)
+}
+
+/// Writes a neighbourhood table, titled, into `results/benchmarks/NAME/neighbourhood.md`
+/// (whole or not at all) and splices it into the README between `NAME-neighbourhood` markers.
+fn write_neighbourhood(name: &str, title: &str, md: &str) -> anyhow::Result<()> {
+    let path = root().join(format!("results/benchmarks/{name}/neighbourhood.md"));
     let tmp = path.with_extension("md.tmp");
-    std::fs::write(
-        &tmp,
-        format!("# barn: the best reactive entrant, plain and behind the filter, at nine wall margins\n\n{md}"),
-    )?;
+    std::fs::write(&tmp, format!("# {name}: {title}\n\n{md}"))?;
     std::fs::rename(&tmp, &path)?;
-    splice_readme("barn-neighbourhood", &md)
+    splice_readme(&format!("{name}-neighbourhood"), md)
 }
 
 /// The best DynaBARN entrant, `spacetime+replay+watch`, at 45 sets of its horizon, margin and
@@ -832,11 +835,7 @@ fn dynabarn_neighbourhood() -> anyhow::Result<()> {
         total as f64 / sets as f64,
         if never.is_empty() { "none".to_string() } else { never.join(", ") }
     ));
-    let path = root().join("results/benchmarks/dynabarn/neighbourhood.md");
-    let tmp = path.with_extension("md.tmp");
-    std::fs::write(&tmp, format!("# dynabarn: {ENTRANT} at 45 sets of horizon, margin and growth\n\n{md}"))?;
-    std::fs::rename(&tmp, &path)?;
-    splice_readme("dynabarn-neighbourhood", &md)
+    write_neighbourhood("dynabarn", &format!("{ENTRANT} at 45 sets of horizon, margin and growth"), &md)
 }
 
 /// Builds the Python package from the checkout into `target/python-venv` (made if missing) with
