@@ -114,9 +114,13 @@ struct BenchmarkOptions {
     /// ... what the planners perceive (exact, lidar, lidar-points) ...
     #[arg(long, value_name = "MODEL")]
     sensing: Option<String>,
-    /// ... and the top speed, m/s (default 0.5, the published baseline's).
+    /// ... the top speed, m/s (default 0.5, the published baseline's) ...
     #[arg(long, value_name = "M/S")]
     v_max: Option<f64>,
+    /// ... and how often the planner (and the lidar feeding it) runs, s: a whole number of
+    /// 1/32 s steps, the command held in between (default every step; 0.0625 is 16 Hz).
+    #[arg(long, value_name = "S")]
+    control_period: Option<f64>,
     /// Run only this world (its number), for `--replay`.
     #[arg(long, value_name = "N")]
     world: Option<u32>,
@@ -168,6 +172,7 @@ fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan
         robot: options.robot.clone(),
         sensing: options.sensing.clone(),
         v_max: options.v_max,
+        control_period: options.control_period,
         style: ArgStyle::Cli,
     }
     .plan()

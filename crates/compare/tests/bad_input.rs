@@ -345,6 +345,11 @@ fn condition_cases() -> Vec<Case> {
             &["dynabarn", "--robot", "jackal", "--v-max=-1"],
             &["--v-max", "must be a positive number of m/s, got -1"],
         ),
+        bench_case(
+            "a controller period between steps",
+            &["barn", "--robot", "jackal", "--control-period", "0.05"],
+            &["--control-period", "must be a whole number of 1/32 s steps", "got 0.05 s"],
+        ),
         Case {
             title: "unknown condition",
             file: Some((

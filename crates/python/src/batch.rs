@@ -134,8 +134,8 @@ pub fn sweep(
 /// folder)` of every condition that ran.
 #[pyfunction]
 #[pyo3(signature = (name, *, worlds, entrants, out, paths = None, planners = Vec::new(), settings = None,
-                    conditions = Vec::new(), robot = None, sensing = None, v_max = None, threads = None,
-                    progress = None))]
+                    conditions = Vec::new(), robot = None, sensing = None, v_max = None,
+                    control_period = None, threads = None, progress = None))]
 #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
 pub fn benchmark(
     py: Python<'_>,
@@ -150,6 +150,7 @@ pub fn benchmark(
     robot: Option<String>,
     sensing: Option<String>,
     v_max: Option<f64>,
+    control_period: Option<f64>,
     threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(String, String, Folders)> {
@@ -165,6 +166,7 @@ pub fn benchmark(
         robot,
         sensing,
         v_max,
+        control_period,
         style: ArgStyle::Python,
     };
     let plan = request.plan().map_err(fail)?;

@@ -10,8 +10,10 @@ use crate::robot::{RobotParams, RobotState};
 pub struct Observation<'a> {
     /// Steps taken so far (0 before the first move).
     pub step: u64,
-    /// `step · dt`, s.
+    /// `step` times the simulator's step, s.
     pub time: Real,
+    /// How long the command will be held, s: the simulator's step, or the robot's
+    /// `control_period` when the planner runs only every few steps.
     pub dt: Real,
     pub robot: RobotState,
     pub limits: &'a RobotParams,

@@ -147,6 +147,11 @@ pub struct RobotSpec {
     /// How the robot moves (default holonomic).
     #[serde(default, skip_serializing_if = "Drive::is_holonomic")]
     pub drive: Drive,
+    /// The controller's period, s: the planner (and the lidar feeding it) runs every
+    /// `control_period`, a whole number of simulator steps, and the robot holds its last
+    /// command in between. Default: every step (`dt`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control_period: Option<Real>,
 }
 
 impl RobotSpec {

@@ -183,6 +183,9 @@ pub struct Simulator<'s> {
     drive: Drive,
     /// The lidar and its perception, when the planner sees only a scan.
     sensor: Option<Box<Sensor>>,
+    /// Steps per planner step (`robot.control_period`), and the command held in between.
+    control_steps: u64,
+    held: Command,
 }
 
 impl<'s> Simulator<'s> {
@@ -217,6 +220,8 @@ impl<'s> Simulator<'s> {
                 Sensing::Exact => None,
                 Sensing::Lidar(s) => Some(Box::new(Sensor::new(s))),
             },
+            control_steps: scenario.control_steps(),
+            held: Command::force(Vec2::zeros()),
         };
         sim.sense();
         planner.reset(&sim.observation());
@@ -244,7 +249,7 @@ impl<'s> Simulator<'s> {
         Observation {
             step: self.step,
             time: self.step as Real * self.scenario.dt,
-            dt: self.scenario.dt,
+            dt: self.control_period(),
             robot: self.robot,
             limits: &self.params,
             target: self.target,
@@ -278,9 +283,21 @@ impl<'s> Simulator<'s> {
 
     /// Scans the world as it is now, when there is a lidar.
     fn sense(&mut self) {
+        let period = self.control_period();
         if let Some(sensor) = &mut self.sensor {
-            sensor.sense(self.robot.position, self.robot.heading, &self.obstacles, self.scenario.dt);
+            sensor.sense(self.robot.position, self.robot.heading, &self.obstacles, period);
         }
+    }
+
+    /// The time between planner steps, s: the step's `dt` times [`Scenario::control_steps`].
+    #[must_use]
+    pub fn control_period(&self) -> Real {
+        self.scenario.dt * self.control_steps as Real
+    }
+
+    /// Whether the planner steps (and the lidar scans for it) at the current state.
+    fn controls_now(&self) -> bool {
+        self.step % self.control_steps == 0
     }
     #[must_use]
     pub fn params(&self) -> &RobotParams {
@@ -329,7 +346,14 @@ impl<'s> Simulator<'s> {
     /// Takes one step. Call only while [`Simulator::finished`] is `None`.
     pub fn step<P: Planner + ?Sized>(&mut self, planner: &mut P) -> StepRecord {
         let dt = self.scenario.dt;
-        let command: Command = planner.command(&self.observation());
+        // Between planner steps the robot holds the last command; its flags belong to the
+        // planner step that raised them.
+        let command = if self.controls_now() {
+            self.held = planner.command(&self.observation());
+            self.held
+        } else {
+            Command { flags: CommandFlags::NONE, ..self.held }
+        };
         // Before the move, robot and target are where the last record left them.
         let pre_distance = self.distance;
 
@@ -402,7 +426,9 @@ impl<'s> Simulator<'s> {
         }
         self.target.position += self.target.velocity * dt;
         self.step += 1;
-        self.sense();
+        if self.controls_now() {
+            self.sense();
+        }
 
         let record = StepRecord {
             step: self.step,

@@ -455,6 +455,7 @@ def _benchmark(
     robot: Optional[str],
     sensing: Optional[str],
     v_max: Optional[float],
+    control_period: Optional[float],
     out: Optional[PathLike],
     threads: Optional[int],
     progress: Progress,
@@ -477,6 +478,7 @@ def _benchmark(
             robot=robot,
             sensing=sensing,
             v_max=v_max,
+            control_period=control_period,
             threads=threads,
             progress=bar.callback,
         )
@@ -518,13 +520,16 @@ def barn(
     robot: Optional[str] = None,
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
+    control_period: Optional[float] = None,
     out: Optional[PathLike] = None,
     threads: Optional[int] = None,
     progress: Progress = True,
 ) -> BenchmarkResult:
     """Runs the BARN benchmark as ``compare barn`` does: every entrant of the entrants file
     (or those ``planners`` names) on the 250 worlds, under every condition of the file (or
-    those ``conditions`` names; or one of your own from ``robot``, ``sensing``, ``v_max``).
+    those ``conditions`` names; or one of your own from ``robot``, ``sensing``, ``v_max`` and
+    ``control_period``, the seconds between planner steps: a whole number of 1/32 s steps, the
+    command held in between).
 
     Files default to those of the checkout at ``root`` (default: the current folder):
     ``reference/benchmarks/barn/{barn_circles,barn_optimal_paths}.csv`` and
@@ -535,7 +540,8 @@ def barn(
         "barn",
         Path(worlds) if worlds is not None else _vendored(r, "barn/barn_circles.csv"),
         Path(paths) if paths is not None else _vendored(r, "barn/barn_optimal_paths.csv"),
-        r, entrants, planners, settings, conditions, robot, sensing, v_max, out, threads, progress,
+        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, out, threads,
+        progress,
     )
 
 
@@ -550,6 +556,7 @@ def dynabarn(
     robot: Optional[str] = None,
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
+    control_period: Optional[float] = None,
     out: Optional[PathLike] = None,
     threads: Optional[int] = None,
     progress: Progress = True,
@@ -561,5 +568,6 @@ def dynabarn(
         "dynabarn",
         Path(keyframes) if keyframes is not None else _vendored(r, "dynabarn/dynabarn_keyframes.csv"),
         None,
-        r, entrants, planners, settings, conditions, robot, sensing, v_max, out, threads, progress,
+        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, out, threads,
+        progress,
     )

@@ -241,6 +241,7 @@ def benchmark(
     robot: Optional[str] = None,
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
+    control_period: Optional[float] = None,
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[str, str, list[tuple[str, str]]]: ...

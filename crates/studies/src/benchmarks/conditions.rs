@@ -73,6 +73,10 @@ pub struct Condition {
     /// Top speed, m/s (default the benchmark robot's 0.5).
     #[serde(default)]
     pub v_max: Option<f64>,
+    /// The controller's period, s (`robot.control_period`: the planner and its lidar run
+    /// every this long, a whole number of 1/32 s steps); default every step.
+    #[serde(default)]
+    pub control_period: Option<f64>,
     /// The entrants that run under it, by label (empty: every entrant).
     #[serde(default)]
     pub entrants: Vec<String>,
@@ -88,6 +92,7 @@ impl Condition {
             robot: RobotModel::Holonomic,
             sensing: SensingModel::Exact,
             v_max: None,
+            control_period: None,
             entrants: Vec::new(),
         }
     }
@@ -99,7 +104,10 @@ impl Condition {
 
     #[must_use]
     pub fn is_ideal(&self) -> bool {
-        self.robot == RobotModel::Holonomic && self.sensing == SensingModel::Exact && self.v_max.is_none()
+        self.robot == RobotModel::Holonomic
+            && self.sensing == SensingModel::Exact
+            && self.v_max.is_none()
+            && self.control_period.is_none()
     }
 
     /// Where a run under this condition writes its tables, given the run's output folder:
@@ -125,7 +133,11 @@ impl Condition {
             SensingModel::Lidar => "lidar, tracked circles",
             SensingModel::LidarPoints => "lidar, points",
         };
-        format!("{robot}, {sensing}, v_max {} m/s", self.v_max.unwrap_or(default_v_max))
+        let control = match self.control_period {
+            Some(p) => format!(", planner at {:.3} Hz", 1.0 / p),
+            None => String::new(),
+        };
+        format!("{robot}, {sensing}, v_max {} m/s{control}", self.v_max.unwrap_or(default_v_max))
     }
 
     /// Checks the values; the error names the field.
@@ -137,6 +149,9 @@ impl Condition {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("v_max: must be a positive number of m/s, got {v}"));
             }
+        }
+        if let Some(p) = self.control_period {
+            check_control_period(p)?;
         }
         Ok(())
     }
@@ -152,6 +167,9 @@ impl Condition {
                 let s = &mut w.scenario;
                 if let Some(v) = self.v_max {
                     s.robot.v_max = v;
+                }
+                if self.control_period.is_some() {
+                    s.robot.control_period = self.control_period;
                 }
                 if self.robot == RobotModel::Jackal {
                     s.robot.drive = Drive::Differential(DiffDrive { reverse: false, ..DiffDrive::default() });
@@ -171,6 +189,18 @@ impl Condition {
             })
             .collect()
     }
+}
+
+/// Whether `period` is a whole number of the benchmark worlds' 1/32 s steps (the message
+/// names the field).
+pub fn check_control_period(period: f64) -> Result<(), String> {
+    let steps = period / super::worlds::BenchmarkRobot::default().dt;
+    if !(period.is_finite() && steps.round() >= 1.0 && (steps - steps.round()).abs() <= 1e-6) {
+        return Err(format!(
+            "control_period: must be a whole number of 1/32 s steps (0.03125, 0.0625, 0.09375, ...), got {period} s"
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -197,11 +227,16 @@ mod tests {
             robot: RobotModel::Jackal,
             sensing: SensingModel::Lidar,
             v_max: Some(2.0),
+            control_period: Some(0.0625),
             entrants: vec![],
         };
         let out = c.apply(&[world(3), world(8)]);
         assert!(matches!(out[0].scenario.robot.drive, Drive::Differential(_)));
         assert_eq!(out[1].scenario.robot.v_max, 2.0);
+        assert_eq!(out[1].scenario.control_steps(), 2, "16 Hz: every second step of 1/32 s");
+        assert!(c.validate().is_ok() && c.summary(0.5).ends_with("planner at 16.000 Hz"));
+        let between = Condition { control_period: Some(0.05), ..c.clone() };
+        assert!(between.validate().unwrap_err().starts_with("control_period: must be a whole number"));
         let seeds: Vec<u64> = out
             .iter()
             .map(|w| match w.scenario.sensing {

@@ -43,10 +43,12 @@ pub struct Request {
     pub settings: Settings,
     /// Only these of the file's conditions, or every one.
     pub conditions: Vec<String>,
-    /// A condition of the caller's own instead (`custom`): robot, sensing, top speed.
+    /// A condition of the caller's own instead (`custom`): robot, sensing, top speed and the
+    /// controller's period.
     pub robot: Option<String>,
     pub sensing: Option<String>,
     pub v_max: Option<f64>,
+    pub control_period: Option<f64>,
     pub style: ArgStyle,
 }
 
@@ -78,26 +80,27 @@ impl Request {
         if conditions.iter().all(|c| c.chosen(&chosen).next().is_none()) {
             let names: Vec<&str> = conditions.iter().map(|c| c.name.as_str()).collect();
             return Err(input(format!(
-                "{}: no chosen entrant runs under {} (a condition runs the entrants it names; {}, {} and {} run any)",
+                "{}: no chosen entrant runs under {} (a condition runs the entrants it names; {}, {}, {} and {} run any)",
                 self.style.name("--planner"),
                 names.join(", "),
                 self.style.name("--robot"),
                 self.style.name("--sensing"),
                 self.style.name("--v-max"),
+                self.style.name("--control-period"),
             )));
         }
         Ok(Plan { entrants: chosen, conditions })
     }
 
-    /// The condition that `robot`, `sensing` and `v_max` describe, if any.
+    /// The condition that `robot`, `sensing`, `v_max` and `control_period` describe, if any.
     fn custom_condition(&self) -> anyhow::Result<Option<Condition>> {
-        if self.robot.is_none() && self.sensing.is_none() && self.v_max.is_none() {
+        if self.robot.is_none() && self.sensing.is_none() && self.v_max.is_none() && self.control_period.is_none() {
             return Ok(None);
         }
         let n = |flag: &str| self.style.name(flag);
         if !self.conditions.is_empty() {
-            let (c, r, s, v) = (n("--condition"), n("--robot"), n("--sensing"), n("--v-max"));
-            return Err(input(format!("{c}: cannot be combined with {r}, {s} or {v}")));
+            let (c, r, s, v, p) = (n("--condition"), n("--robot"), n("--sensing"), n("--v-max"), n("--control-period"));
+            return Err(input(format!("{c}: cannot be combined with {r}, {s}, {v} or {p}")));
         }
         let robot: RobotModel = self
             .robot
@@ -114,10 +117,16 @@ impl Request {
         if let Some(v) = self.v_max.filter(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(input(format!("{}: must be a positive number of m/s, got {v}", n("--v-max"))));
         }
+        if let Some(p) = self.control_period {
+            super::conditions::check_control_period(p).map_err(|m| {
+                input(format!("{}: {}", n("--control-period"), m.trim_start_matches("control_period: ")))
+            })?;
+        }
         let mut c = Condition::ideal();
         c.robot = robot;
         c.sensing = sensing;
         c.v_max = self.v_max;
+        c.control_period = self.control_period;
         // Written straight into the output folder, like the ideal condition.
         c.name = "custom".into();
         Ok(Some(c))

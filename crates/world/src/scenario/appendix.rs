@@ -145,6 +145,7 @@ impl AppendixScenario {
                 tau0: Some(mass * a_max),
                 heading: None,
                 drive: crate::robot::Drive::Holonomic,
+                control_period: None,
             },
             target: TargetSpec {
                 position: [self.Target[0], self.Target[1]],

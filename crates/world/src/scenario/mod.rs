@@ -166,6 +166,7 @@ impl Scenario {
                 tau0: None,
                 heading: None,
                 drive: crate::robot::Drive::Holonomic,
+                control_period: None,
             },
             target: TargetSpec { position: [4.0, 4.0], velocity: [0.0, 0.0] },
             obstacles,
@@ -222,6 +223,12 @@ impl Scenario {
             Some(t) => self.max_steps.min((t / self.dt + 1e-9).floor() as u64),
             None => self.max_steps,
         }
+    }
+
+    /// Simulator steps per planner step: `robot.control_period / dt` (1 without a period).
+    #[must_use]
+    pub fn control_steps(&self) -> u64 {
+        self.robot.control_period.map_or(1, |p| control_steps(p, self.dt).unwrap_or(1))
     }
 
     /// Checks every field with the default [`Limits`].
@@ -298,6 +305,7 @@ impl Scenario {
             positive("robot.tau0", t)?;
         }
         validate_drive(r)?;
+        validate_control_period(r, self.dt)?;
         self.sensing.validate().map_err(|e| E::invalid(format!("sensing.{}", e.field), e.problem))?;
         let start = Vec2::from(r.position);
         let speed = Vec2::from(r.velocity).norm();
@@ -404,6 +412,28 @@ fn number_array_end(bytes: &[u8], start: usize) -> Option<usize> {
 }
 
 /// The start heading and the differential drive's limits.
+/// The whole number of steps of `dt` that `period` spans, or why it spans none.
+fn control_steps(period: Real, dt: Real) -> Result<u64, String> {
+    let steps = (period / dt).round();
+    // A period read from decimal text (0.0625 for 1/16) is a whole number of steps within
+    // rounding, not exactly.
+    if !(steps >= 1.0 && (period / dt - steps).abs() <= 1e-6 && steps <= 1e6) {
+        return Err(format!(
+            "must be a whole number of steps (dt = {dt} s) from 1 to 10^6, got {period} s ({} steps)",
+            period / dt
+        ));
+    }
+    Ok(steps as u64)
+}
+
+fn validate_control_period(r: &RobotSpec, dt: Real) -> Result<(), ScenarioError> {
+    if let Some(period) = r.control_period {
+        positive("robot.control_period", period)?;
+        control_steps(period, dt).map_err(|why| ScenarioError::invalid("robot.control_period", why))?;
+    }
+    Ok(())
+}
+
 fn validate_drive(r: &RobotSpec) -> Result<(), ScenarioError> {
     if let Some(h) = r.heading {
         finite("robot.heading", h)?;
