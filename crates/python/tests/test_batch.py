@@ -99,6 +99,19 @@ def test_barn_and_dynabarn_equal_compare(compare, tmp_path):
         assert result.markdown == (cli / "overall.md").read_text()
 
 
+def test_a_condition_of_ones_own_with_a_slower_controller_equals_compare(compare, tmp_path):
+    flags = ["--robot", "jackal", "--sensing", "lidar", "--control-period", "0.0625"]
+    cli = tmp_path / "cli"
+    subprocess.run([str(compare), "dynabarn", "--planner", "khatib", *flags, "--out", str(cli), "--quiet"],
+                   check=True, cwd=ROOT)
+    result = pf.dynabarn(root=ROOT, planners=["khatib"], robot="jackal", sensing="lidar", control_period=0.0625,
+                         out=tmp_path / "py", progress=False)
+    assert (tmp_path / "py" / "worlds.csv").read_bytes() == (cli / "worlds.csv").read_bytes()
+    assert "planner at 16.000 Hz" in result.markdown
+    every_step = pf.dynabarn(root=ROOT, planners=["khatib"], robot="jackal", sensing="lidar", progress=False)
+    assert not every_step.episodes.equals(result.episodes), "the controller's period changes the runs"
+
+
 def test_benchmark_under_two_conditions_labels_its_rows(tmp_path):
     result = pf.dynabarn(root=ROOT, planners=["khatib"], conditions=["ideal", "challenge"], progress=False)
     assert list(result.summary["condition"]) == ["ideal", "challenge"]
