@@ -183,8 +183,10 @@ pub struct Simulator<'s> {
     drive: Drive,
     /// The lidar and its perception, when the planner sees only a scan.
     sensor: Option<Box<Sensor>>,
-    /// Steps per planner step (`robot.control_period`), and the command held in between.
+    /// Steps per planner step (`robot.control_period`), the step of the next planner step
+    /// (a counter, not a division per step), and the command held in between.
     control_steps: u64,
+    next_control: u64,
     held: Command,
 }
 
@@ -221,6 +223,7 @@ impl<'s> Simulator<'s> {
                 Sensing::Lidar(s) => Some(Box::new(Sensor::new(s))),
             },
             control_steps: scenario.control_steps(),
+            next_control: 0,
             held: Command::force(Vec2::zeros()),
         };
         sim.sense();
@@ -297,7 +300,7 @@ impl<'s> Simulator<'s> {
 
     /// Whether the planner steps (and the lidar scans for it) at the current state.
     fn controls_now(&self) -> bool {
-        self.step % self.control_steps == 0
+        self.step == self.next_control
     }
     #[must_use]
     pub fn params(&self) -> &RobotParams {
@@ -350,6 +353,7 @@ impl<'s> Simulator<'s> {
         // planner step that raised them.
         let command = if self.controls_now() {
             self.held = planner.command(&self.observation());
+            self.next_control += self.control_steps;
             self.held
         } else {
             Command { flags: CommandFlags::NONE, ..self.held }
