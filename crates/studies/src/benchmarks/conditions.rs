@@ -194,13 +194,12 @@ impl Condition {
 /// Whether `period` is a whole number of the benchmark worlds' 1/32 s steps (the message
 /// names the field).
 pub fn check_control_period(period: f64) -> Result<(), String> {
-    let steps = period / super::worlds::BenchmarkRobot::default().dt;
-    if !(period.is_finite() && steps.round() >= 1.0 && (steps - steps.round()).abs() <= 1e-6) {
-        return Err(format!(
+    let dt = super::worlds::BenchmarkRobot::default().dt;
+    world::scenario::steps_in_period(period, dt).map(|_| ()).map_err(|_| {
+        format!(
             "control_period: must be a whole number of 1/32 s steps (0.03125, 0.0625, 0.09375, ...), got {period} s"
-        ));
-    }
-    Ok(())
+        )
+    })
 }
 
 #[cfg(test)]

@@ -228,7 +228,7 @@ impl Scenario {
     /// Simulator steps per planner step: `robot.control_period / dt` (1 without a period).
     #[must_use]
     pub fn control_steps(&self) -> u64 {
-        self.robot.control_period.map_or(1, |p| control_steps(p, self.dt).unwrap_or(1))
+        self.robot.control_period.map_or(1, |p| steps_in_period(p, self.dt).unwrap_or(1))
     }
 
     /// Checks every field with the default [`Limits`].
@@ -412,8 +412,9 @@ fn number_array_end(bytes: &[u8], start: usize) -> Option<usize> {
 }
 
 /// The start heading and the differential drive's limits.
-/// The whole number of steps of `dt` that `period` spans, or why it spans none.
-fn control_steps(period: Real, dt: Real) -> Result<u64, String> {
+/// The whole number of steps of `dt` that `period` spans (a `robot.control_period`), or why
+/// it spans none.
+pub fn steps_in_period(period: Real, dt: Real) -> Result<u64, String> {
     let steps = (period / dt).round();
     // A period read from decimal text (0.0625 for 1/16) is a whole number of steps within
     // rounding, not exactly.
@@ -429,7 +430,7 @@ fn control_steps(period: Real, dt: Real) -> Result<u64, String> {
 fn validate_control_period(r: &RobotSpec, dt: Real) -> Result<(), ScenarioError> {
     if let Some(period) = r.control_period {
         positive("robot.control_period", period)?;
-        control_steps(period, dt).map_err(|why| ScenarioError::invalid("robot.control_period", why))?;
+        steps_in_period(period, dt).map_err(|why| ScenarioError::invalid("robot.control_period", why))?;
     }
     Ok(())
 }
