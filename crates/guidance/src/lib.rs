@@ -147,6 +147,9 @@ pub struct Replans {
     /// Plans made, and of those, how many found no path.
     pub planned: u32,
     pub failed: u32,
+    /// Times the path was checked against the obstacles as they are now (among moving
+    /// obstacles, or with a map), one a replanning period at most.
+    pub checked: u32,
 }
 
 /// A planner guided along a global path; see the crate docs.
@@ -159,8 +162,8 @@ pub struct Guided<P> {
     path: Path,
     /// Arc length of the robot's progress along the path.
     progress: Real,
-    /// When the path was last planned, s.
-    planned_at: Real,
+    /// When the path was last planned, or last checked against the obstacles, s.
+    checked_at: Real,
     moving_obstacles: bool,
     /// The world could not be covered by a grid: no guidance.
     uncovered: bool,
@@ -182,7 +185,7 @@ impl<P: Planner> Guided<P> {
             grid: Grid::default(),
             path: Path::default(),
             progress: 0.0,
-            planned_at: 0.0,
+            checked_at: 0.0,
             moving_obstacles: false,
             uncovered: false,
             replans: Replans::default(),
@@ -247,7 +250,7 @@ impl<P: Planner> Guided<P> {
         }
         self.grid.mark(obs.obstacles, obs.limits.radius + self.config.clearance);
         self.replans.planned += 1;
-        self.planned_at = obs.time;
+        self.checked_at = obs.time;
         self.progress = 0.0;
         self.path.clear();
         let (start, goal) = (self.grid.cell_of(obs.robot.position), self.grid.cell_of(obs.target.position));
@@ -290,7 +293,7 @@ impl<P: Planner> Guided<P> {
 
     /// Whether to plan again now.
     fn must_replan(&mut self, obs: &Observation<'_>, distance: Real) -> bool {
-        let due = obs.time - self.planned_at >= self.config.replan_period - 1e-9;
+        let due = obs.time - self.checked_at >= self.config.replan_period - 1e-9;
         if self.path.points.len() < 2 {
             return due;
         }
@@ -298,7 +301,13 @@ impl<P: Planner> Guided<P> {
         if distance > self.config.stray_distance || (end - obs.target.position).norm() > self.config.stray_distance {
             return true;
         }
-        due && (self.moving_obstacles || self.config.remember) && self.blocked_ahead(obs)
+        if !(due && (self.moving_obstacles || self.config.remember)) {
+            return false;
+        }
+        // A path found clear is checked again a period later, not at every step after.
+        self.checked_at = obs.time;
+        self.replans.checked += 1;
+        self.blocked_ahead(obs)
     }
 
     /// Whether the grid of the obstacles as they are now blocks the path ahead.

@@ -74,6 +74,27 @@ fn the_carrot_advances_monotonically() {
 }
 
 #[test]
+fn among_moving_obstacles_a_clear_path_is_checked_once_a_period() {
+    // An obstacle drifting far from the way: the path stays clear, so it is planned once and
+    // checked once a replanning period, not at every step once the first period is over.
+    let mut s = walled();
+    s.obstacles.push(ObstacleSpec::moving(4.8, 0.2, 0.1, 0.0, 0.02));
+    let mut g = Guided::new(StraightLine, CAUTIOUS);
+    let mut sim = Simulator::new(&s, &mut g, SimConfig::default());
+    while sim.finished().is_none() {
+        sim.step(&mut g);
+    }
+    assert_eq!(sim.finished(), Some(Outcome::Reached));
+    let elapsed = sim.steps() as Real * s.dt;
+    let replans = g.replans();
+    assert_eq!(replans.planned, 1, "{replans:?}");
+    // The first check is due a period after the plan, then one every period.
+    let periods = (elapsed / CAUTIOUS.replan_period).floor() as u32;
+    assert!(periods >= 6, "a walk of {elapsed} s");
+    assert!(replans.checked == periods || replans.checked + 1 == periods, "{replans:?} in {elapsed} s");
+}
+
+#[test]
 fn a_walled_in_target_falls_back_to_the_target() {
     let mut s = walled();
     // A ring round the target: no path. The robot is given the real target and walks into
