@@ -411,7 +411,6 @@ fn number_array_end(bytes: &[u8], start: usize) -> Option<usize> {
     None
 }
 
-/// The start heading and the differential drive's limits.
 /// The whole number of steps of `dt` that `period` spans (a `robot.control_period`), or why
 /// it spans none.
 pub fn steps_in_period(period: Real, dt: Real) -> Result<u64, String> {
@@ -435,6 +434,7 @@ fn validate_control_period(r: &RobotSpec, dt: Real) -> Result<(), ScenarioError>
     Ok(())
 }
 
+/// The start heading and the differential drive's limits.
 fn validate_drive(r: &RobotSpec) -> Result<(), ScenarioError> {
     if let Some(h) = r.heading {
         finite("robot.heading", h)?;
