@@ -205,7 +205,7 @@ pub fn check_control_period(period: f64) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmarks::worlds::{score, score_2022, score_ceiling};
+    use crate::benchmarks::worlds::{fastest_arrival, score, score_2022, score_ceiling};
     use world::{Scenario, Vec2};
 
     fn world(id: u32) -> World {
@@ -257,12 +257,56 @@ mod tests {
         assert!((score(true, 12.0, 5.0) - 5.0 / 12.0).abs() < 1e-12);
         assert!((score_2022(true, 12.0, 5.0) - 0.25).abs() < 1e-12);
         assert_eq!(score(false, 12.0, 5.0), 0.0);
-        // 10 m to the success circle at 0.5 m/s from rest (a_max 5): 20.05 s.
-        let w = world(0);
+        // 10 m to the success circle at 0.5 m/s from rest (a_max 5, steps of 1/32 s): the
+        // holonomic robot cruises at 0.5 + ½·5/32 m/s, 0.578 m/s, and arrives in under 17.4 s,
+        // where a robot that never exceeds 0.5 m/s takes 20.05 s.
+        let mut w = world(0);
+        w.scenario.dt = 1.0 / 32.0;
         let d = (Vec2::from(w.scenario.target.position) - Vec2::from(w.scenario.robot.position)).norm() - 1.0;
         assert_eq!(d, 10.0);
-        assert!((score_ceiling(&w, 0.5, 5.0) - 5.0 / 20.05).abs() < 1e-12);
-        // Fast enough, the clip at 2·t_opt caps it at 0.5.
+        let t = fastest_arrival(d, 0.5, 5.0, w.scenario.dt).unwrap();
+        assert!(t > 10.0 / 0.578125 && t < 10.0 / 0.578125 + 0.2, "{t}");
+        assert!((score_ceiling(&w, 0.5, 5.0) - 5.0 / t).abs() < 1e-12);
+        // Fast enough, the clip at 2·t_opt caps it at 0.5; a robot that cannot move scores 0.
         assert!((score_ceiling(&w, 4.0, 5.0) - 0.5).abs() < 1e-12);
+        assert_eq!(score_ceiling(&w, 0.0, 5.0), 0.0);
+        assert_eq!(fastest_arrival(0.0, 0.5, 2.0, 0.1), Some(0.0));
+    }
+
+    /// The ceiling is a true one: a holonomic robot pushed at full force straight at the goal
+    /// in the simulator arrives exactly when `fastest_arrival` says, and a Jackal no sooner.
+    #[test]
+    fn the_ceiling_is_what_full_thrust_reaches_in_the_simulator() {
+        struct Thrust;
+        impl world::Planner for Thrust {
+            fn name(&self) -> &str {
+                "thrust"
+            }
+            fn reset(&mut self, _: &world::Observation<'_>) {}
+            fn command(&mut self, obs: &world::Observation<'_>) -> world::Command {
+                let towards = obs.target.position - obs.robot.position;
+                world::Command { tau: towards.normalize() * 1e3, ..world::Command::default() }
+            }
+        }
+        for (drive, a_max) in [(None, 2.0), (None, 5.0), (Some(()), 2.0)] {
+            let mut w = world(0);
+            w.scenario.dt = 1.0 / 32.0;
+            w.scenario.robot.a_max = a_max;
+            w.scenario.robot.tau0 = Some(1e3);
+            if drive.is_some() {
+                w.scenario.robot.drive = Drive::Differential(DiffDrive::default());
+                w.scenario.robot.heading = Some(std::f64::consts::FRAC_PI_2);
+            }
+            let mut sim = world::Simulator::new(&w.scenario, &mut Thrust, world::SimConfig::default());
+            let mut trace = world::Trace::default();
+            let result = sim.run_to_end(&mut Thrust, &mut trace);
+            let arrived = result.arrival_step.expect("arrives") as f64 * w.scenario.dt;
+            let bound = fastest_arrival(10.0, 0.5, a_max, w.scenario.dt).unwrap();
+            if drive.is_none() {
+                assert_eq!(arrived, bound, "a_max {a_max}");
+            } else {
+                assert!(arrived >= bound, "{arrived} < {bound}");
+            }
+        }
     }
 }

@@ -61,15 +61,39 @@ fn score_clipped(reached: bool, time: f64, t_opt: f64, low: f64) -> f64 {
 }
 
 /// The best score a robot with top speed `v_max` and acceleration `a_max` could reach in a
-/// world (2024 scale): straight from the start at rest to the edge of the success circle.
+/// world (2024 scale): straight from the start at rest to the edge of the success circle,
+/// as fast as the simulator's step lets either drive go ([`fastest_arrival`]). No run scores
+/// more.
 #[must_use]
 pub fn score_ceiling(world: &World, v_max: f64, a_max: f64) -> f64 {
     let s = &world.scenario;
     let d = (Vec2::from(s.target.position) - Vec2::from(s.robot.position)).norm() - s.completion_tolerance;
-    // Accelerate to v_max (if there is room), then cruise.
-    let ramp = v_max * v_max / a_max;
-    let t = if d >= 0.5 * ramp { d / v_max + 0.5 * v_max / a_max } else { (2.0 * d / a_max).sqrt() };
-    score(true, t, world.t_opt)
+    fastest_arrival(d, v_max, a_max, s.dt).map_or(0.0, |t| score(true, t, world.t_opt))
+}
+
+/// The earliest time, a whole number of steps `dt`, at which a robot starting at rest can have
+/// covered `distance` (`Some(0.0)` for none), or `None` when it cannot move at all. Each step
+/// its speed grows by at most `a_max·dt` up to `v_max`, and it moves, holonomic, `v·dt +
+/// ½·a·dt²` on the speed at the step's start (the report's `Movement`, which then clamps the
+/// speed: at full thrust it covers `½·a_max·dt²` a step more than `v_max·dt`), or, on a
+/// differential drive, `v·dt` on the speed at its end; the earlier of the two bounds both.
+#[must_use]
+pub fn fastest_arrival(distance: f64, v_max: f64, a_max: f64, dt: f64) -> Option<f64> {
+    if distance <= 0.0 {
+        return Some(0.0);
+    }
+    if !(v_max > 0.0 && a_max > 0.0 && dt > 0.0) || !distance.is_finite() {
+        return None;
+    }
+    let (mut holonomic, mut unicycle, mut v, mut steps) = (0.0, 0.0, 0.0_f64, 0u64);
+    while holonomic < distance && unicycle < distance {
+        let next = (v + a_max * dt).min(v_max);
+        holonomic += v * dt + 0.5 * a_max * dt * dt;
+        unicycle += next * dt;
+        v = next;
+        steps += 1;
+    }
+    Some(steps as f64 * dt)
 }
 
 fn base_scenario(name: &str, field: Field, start: Vec2, goal: Vec2, robot: &BenchmarkRobot) -> Scenario {
