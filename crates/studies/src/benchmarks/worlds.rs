@@ -82,7 +82,7 @@ pub fn fastest_arrival(distance: f64, v_max: f64, a_max: f64, dt: f64) -> Option
     if distance <= 0.0 {
         return Some(0.0);
     }
-    if !(v_max > 0.0 && a_max > 0.0 && dt > 0.0) || !distance.is_finite() {
+    if !(v_max > 0.0 && a_max > 0.0 && dt > 0.0 && distance.is_finite()) {
         return None;
     }
     let (mut holonomic, mut unicycle, mut v, mut steps) = (0.0, 0.0, 0.0_f64, 0u64);
