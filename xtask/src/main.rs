@@ -427,13 +427,12 @@ fn bench_safety(md: &mut String) -> anyhow::Result<()> {
 /// `spacetime`'s plan among DynaBARN's moving cylinders.
 fn bench_spacetime(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    writeln!(md, "\n## `spacetime` (criterion median)\n\nOne plan of the space-time planner with its defaults (a grid of 43 × 43 cells of 0.1 m, 10\nlayers of 0.4 s, 13 moves), ten seconds into DynaBARN world 1 (6 moving cylinders and the\nwalls); a step whose way is doomed plans twice.\n")?;
-    let plan = criterion_median("spacetime/plan_dynabarn-1");
-    writeln!(
-        md,
-        "| plan | |\n|---:|---|\n| {} | no target set |",
-        plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0))
-    )?;
+    writeln!(md, "\n## `spacetime` (criterion median)\n\nOne plan of the space-time planner, ten seconds into DynaBARN world 1 (6 moving cylinders and\nthe walls), with its defaults (a grid of 43 × 43 cells of 0.1 m, 10 layers of 0.4 s, 13\nmoves) and on the grid of `spacetime+replay+watch` (83 × 83 cells of 0.05 m, 49 moves); a\nstep whose way is doomed plans twice.\n")?;
+    writeln!(md, "| grid | plan | |\n|---|---:|---|")?;
+    for (grid, id) in [("0.1 m (default)", "spacetime/plan_dynabarn-1"), ("0.05 m", "spacetime/plan-fine_dynabarn-1")] {
+        let plan = criterion_median(id);
+        writeln!(md, "| {grid} | {} | no target set |", plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0)))?;
+    }
     Ok(())
 }
 

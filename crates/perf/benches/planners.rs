@@ -73,22 +73,25 @@ fn lidar(c: &mut Criterion) {
 }
 
 /// `spacetime` among DynaBARN's moving cylinders: one plan from the state ten seconds into
-/// world 1 (the benchmark robot at 0.5 m/s, the planner's defaults), every step planning.
+/// world 1 (the benchmark robot at 0.5 m/s), every step planning: with the planner's defaults
+/// (cells of 0.1 m), and on the grid of `spacetime+replay+watch` (0.05 m).
 fn spacetime(c: &mut Criterion) {
     use world::{Planner, SimConfig, Simulator};
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/benchmarks/dynabarn");
     let robot = studies::benchmarks::BenchmarkRobot::default();
     let worlds = studies::benchmarks::load_dynabarn(&root.join("dynabarn_keyframes.csv"), &robot).unwrap();
     let w = &worlds[0];
-    let blueprint = workload::blueprint_for(&w.scenario, PlannerLabel::SPACETIME);
-    let mut planner = blueprint.build();
-    let mut sim = Simulator::new(&w.scenario, &mut *planner, SimConfig::default());
-    for _ in 0..320 {
-        sim.step(&mut *planner);
-    }
-    let obs = sim.observation();
     let mut g = c.benchmark_group("spacetime");
-    g.bench_function(format!("plan/dynabarn-{}", w.id), |b| b.iter(|| planner.command(&obs)));
+    for (name, settings) in [("plan", serde_json::json!({})), ("plan-fine", serde_json::json!({ "cell": 0.05 }))] {
+        let blueprint = PlannerLabel::SPACETIME.resolve([&settings]).expect("valid settings");
+        let mut planner = blueprint.build();
+        let mut sim = Simulator::new(&w.scenario, &mut *planner, SimConfig::default());
+        for _ in 0..320 {
+            sim.step(&mut *planner);
+        }
+        let obs = sim.observation();
+        g.bench_function(format!("{name}/dynabarn-{}", w.id), |b| b.iter(|| planner.command(&obs)));
+    }
     g.finish();
 }
 
