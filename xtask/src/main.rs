@@ -431,7 +431,11 @@ fn bench_spacetime(md: &mut String) -> anyhow::Result<()> {
     writeln!(md, "| grid | plan | |\n|---|---:|---|")?;
     for (grid, id) in [("0.1 m (default)", "spacetime/plan_dynabarn-1"), ("0.05 m", "spacetime/plan-fine_dynabarn-1")] {
         let plan = criterion_median(id);
-        writeln!(md, "| {grid} | {} | no target set |", plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0)))?;
+        writeln!(
+            md,
+            "| {grid} | {} | no target set |",
+            plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0))
+        )?;
     }
     Ok(())
 }
