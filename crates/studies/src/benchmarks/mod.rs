@@ -23,6 +23,6 @@ pub use conditions::{Condition, RobotModel, SensingModel};
 pub use entrants::Entrant;
 pub use run::{conditions_table, overall_table, record, run_all, run_and_write, run_conditions, world_table, Run};
 pub use worlds::{
-    default_file, default_file_in, load_barn, load_dynabarn, score, score_2022, score_ceiling, BenchmarkRobot, World,
-    SUCCESS_RADIUS, TIME_LIMIT,
+    default_file, default_file_in, fastest_arrival, load_barn, load_dynabarn, score, score_2022, score_ceiling,
+    BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT,
 };
