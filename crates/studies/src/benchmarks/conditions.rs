@@ -288,12 +288,12 @@ mod tests {
                 world::Command { tau: towards.normalize() * 1e3, ..world::Command::default() }
             }
         }
-        for (drive, a_max) in [(None, 2.0), (None, 5.0), (Some(()), 2.0)] {
+        for (differential, a_max) in [(false, 2.0), (false, 5.0), (true, 2.0)] {
             let mut w = world(0);
             w.scenario.dt = 1.0 / 32.0;
             w.scenario.robot.a_max = a_max;
             w.scenario.robot.tau0 = Some(1e3);
-            if drive.is_some() {
+            if differential {
                 w.scenario.robot.drive = Drive::Differential(DiffDrive::default());
                 w.scenario.robot.heading = Some(std::f64::consts::FRAC_PI_2);
             }
@@ -302,7 +302,7 @@ mod tests {
             let result = sim.run_to_end(&mut Thrust, &mut trace);
             let arrived = result.arrival_step.expect("arrives") as f64 * w.scenario.dt;
             let bound = fastest_arrival(10.0, 0.5, a_max, w.scenario.dt).unwrap();
-            if drive.is_none() {
+            if !differential {
                 assert_eq!(arrived, bound, "a_max {a_max}");
             } else {
                 assert!(arrived >= bound, "{arrived} < {bound}");
