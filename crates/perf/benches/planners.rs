@@ -83,7 +83,9 @@ fn spacetime(c: &mut Criterion) {
     let w = &worlds[0];
     let mut g = c.benchmark_group("spacetime");
     for (name, settings) in [("plan", serde_json::json!({})), ("plan-fine", serde_json::json!({ "cell": 0.05 }))] {
-        let blueprint = PlannerLabel::SPACETIME.resolve([&settings]).expect("valid settings");
+        // The world's own settings for the planner first, as `workload::blueprint_for` takes them.
+        let own = w.scenario.settings.get(PlannerLabel::SPACETIME.id.as_str());
+        let blueprint = PlannerLabel::SPACETIME.resolve(own.into_iter().chain([&settings])).expect("valid settings");
         let mut planner = blueprint.build();
         let mut sim = Simulator::new(&w.scenario, &mut *planner, SimConfig::default());
         for _ in 0..320 {
