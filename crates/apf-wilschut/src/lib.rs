@@ -121,7 +121,7 @@ impl Default for Wilschut {
     }
 }
 
-impl Planner for Wilschut {
+impl world::PlannerInfo for Wilschut {
     fn name(&self) -> &str {
         match self.config.profile {
             Profile::AsPrinted => "wilschut/as-printed",
@@ -129,6 +129,27 @@ impl Planner for Wilschut {
         }
     }
 
+    /// The combined radius and influence range: as printed (or with `rho_r_fixed`), the
+    /// fixed `ρ_R`; otherwise each obstacle's own reach.
+    fn ranges(&self) -> Ranges {
+        let c = &self.config;
+        let fixed_reach = (c.profile == Profile::AsPrinted || c.rho_r_fixed).then_some(c.rho_r);
+        Ranges { fixed_reach, influence: c.rho_0 }
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        let wall = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
+        for g in wall.into_iter().chain(&self.fallback.ghosts).filter(|g| g.is_placed()) {
+            visit(Marker { kind: MarkerKind::Ghost, position: g.position, radius: g.radius });
+        }
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
+    }
+}
+
+impl Planner for Wilschut {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.config = self.config.for_mass(initial.limits.mass);
         self.wall_ghost = WallGhost::default();
@@ -214,23 +235,23 @@ impl Planner for Wilschut {
         }
         Command { tau, flags, twist: None }
     }
+}
 
-    /// The combined radius and influence range: as printed (or with `rho_r_fixed`), the
-    /// fixed `ρ_R`; otherwise each obstacle's own reach.
-    fn ranges(&self) -> Ranges {
-        let c = &self.config;
-        let fixed_reach = (c.profile == Profile::AsPrinted || c.rho_r_fixed).then_some(c.rho_r);
-        Ranges { fixed_reach, influence: c.rho_0 }
+impl world::PlannerConfig for WilschutConfig {
+    const PROFILES: &'static [&'static str] = &["corrected", "as-printed"];
+    fn profile_named(text: &str) -> Option<&'static str> {
+        Profile::parse(text).map(Profile::as_str)
     }
-
-    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
-        let wall = self.config.wall_ghost.then_some(&self.wall_ghost.ghost);
-        for g in wall.into_iter().chain(&self.fallback.ghosts).filter(|g| g.is_placed()) {
-            visit(Marker { kind: MarkerKind::Ghost, position: g.position, radius: g.radius });
-        }
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        WilschutConfig::validate(self)
     }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        FLAG_NAMES
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(Wilschut::new(self.clone()))
+    }
+    fn profile(&self) -> &'static str {
+        self.profile.as_str()
+    }
+    fn completion(&self) -> CompletionRule {
+        Wilschut::completion_rule(self)
     }
 }

@@ -489,11 +489,26 @@ pub fn distance_to_polyline(p: Vec2, points: &[Vec2]) -> Real {
     }
 }
 
-impl VelocityPlanner for Dwa {
+impl world::PlannerInfo for Dwa {
     fn name(&self) -> &str {
         "dwa"
     }
 
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
+    }
+
+    /// Its admissible velocities are those that stop short of contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
+}
+
+impl VelocityPlanner for Dwa {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.near.clear();
         self.near.reserve(initial.obstacles.len());
@@ -511,17 +526,13 @@ impl VelocityPlanner for Dwa {
         let flags = if found { CommandFlags::NONE } else { flags::NO_ADMISSIBLE };
         VelocityCommand { velocity: choice.velocity, flags, twist: None }
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+impl world::PlannerConfig for DwaConfig {
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        DwaConfig::validate(self)
     }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        FLAG_NAMES
-    }
-
-    /// Its admissible velocities are those that stop short of contact.
-    fn plans_to_contact(&self) -> bool {
-        true
+    fn build(&self) -> Box<dyn world::Planner + Send> {
+        Box::new(world::VelocityControl::new(Dwa::new(*self)))
     }
 }

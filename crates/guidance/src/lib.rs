@@ -23,7 +23,7 @@ mod grid;
 
 use serde::{Deserialize, Serialize};
 use world::config::{self, ConfigError};
-use world::{Command, FlagName, Marker, Observation, Planner, Ranges, Real, TargetState, Vec2};
+use world::{Command, Observation, Planner, PlannerInfo, Real, TargetState, Vec2};
 
 pub use grid::{Cell, Grid};
 
@@ -341,11 +341,17 @@ impl<P: Planner> Guided<P> {
     }
 }
 
-impl<P: Planner> Planner for Guided<P> {
+impl<P: Planner> PlannerInfo for Guided<P> {
     fn name(&self) -> &str {
         &self.name
     }
 
+    fn inner(&self) -> Option<&dyn PlannerInfo> {
+        Some(&self.inner)
+    }
+}
+
+impl<P: Planner> Planner for Guided<P> {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.replans = Replans::default();
         self.moving_obstacles = initial.obstacles.iter().any(|o| o.velocity != Vec2::zeros());
@@ -378,21 +384,14 @@ impl<P: Planner> Planner for Guided<P> {
             }
         }
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        self.inner.ranges()
+impl world::WrapperConfig for GuidanceConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        GuidanceConfig::validate(self)
     }
-
-    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
-        self.inner.markers(visit);
-    }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        self.inner.flag_names()
-    }
-
-    fn plans_to_contact(&self) -> bool {
-        self.inner.plans_to_contact()
+    fn wrap(&self, inner: Box<dyn Planner + Send>) -> Box<dyn Planner + Send> {
+        Box::new(Guided::new(inner, *self))
     }
 }
 

@@ -34,10 +34,13 @@ static GLOBAL: Counting = Counting;
 /// Counts the allocations made inside the wrapped planner's `command`.
 struct Watched<P>(P, usize);
 
-impl<P: Planner> Planner for Watched<P> {
+impl<P: Planner> world::PlannerInfo for Watched<P> {
     fn name(&self) -> &str {
         self.0.name()
     }
+}
+
+impl<P: Planner> Planner for Watched<P> {
     fn reset(&mut self, initial: &world::Observation<'_>) {
         self.0.reset(initial);
     }

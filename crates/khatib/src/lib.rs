@@ -150,11 +150,17 @@ impl Khatib {
     }
 }
 
-impl Planner for Khatib {
+impl world::PlannerInfo for Khatib {
     fn name(&self) -> &str {
         "khatib"
     }
 
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.rho_0 }
+    }
+}
+
+impl Planner for Khatib {
     fn reset(&mut self, _initial: &Observation<'_>) {}
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {
@@ -168,9 +174,14 @@ impl Planner for Khatib {
         // An overflowing state (far beyond any field) gets no force rather than a NaN.
         Command::force(if tau.x.is_finite() && tau.y.is_finite() { tau } else { Vec2::zeros() })
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        Ranges { fixed_reach: None, influence: self.config.rho_0 }
+impl world::PlannerConfig for KhatibConfig {
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        KhatibConfig::validate(self)
+    }
+    fn build(&self) -> Box<dyn world::Planner + Send> {
+        Box::new(Khatib::new(*self))
     }
 }
 

@@ -294,11 +294,26 @@ impl Default for Mouton {
     }
 }
 
-impl Planner for Mouton {
+impl world::PlannerInfo for Mouton {
     fn name(&self) -> &str {
         "mouton"
     }
 
+    /// Mouton draws its proximity range around each obstacle's own reach.
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.proximity_range }
+    }
+
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        self.ghost_view.iter().copied().for_each(visit);
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
+    }
+}
+
+impl Planner for Mouton {
     fn reset(&mut self, initial: &Observation<'_>) {
         let n = initial.obstacles.len();
         self.penalties.clear();
@@ -386,17 +401,13 @@ impl Planner for Mouton {
         }
         Command { tau, flags, twist: None }
     }
+}
 
-    /// Mouton draws its proximity range around each obstacle's own reach.
-    fn ranges(&self) -> Ranges {
-        Ranges { fixed_reach: None, influence: self.config.proximity_range }
+impl world::PlannerConfig for MoutonConfig {
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        MoutonConfig::validate(self)
     }
-
-    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
-        self.ghost_view.iter().copied().for_each(visit);
-    }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        FLAG_NAMES
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(Mouton::new(self.clone()))
     }
 }

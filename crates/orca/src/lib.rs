@@ -206,11 +206,22 @@ impl Orca {
     }
 }
 
-impl VelocityPlanner for Orca {
+impl world::PlannerInfo for Orca {
     fn name(&self) -> &str {
         "orca"
     }
 
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+    }
+
+    /// Its velocity obstacles are cones of contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
+}
+
+impl VelocityPlanner for Orca {
     fn reset(&mut self, initial: &Observation<'_>) {
         let k = (self.config.max_neighbours as usize).min(initial.obstacles.len());
         self.candidates.clear();
@@ -222,13 +233,13 @@ impl VelocityPlanner for Orca {
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
         VelocityCommand { velocity: self.avoiding_velocity(obs), flags: world::CommandFlags::NONE, twist: None }
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        Ranges { fixed_reach: None, influence: self.config.safety_margin }
+impl world::PlannerConfig for OrcaConfig {
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        OrcaConfig::validate(self)
     }
-
-    /// Its velocity obstacles are cones of contact.
-    fn plans_to_contact(&self) -> bool {
-        true
+    fn build(&self) -> Box<dyn world::Planner + Send> {
+        Box::new(world::VelocityControl::new(Orca::new(*self)))
     }
 }

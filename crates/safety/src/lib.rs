@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use world::config::{self, ConfigError};
 use world::math::clamp_norm;
 use world::planner::{Command, CommandFlags};
-use world::{FlagName, Marker, Mat2, Observation, Planner, Ranges, Real, RobotParams, Vec2};
+use world::{FlagName, Mat2, Observation, Planner, PlannerInfo, Real, RobotParams, Vec2};
 
 use crate::qp::HalfPlane;
 
@@ -312,11 +312,21 @@ fn with_safety_names(inner: &'static [FlagName]) -> &'static [FlagName] {
     names
 }
 
-impl<P: Planner> Planner for Safe<P> {
+impl<P: Planner> PlannerInfo for Safe<P> {
     fn name(&self) -> &str {
         &self.name
     }
 
+    fn inner(&self) -> Option<&dyn PlannerInfo> {
+        Some(&self.inner)
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        self.flag_names
+    }
+}
+
+impl<P: Planner> Planner for Safe<P> {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.planes.clear();
         self.planes.reserve(initial.obstacles.len());
@@ -361,21 +371,14 @@ impl<P: Planner> Planner for Safe<P> {
         }
         Command { tau: obs.limits.inertia * solution.acceleration + obs.limits.body_force, flags, twist: None }
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        self.inner.ranges()
+impl world::WrapperConfig for SafetyConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        SafetyConfig::validate(self)
     }
-
-    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
-        self.inner.markers(visit);
-    }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        self.flag_names
-    }
-
-    fn plans_to_contact(&self) -> bool {
-        self.inner.plans_to_contact()
+    fn wrap(&self, inner: Box<dyn Planner + Send>) -> Box<dyn Planner + Send> {
+        Box::new(Safe::new(inner, *self))
     }
 }
 

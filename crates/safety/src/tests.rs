@@ -173,19 +173,22 @@ struct Probe {
     seen: Vec<Real>,
 }
 
-impl Planner for Probe {
+impl world::PlannerInfo for Probe {
     fn name(&self) -> &str {
         "probe"
     }
+    fn plans_to_contact(&self) -> bool {
+        self.declares
+    }
+}
+
+impl Planner for Probe {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.seen.push(initial.limits.radius);
     }
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         self.seen.push(obs.limits.radius);
         StraightLine.command(obs)
-    }
-    fn plans_to_contact(&self) -> bool {
-        self.declares
     }
 }
 

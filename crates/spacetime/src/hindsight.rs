@@ -241,10 +241,13 @@ impl PathFollower {
     }
 }
 
-impl VelocityPlanner for PathFollower {
+impl world::PlannerInfo for PathFollower {
     fn name(&self) -> &str {
         "hindsight"
     }
+}
+
+impl VelocityPlanner for PathFollower {
     fn reset(&mut self, _initial: &Observation<'_>) {}
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand {
         if self.path.is_empty() {

@@ -313,11 +313,26 @@ fn depth(found: Found) -> usize {
     }
 }
 
-impl VelocityPlanner for SpaceTime {
+impl world::PlannerInfo for SpaceTime {
     fn name(&self) -> &str {
         "spacetime"
     }
 
+    fn ranges(&self) -> Ranges {
+        Ranges { fixed_reach: None, influence: self.config.margin }
+    }
+
+    fn flag_names(&self) -> &'static [FlagName] {
+        FLAG_NAMES
+    }
+
+    /// Its search keeps the robot's disc out of the obstacles' swept discs, to contact.
+    fn plans_to_contact(&self) -> bool {
+        true
+    }
+}
+
+impl VelocityPlanner for SpaceTime {
     fn reset(&mut self, initial: &Observation<'_>) {
         let c = self.config;
         let reach = initial.limits.v_max * c.horizon;
@@ -388,17 +403,13 @@ impl VelocityPlanner for SpaceTime {
         self.last = VelocityCommand { velocity, flags, twist: None };
         self.last
     }
+}
 
-    fn ranges(&self) -> Ranges {
-        Ranges { fixed_reach: None, influence: self.config.margin }
+impl world::PlannerConfig for SpaceTimeConfig {
+    fn validate(&self) -> Result<(), world::ConfigError> {
+        SpaceTimeConfig::validate(self)
     }
-
-    fn flag_names(&self) -> &'static [FlagName] {
-        FLAG_NAMES
-    }
-
-    /// Its search keeps the robot's disc out of the obstacles' swept discs, to contact.
-    fn plans_to_contact(&self) -> bool {
-        true
+    fn build(&self) -> Box<dyn world::Planner + Send> {
+        Box::new(world::VelocityControl::new(SpaceTime::new(*self)))
     }
 }

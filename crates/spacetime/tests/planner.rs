@@ -61,10 +61,13 @@ fn a_way_blocked_everywhere_is_flagged_doomed_before_the_contact() {
 /// The planner, with every velocity it commands written down.
 struct Recorded(SpaceTime, Vec<world::Vec2>);
 
-impl VelocityPlanner for Recorded {
+impl world::PlannerInfo for Recorded {
     fn name(&self) -> &str {
         self.0.name()
     }
+}
+
+impl VelocityPlanner for Recorded {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.0.reset(initial);
     }

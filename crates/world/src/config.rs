@@ -136,3 +136,49 @@ pub mod toggle {
         }
     }
 }
+
+/// What a harness needs of a planner's typed configuration: how to check it and build the
+/// planner. Each planner crate implements it for its own configuration, so that registering
+/// the planner (in the harness's registry) is one line.
+pub trait PlannerConfig:
+    serde::Serialize + serde::de::DeserializeOwned + Default + Clone + std::fmt::Debug + Send + Sync + 'static
+{
+    /// The profiles a label may name (`wilschut/as-printed`); the first is the default.
+    /// Empty: none.
+    const PROFILES: &'static [&'static str] = &[];
+
+    /// The profile a label's text names, with any alias the planner accepts (`printed` for
+    /// `as-printed`); `None` if it names none of [`PlannerConfig::PROFILES`].
+    #[must_use]
+    fn profile_named(text: &str) -> Option<&'static str> {
+        Self::PROFILES.iter().copied().find(|p| *p == text)
+    }
+
+    /// Checks every constant; the error names the field.
+    fn validate(&self) -> Result<(), ConfigError>;
+
+    /// A planner with this configuration.
+    fn build(&self) -> Box<dyn crate::Planner + Send>;
+
+    /// The profile this configuration runs (`-` for a planner without profiles).
+    fn profile(&self) -> &'static str {
+        "-"
+    }
+
+    /// The completion test the planner was written for.
+    fn completion(&self) -> crate::CompletionRule {
+        crate::CompletionRule::AfterStep
+    }
+}
+
+/// What a harness needs of a wrapper's typed configuration: a wrapper (global guidance, the
+/// safety filter) takes any planner and is a planner itself.
+pub trait WrapperConfig:
+    serde::Serialize + serde::de::DeserializeOwned + Default + Clone + std::fmt::Debug + Send + Sync + 'static
+{
+    /// Checks every constant; the error names the field.
+    fn validate(&self) -> Result<(), ConfigError>;
+
+    /// `inner` wrapped.
+    fn wrap(&self, inner: Box<dyn crate::Planner + Send>) -> Box<dyn crate::Planner + Send>;
+}

@@ -49,12 +49,14 @@ pub mod sensing;
 pub mod sim;
 pub mod velocity;
 
-pub use config::ConfigError;
+pub use config::{ConfigError, PlannerConfig, WrapperConfig};
 pub use drive::Twist;
 pub use field::Field;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
-pub use planner::{Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, Ranges};
+pub use planner::{
+    Command, CommandFlags, CompletionRule, FlagName, Marker, MarkerKind, Observation, Planner, PlannerInfo, Ranges,
+};
 pub use robot::{DiffDrive, Drive, RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
 pub use sensing::Sensing;

@@ -121,34 +121,37 @@ pub struct Marker {
     pub radius: Real,
 }
 
-/// A reactive planner. It keeps whatever state it needs (ghosts, penalty factors, logs)
-/// between steps; [`Planner::reset`] starts a new episode.
+/// What a planner says about itself beside its commands: its name, what to draw, the names
+/// of its flags. [`Planner`] and [`crate::VelocityPlanner`] share it.
 ///
-/// Implementations should not allocate in [`Planner::command`] once the first step has sized
-/// their buffers, and should cost O(obstacles) per step. Everything beyond `reset` and
-/// `command` has a default, so a planner of a few lines is complete.
-pub trait Planner {
+/// A wrapper (guidance, the safety filter, the velocity adapter) names the planner it wraps
+/// in [`PlannerInfo::inner`]; every other method then answers as the inner planner does
+/// unless the wrapper overrides it, so that nothing has to be forwarded by hand.
+pub trait PlannerInfo {
     /// The planner's name in tables, with its profile where it has one
     /// (`wilschut/corrected`).
     fn name(&self) -> &str;
 
-    /// Clears episode state and sizes buffers for the episode that starts at `initial`.
-    fn reset(&mut self, initial: &Observation<'_>);
-
-    /// The control force for this step.
-    fn command(&mut self, obs: &Observation<'_>) -> Command;
+    /// The planner this one wraps, whose answers the other methods give by default.
+    fn inner(&self) -> Option<&dyn PlannerInfo> {
+        None
+    }
 
     /// What to draw around obstacles.
     fn ranges(&self) -> Ranges {
-        Ranges::default()
+        self.inner().map_or_else(Ranges::default, PlannerInfo::ranges)
     }
 
     /// Calls `visit` for every ghost or virtual obstacle the planner holds now.
-    fn markers(&self, _visit: &mut dyn FnMut(Marker)) {}
+    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+        if let Some(inner) = self.inner() {
+            inner.markers(visit);
+        }
+    }
 
     /// The flags this planner sets, with their names.
     fn flag_names(&self) -> &'static [FlagName] {
-        &[]
+        self.inner().map_or(&[], PlannerInfo::flag_names)
     }
 
     /// Whether the planner plans motions right up to contact with the discs it sees (DWA's
@@ -157,19 +160,27 @@ pub trait Planner {
     /// the robot the planner sees by the filter's margin, so that its plans keep out of the
     /// band the filter forbids.
     fn plans_to_contact(&self) -> bool {
-        false
+        self.inner().is_some_and(PlannerInfo::plans_to_contact)
     }
 }
 
-impl<P: Planner + ?Sized> Planner for Box<P> {
+/// A reactive planner. It keeps whatever state it needs (ghosts, penalty factors, logs)
+/// between steps; [`Planner::reset`] starts a new episode.
+///
+/// Implementations should not allocate in [`Planner::command`] once the first step has sized
+/// their buffers, and should cost O(obstacles) per step. Everything of [`PlannerInfo`] but
+/// its `name` has a default, so a planner of a few lines is complete.
+pub trait Planner: PlannerInfo {
+    /// Clears episode state and sizes buffers for the episode that starts at `initial`.
+    fn reset(&mut self, initial: &Observation<'_>);
+
+    /// The control force for this step.
+    fn command(&mut self, obs: &Observation<'_>) -> Command;
+}
+
+impl<P: PlannerInfo + ?Sized> PlannerInfo for Box<P> {
     fn name(&self) -> &str {
         (**self).name()
-    }
-    fn reset(&mut self, initial: &Observation<'_>) {
-        (**self).reset(initial);
-    }
-    fn command(&mut self, obs: &Observation<'_>) -> Command {
-        (**self).command(obs)
     }
     fn ranges(&self) -> Ranges {
         (**self).ranges()
@@ -185,16 +196,41 @@ impl<P: Planner + ?Sized> Planner for Box<P> {
     }
 }
 
+impl<P: Planner + ?Sized> Planner for Box<P> {
+    fn reset(&mut self, initial: &Observation<'_>) {
+        (**self).reset(initial);
+    }
+    fn command(&mut self, obs: &Observation<'_>) -> Command {
+        (**self).command(obs)
+    }
+}
+
+/// [`StraightLine`] has nothing to configure.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StraightLineConfig {}
+
+impl crate::config::PlannerConfig for StraightLineConfig {
+    fn validate(&self) -> Result<(), crate::ConfigError> {
+        Ok(())
+    }
+    fn build(&self) -> Box<dyn Planner + Send> {
+        Box::new(StraightLine)
+    }
+}
+
 /// The simplest planner: full force straight at the target. It exercises the simulator and
 /// is the yardstick in tests; it avoids nothing.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct StraightLine;
 
-impl Planner for StraightLine {
+impl PlannerInfo for StraightLine {
     fn name(&self) -> &str {
         "straight-line"
     }
+}
 
+impl Planner for StraightLine {
     fn reset(&mut self, _initial: &Observation<'_>) {}
 
     fn command(&mut self, obs: &Observation<'_>) -> Command {

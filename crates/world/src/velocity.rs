@@ -20,7 +20,7 @@
 //! differences are the planners' own.
 
 use crate::math::{clamp_norm, Real, Vec2};
-use crate::planner::{Command, CommandFlags, FlagName, Marker, Observation, Planner, Ranges};
+use crate::planner::{Command, CommandFlags, Observation, Planner, PlannerInfo};
 use crate::robot::RobotParams;
 
 /// A planner's output for one step, at the velocity level.
@@ -35,27 +35,11 @@ pub struct VelocityCommand {
 }
 
 /// A planner that commands a velocity; see the module docs for how it reaches the robot.
-pub trait VelocityPlanner {
-    /// The planner's name in tables.
-    fn name(&self) -> &str;
+pub trait VelocityPlanner: PlannerInfo {
     /// Clears episode state for the episode that starts at `initial`.
     fn reset(&mut self, initial: &Observation<'_>);
     /// The velocity for this step.
     fn velocity(&mut self, obs: &Observation<'_>) -> VelocityCommand;
-    /// What to draw around obstacles.
-    fn ranges(&self) -> Ranges {
-        Ranges::default()
-    }
-    /// Calls `visit` for every circle the planner holds in its own model.
-    fn markers(&self, _visit: &mut dyn FnMut(Marker)) {}
-    /// The flags this planner sets, with their names.
-    fn flag_names(&self) -> &'static [FlagName] {
-        &[]
-    }
-    /// As [`Planner::plans_to_contact`].
-    fn plans_to_contact(&self) -> bool {
-        false
-    }
 }
 
 /// The force that takes the robot from `velocity` towards `wanted` over `time_constant`
@@ -109,10 +93,16 @@ impl<P> VelocityControl<P> {
     }
 }
 
-impl<P: VelocityPlanner> Planner for VelocityControl<P> {
+impl<P: VelocityPlanner> PlannerInfo for VelocityControl<P> {
     fn name(&self) -> &str {
         self.inner.name()
     }
+    fn inner(&self) -> Option<&dyn PlannerInfo> {
+        Some(&self.inner)
+    }
+}
+
+impl<P: VelocityPlanner> Planner for VelocityControl<P> {
     fn reset(&mut self, initial: &Observation<'_>) {
         self.inner.reset(initial);
     }
@@ -121,24 +111,55 @@ impl<P: VelocityPlanner> Planner for VelocityControl<P> {
         let tau = tracking_force(obs.limits, obs.robot.velocity, want.velocity, self.time_constant, obs.dt);
         Command { tau, flags: want.flags, twist: want.twist }
     }
-    fn ranges(&self) -> Ranges {
-        self.inner.ranges()
-    }
-    fn markers(&self, visit: &mut dyn FnMut(Marker)) {
-        self.inner.markers(visit);
-    }
-    fn flag_names(&self) -> &'static [FlagName] {
-        self.inner.flag_names()
-    }
-    fn plans_to_contact(&self) -> bool {
-        self.inner.plans_to_contact()
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::Mat2;
+    use crate::planner::{Marker, MarkerKind};
+
+    /// A velocity planner that says something of itself through every method.
+    struct Talkative;
+    impl PlannerInfo for Talkative {
+        fn name(&self) -> &str {
+            "talkative"
+        }
+        fn ranges(&self) -> crate::Ranges {
+            crate::Ranges { fixed_reach: Some(0.5), influence: 1.5 }
+        }
+        fn markers(&self, visit: &mut dyn FnMut(Marker)) {
+            visit(Marker { kind: MarkerKind::Ghost, position: Vec2::new(1.0, 2.0), radius: 0.5 });
+        }
+        fn flag_names(&self) -> &'static [crate::FlagName] {
+            &[(CommandFlags(1), "first")]
+        }
+        fn plans_to_contact(&self) -> bool {
+            true
+        }
+    }
+    impl VelocityPlanner for Talkative {
+        fn reset(&mut self, _: &Observation<'_>) {}
+        fn velocity(&mut self, _: &Observation<'_>) -> VelocityCommand {
+            VelocityCommand::default()
+        }
+    }
+
+    #[test]
+    fn the_adapter_answers_as_the_planner_it_wraps_without_forwarding_by_hand() {
+        let adapted = VelocityControl::new(Talkative);
+        assert_eq!(adapted.name(), "talkative");
+        assert_eq!(adapted.ranges(), Talkative.ranges());
+        assert_eq!(adapted.flag_names(), Talkative.flag_names());
+        assert!(adapted.plans_to_contact());
+        let mut seen = Vec::new();
+        adapted.markers(&mut |m| seen.push(m));
+        assert_eq!(seen.len(), 1);
+        assert_eq!(seen[0].position, Vec2::new(1.0, 2.0));
+        // And through a box, as the registry hands planners out.
+        let boxed: Box<dyn Planner + Send> = Box::new(adapted);
+        assert!(boxed.plans_to_contact() && boxed.flag_names().len() == 1);
+    }
 
     #[test]
     fn dead_beat_tracking_reaches_a_reachable_velocity_in_one_step() {

@@ -219,10 +219,13 @@ struct Follow<F: Fn(Real) -> (Vec2, Vec2)> {
     gain: Real,
 }
 
-impl<F: Fn(Real) -> (Vec2, Vec2)> Planner for Follow<F> {
+impl<F: Fn(Real) -> (Vec2, Vec2)> world::PlannerInfo for Follow<F> {
     fn name(&self) -> &str {
         "follow"
     }
+}
+
+impl<F: Fn(Real) -> (Vec2, Vec2)> Planner for Follow<F> {
     fn reset(&mut self, _: &Observation<'_>) {}
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         let point = obs.robot.position + drive::unit(obs.robot.heading) * self.look_ahead;
@@ -338,10 +341,13 @@ fn lidar_scenario(obstacles: Vec<ObstacleSpec>) -> Scenario {
 /// Records every obstacle it is given.
 struct Spy(Vec<ObstacleState>);
 
-impl Planner for Spy {
+impl world::PlannerInfo for Spy {
     fn name(&self) -> &str {
         "spy"
     }
+}
+
+impl Planner for Spy {
     fn reset(&mut self, obs: &Observation<'_>) {
         self.0.extend_from_slice(obs.obstacles);
     }

@@ -13,10 +13,13 @@ struct Recorder {
     calls: Vec<(u64, Real, Real)>,
 }
 
-impl Planner for Recorder {
+impl world::PlannerInfo for Recorder {
     fn name(&self) -> &str {
         "recorder"
     }
+}
+
+impl Planner for Recorder {
     fn reset(&mut self, _: &Observation<'_>) {}
     fn command(&mut self, obs: &Observation<'_>) -> Command {
         self.calls.push((obs.step, obs.time, obs.dt));

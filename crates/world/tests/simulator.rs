@@ -7,10 +7,13 @@ use world::{ObstacleSpec, Scenario, Vec2};
 
 /// Commands the same force at every step.
 struct Constant(Vec2);
-impl Planner for Constant {
+impl world::PlannerInfo for Constant {
     fn name(&self) -> &str {
         "constant"
     }
+}
+
+impl Planner for Constant {
     fn reset(&mut self, _: &Observation<'_>) {}
     fn command(&mut self, _: &Observation<'_>) -> Command {
         Command::force(self.0)

@@ -278,10 +278,13 @@ mod tests {
     #[test]
     fn the_ceiling_is_what_full_thrust_reaches_in_the_simulator() {
         struct Thrust;
-        impl world::Planner for Thrust {
+        impl world::PlannerInfo for Thrust {
             fn name(&self) -> &str {
                 "thrust"
             }
+        }
+
+        impl world::Planner for Thrust {
             fn reset(&mut self, _: &world::Observation<'_>) {}
             fn command(&mut self, obs: &world::Observation<'_>) -> world::Command {
                 let towards = obs.target.position - obs.robot.position;
