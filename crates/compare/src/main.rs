@@ -69,7 +69,7 @@ struct PlannersArgs {
 
 fn planners(args: &PlannersArgs) -> anyhow::Result<()> {
     let Some(label) = args.planner else {
-        for &id in PlannerId::ALL {
+        for id in PlannerId::all() {
             let profiles = id.profiles();
             let shown =
                 if profiles.is_empty() { String::new() } else { format!(" (profiles: {})", profiles.join(", ")) };
@@ -78,7 +78,7 @@ fn planners(args: &PlannersArgs) -> anyhow::Result<()> {
         return Ok(());
     };
     let settings = Settings::from_assignments(&args.settings).map_err(|e| input(format!("--set {e}")))?;
-    let blueprint = label.resolve(settings.overlays(label.id)).map_err(|e| input(format!("--set: {e}")))?;
+    let blueprint = harness::registry::Layers::new().with(&settings, "--set").resolve(label)?;
     println!("{}", serde_json::to_string_pretty(&blueprint.config())?);
     Ok(())
 }
@@ -415,7 +415,12 @@ fn run_blueprint(args: &RunArgs, scenario: &world::Scenario) -> anyhow::Result<(
         }
         None => args.planner,
     };
-    label.guided |= args.guided || args.planner.guided;
+    if args.guided {
+        label = label.with(harness::registry::WrapperId::GUIDED);
+    }
+    for w in args.planner.wrappers() {
+        label = label.with(w);
+    }
     let extra = Settings::from_assignments(&args.episode.settings).map_err(|e| input(format!("--set {e}")))?;
     let source = args.scenario.display().to_string();
     let blueprint = harness::registry::resolve_for_scenario(label, scenario, &source, &extra, "--set")?;

@@ -21,7 +21,9 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
 /// Reads and validates a scenario in either format.
 pub fn read_scenario(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
     let text = read_text(path)?;
-    Scenario::from_json_with(&text, limits).map_err(|e| input_in(path, e))
+    let scenario = Scenario::from_json_with(&text, limits).map_err(|e| input_in(path, e))?;
+    crate::registry::check_scenario_settings(&scenario, &path.display().to_string())?;
+    Ok(scenario)
 }
 
 /// Writes `bytes` to `path` so that a reader sees either the old file or the whole new one:

@@ -1,9 +1,10 @@
 //! The experiment harness: everything a study needs to run planners on scenarios, and
 //! nothing about any one study.
 //!
-//! - [`registry`]: planners by id ([`registry::PlannerId`]) and label
-//!   (`wilschut/as-printed`), their typed configurations, and [`registry::Blueprint`], a
-//!   checked configuration that builds planners;
+//! - [`registry`]: planners by id ([`registry::PlannerId`]), wrappers by suffix
+//!   ([`registry::WrapperId`]), labels (`wilschut/as-printed+guided`), the one stack of
+//!   settings ([`registry::Layers`]), and [`registry::Blueprint`], a checked configuration
+//!   that builds planners;
 //! - [`settings`]: settings as JSON overlays on a configuration, routed by planner id;
 //! - [`episode`]: one episode, run or recorded for figures;
 //! - [`executor`]: the parallel, deterministic runner of numbered [`executor::Jobs`];
@@ -13,7 +14,7 @@
 //!   codes.
 //!
 //! ```
-//! use harness::registry::{Blueprint, PlannerLabel};
+//! use harness::registry::{Blueprint, Layers, PlannerLabel};
 //! use harness::settings::Settings;
 //! use harness::episode::run_episode;
 //! use world::{ObstacleSpec, Outcome, Scenario, SimConfig, Trace};
@@ -23,7 +24,7 @@
 //! let settings = Settings::from_assignments(&["wilschut.escape.gain=1.5".into()]).unwrap();
 //! let (mut trace, mut ws) = (Trace::new(), MetricsWorkspace::new());
 //! for label in [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED] {
-//!     let blueprint: Blueprint = label.resolve(settings.overlays(label.id)).unwrap();
+//!     let blueprint: Blueprint = Layers::new().with(&settings, "--set").resolve(label).unwrap();
 //!     let mut planner = blueprint.build();
 //!     let sim = SimConfig { completion: blueprint.completion(), ..SimConfig::default() };
 //!     let (_, m) = run_episode(&scenario, &mut planner, sim, &mut trace, &mut ws);

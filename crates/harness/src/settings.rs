@@ -85,6 +85,11 @@ impl Settings {
         }
     }
 
+    /// Merges `overlay` into the settings for planner `id` alone.
+    pub fn set_for(&mut self, id: PlannerId, overlay: &Value) {
+        merge(self.by_planner.entry(id).or_insert_with(|| Value::Object(Map::new())), overlay);
+    }
+
     /// Reads `KEY=VALUE`.
     pub fn parse_assignment(text: &str) -> Result<(String, Value), String> {
         let (k, v) = text.split_once('=').ok_or_else(|| format!("{text:?}: expected KEY=VALUE"))?;
@@ -118,9 +123,7 @@ impl Settings {
             }
             // A planner id alone routes the whole object to it.
             match (PlannerId::parse(k), v) {
-                (Some(id), Value::Object(_)) => {
-                    merge(s.by_planner.entry(id).or_insert_with(|| Value::Object(Map::new())), v);
-                }
+                (Some(id), Value::Object(_)) => s.set_for(id, v),
                 _ => s.set(k, v.clone()),
             }
         }
@@ -175,9 +178,9 @@ mod tests {
         s.set("wilschut.escape.gain", json!(0.2));
         s.set("alpha_v", json!(0));
         s.set("mouton.ghosts", json!(false));
-        let w: Vec<&Value> = s.overlays(PlannerId::Wilschut).collect();
+        let w: Vec<&Value> = s.overlays(PlannerId::WILSCHUT).collect();
         assert_eq!(w, [&json!({"alpha_v": 0}), &json!({"escape": {"gain": 0.2}})]);
-        assert!(s.touches(PlannerId::StraightLine));
+        assert!(s.touches(PlannerId::STRAIGHT_LINE));
         assert_eq!(
             s.to_json(),
             json!({"alpha_v": 0, "mouton": {"ghosts": false}, "wilschut": {"escape": {"gain": 0.2}}})
@@ -189,7 +192,7 @@ mod tests {
         let a = Settings::from_json(&json!({"wilschut.escape.gain": 1, "wilschut": {"k": 0}})).unwrap();
         let b = Settings::from_json(&json!({"wilschut": {"escape": {"gain": 1}, "k": 0}})).unwrap();
         assert_eq!(a, b);
-        assert!(a.only_for(PlannerId::Wilschut) && !a.touches(PlannerId::Mouton));
+        assert!(a.only_for(PlannerId::WILSCHUT) && !a.touches(PlannerId::MOUTON));
         assert!(Settings::from_json(&json!({"a..b": 1})).is_err());
         assert!(Settings::from_json(&json!([1])).is_err());
     }

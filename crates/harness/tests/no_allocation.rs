@@ -4,7 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use harness::registry::PlannerLabel;
+use harness::registry::{PlannerLabel, WrapperId};
 use harness::settings::Settings;
 use world::{ObstacleSpec, Planner, Scenario, SimConfig, Simulator};
 
@@ -38,7 +38,14 @@ impl<P: Planner> world::PlannerInfo for Watched<P> {
     fn name(&self) -> &str {
         self.0.name()
     }
+    fn inner(&self) -> Option<&dyn world::PlannerInfo> {
+        Some(&self.0)
+    }
 }
+
+/// The registered planners that allocate in a step, each for a reason: ORCA, because
+/// `dodgy_2d` collects its constraints into a new vector on every query (see crates/orca).
+const ALLOCATING: &[&str] = &["orca"];
 
 impl<P: Planner> Planner for Watched<P> {
     fn reset(&mut self, initial: &world::Observation<'_>) {
@@ -51,6 +58,19 @@ impl<P: Planner> Planner for Watched<P> {
         self.1 += ALLOCATIONS.with(Cell::get) - before;
         COUNTING.with(|c| c.set(false));
         c
+    }
+}
+
+/// The planners excused from the test below do allocate, so that an excuse that has stopped
+/// being true is noticed.
+#[test]
+fn the_excused_planners_still_allocate() {
+    let scenario = Scenario::report("one", vec![ObstacleSpec::fixed(1.5, 1.45, 0.5)]);
+    for name in ALLOCATING {
+        let blueprint = PlannerLabel::parse(name).unwrap().resolve(std::iter::empty()).unwrap();
+        let mut planner = Watched(blueprint.build(), 0);
+        Simulator::run(&scenario, &mut planner, SimConfig::default(), &mut world::Trace::new());
+        assert!(planner.1 > 0, "{name} no longer allocates: take it out of ALLOCATING");
     }
 }
 
@@ -72,20 +92,12 @@ fn planner_steps_do_not_allocate() {
         ],
     );
     for s in [&scenario, &pocket] {
-        // ORCA is left out: `dodgy_2d` collects its constraints into a new vector on every
-        // query (see crates/orca). Guided planners allocate only when they replan; the
-        // second test below counts that.
-        for spec in [
-            PlannerLabel::MOUTON,
-            PlannerLabel::AS_PRINTED,
-            PlannerLabel::CORRECTED,
-            PlannerLabel::STRAIGHT_LINE,
-            PlannerLabel::DWA,
-            PlannerLabel::KHATIB,
-            PlannerLabel::KHATIB.safe(),
-            PlannerLabel::CORRECTED.safe(),
-            PlannerLabel::SPACETIME,
-        ] {
+        // Every registered planner, plain and behind the safety filter, but those that
+        // allocate per step for a stated reason (see `ALLOCATING`), which the test below
+        // holds to it. Guided planners allocate only when they replan; the last test counts
+        // that.
+        let plain = PlannerLabel::every().into_iter().filter(|l| !ALLOCATING.contains(&l.id.as_str()));
+        for spec in plain.flat_map(|l| [l, l.with(WrapperId::SAFE)]) {
             // Every option that keeps state between steps, on and off.
             for on in [false, true] {
                 let settings = Settings::from_json(&serde_json::json!({
@@ -131,7 +143,11 @@ fn guided_steps_allocate_only_when_they_replan() {
             ObstacleSpec::moving(4.0, 0.5, 0.0, 0.5, 0.2),
         ],
     );
-    for spec in [PlannerLabel::DWA.guided(), PlannerLabel::KHATIB.guided(), PlannerLabel::CORRECTED.guided()] {
+    for spec in [
+        PlannerLabel::DWA.with(WrapperId::GUIDED),
+        PlannerLabel::KHATIB.with(WrapperId::GUIDED),
+        PlannerLabel::CORRECTED.with(WrapperId::GUIDED),
+    ] {
         let blueprint = spec.resolve(std::iter::empty()).unwrap();
         let mut planner = Watched(blueprint.build(), 0);
         let mut allocating_steps = 0;

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use harness::registry::PlannerLabel;
+use harness::registry::{Layers, PlannerLabel, WrapperId};
 use perf::workload::{self, StepBench};
 use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
 use world::metrics::MetricsWorkspace;
@@ -12,14 +12,8 @@ use world::{Limits, Trace};
 
 fn steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
-    for spec in [
-        PlannerLabel::MOUTON,
-        PlannerLabel::AS_PRINTED,
-        PlannerLabel::CORRECTED,
-        PlannerLabel::DWA,
-        PlannerLabel::ORCA,
-        PlannerLabel::KHATIB,
-    ] {
+    // Every registered planner and profile but the trivial one.
+    for spec in PlannerLabel::every().into_iter().filter(|l| *l != PlannerLabel::STRAIGHT_LINE) {
         for n in [1usize, 10, 100, 300] {
             let mut bench = StepBench::new(spec, n);
             g.bench_with_input(BenchmarkId::new(spec.to_string(), n), &n, |b, _| b.iter(|| bench.run(1)));
@@ -32,7 +26,11 @@ fn steps(c: &mut Criterion) {
 /// 10 and 300 obstacles (the difference is the filter).
 fn safety(c: &mut Criterion) {
     let mut g = c.benchmark_group("safety");
-    for spec in [PlannerLabel::STRAIGHT_LINE, PlannerLabel::STRAIGHT_LINE.safe(), PlannerLabel::CORRECTED.safe()] {
+    for spec in [
+        PlannerLabel::STRAIGHT_LINE,
+        PlannerLabel::STRAIGHT_LINE.with(WrapperId::SAFE),
+        PlannerLabel::CORRECTED.with(WrapperId::SAFE),
+    ] {
         for n in [10usize, 300] {
             let mut bench = StepBench::new(spec, n);
             g.bench_with_input(BenchmarkId::new(spec.to_string(), n), &n, |b, _| b.iter(|| bench.run(1)));
@@ -84,8 +82,9 @@ fn spacetime(c: &mut Criterion) {
     let mut g = c.benchmark_group("spacetime");
     for (name, settings) in [("plan", serde_json::json!({})), ("plan-fine", serde_json::json!({ "cell": 0.05 }))] {
         // The world's own settings for the planner first, as `workload::blueprint_for` takes them.
-        let own = w.scenario.settings.get(PlannerLabel::SPACETIME.id.as_str());
-        let blueprint = PlannerLabel::SPACETIME.resolve(own.into_iter().chain([&settings])).expect("valid settings");
+        let label = PlannerLabel::SPACETIME;
+        let layers = Layers::new().scenario(&w.scenario, &w.scenario.name).expect("the world's settings name planners");
+        let blueprint = layers.with_overlay(label.id, &settings, "bench").resolve(label).expect("valid settings");
         let mut planner = blueprint.build();
         let mut sim = Simulator::new(&w.scenario, &mut *planner, SimConfig::default());
         for _ in 0..320 {

@@ -5,7 +5,7 @@
 
 use harness::episode::run_episode;
 use harness::random_fields::RandomFields;
-use harness::registry::{Blueprint, PlannerLabel};
+use harness::registry::{Blueprint, Layers, PlannerLabel};
 use world::metrics::MetricsWorkspace;
 use world::{Observation, ObstacleSpec, Planner, Scenario, SimConfig, Simulator, Trace, Vec2};
 
@@ -42,7 +42,8 @@ pub fn crowded_scenario(n: usize) -> Scenario {
 /// harness does for every job of a study.
 #[must_use]
 pub fn blueprint_for(scenario: &Scenario, label: PlannerLabel) -> Blueprint {
-    label.resolve(scenario.settings.get(label.id.as_str())).expect("the bundled settings are valid")
+    let layers = Layers::new().scenario(scenario, &scenario.name).expect("the bundled settings name planners");
+    layers.resolve(label).expect("the bundled settings are valid")
 }
 
 /// A planner of `blueprint`, and the simulator's options for it.

@@ -31,7 +31,7 @@
 use std::path::{Path, PathBuf};
 
 use harness::error::input;
-use harness::registry::{Blueprint, PlannerLabel};
+use harness::registry::{Blueprint, Layers, PlannerLabel};
 use harness::settings::Settings;
 use serde::Deserialize;
 use serde_json::Value;
@@ -107,9 +107,7 @@ impl Entrant {
 
     /// The entrant's checked configuration.
     pub fn blueprint(&self) -> anyhow::Result<Blueprint> {
-        self.planner
-            .resolve(self.settings.overlays(self.planner.id))
-            .map_err(|e| input(format!("entrant {}: {e}", self.label())))
+        Layers::new().with(&self.settings, format!("entrant {}", self.label())).resolve(self.planner)
     }
 }
 

@@ -230,7 +230,7 @@ pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
         t.push(vec![
             Cell::text(e.planner.to_string()),
             Cell::text(e.variant.clone()),
-            Cell::text(if e.planner.guided { "global path" } else { "reactive" }),
+            Cell::text(if e.planner.has(harness::registry::WrapperId::GUIDED) { "global path" } else { "reactive" }),
             Cell::Int(mine.len() as u64),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Reached) / n, 3),
             Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Collided) / n, 3),

@@ -16,7 +16,7 @@ use std::path::Path;
 use harness::episode::Recording;
 use harness::error::input;
 use harness::executor::{self, Episode, Job, Jobs};
-use harness::registry::{Blueprint, PlannerLabel};
+use harness::registry::{Blueprint, Layers, PlannerId, PlannerLabel};
 use serde::Deserialize;
 use serde_json::Value;
 use world::metrics::Metrics;
@@ -113,8 +113,24 @@ impl RowKey {
     /// rows the claims are about.
     #[must_use]
     pub fn is_report(&self) -> bool {
-        self.planner.is_report()
+        is_report(&self.planner)
     }
+}
+
+/// The scenario's own settings for `label` as the first layer, its errors named by `source`
+/// (the bundled scenarios are generated, so a bad setting there is the study's).
+fn own_layer<'a>(scenario: &'a Scenario, label: PlannerLabel, source: &'a str) -> Layers<'a> {
+    match scenario.settings.get(label.id.as_str()) {
+        Some(own) => Layers::new().with_overlay(label.id, own, source),
+        None => Layers::new(),
+    }
+}
+
+/// Whether `label` is one of the report's planners as it wrote them: Mouton's or Wilschut's,
+/// without any wrapper.
+#[must_use]
+pub fn is_report(label: &PlannerLabel) -> bool {
+    [PlannerId::MOUTON, PlannerId::WILSCHUT].contains(&label.id) && !label.is_wrapped()
 }
 
 /// One row of the chapter 8 table.
@@ -237,9 +253,8 @@ impl Study {
     fn plan_others(&mut self, e: &ExperimentSpec, others: &[PlannerLabel]) -> anyhow::Result<()> {
         let index = self.scenarios.len() - 1;
         for label in others {
-            let own = self.scenarios[index].settings.get(label.id.as_str());
-            let planner =
-                label.resolve(own).map_err(|err| input(format!("others: {label} on {}: {err}", e.scenario)))?;
+            let source = format!("others: {label} on {}", e.scenario);
+            let planner = own_layer(&self.scenarios[index], *label, &source).resolve(*label)?;
             let key =
                 RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: "-".into(), planner: *label };
             self.rows.push(Planned { key, title: e.title.clone(), scenario: index, planner, sim: self.sims[index] });
@@ -268,11 +283,12 @@ impl Study {
                     }
                     name = "-".into();
                 }
-                let scenario = &self.scenarios[index];
-                let own = scenario.settings.get(label.id.as_str());
-                let planner = label
-                    .resolve(own.into_iter().chain(settings[v].overlays(label.id)).chain(overlay))
-                    .map_err(|err| input(format!("{variants}[{v}] ({}) for {label}: {err}", variant.label)))?;
+                let source = format!("{variants}[{v}] ({}) for {label}", variant.label);
+                let mut layers = own_layer(&self.scenarios[index], *label, &source).with(&settings[v], &source);
+                if let Some(o) = overlay {
+                    layers = layers.with_overlay(label.id, o, &source);
+                }
+                let planner = layers.resolve_together(*label).map_err(input)?;
                 let key =
                     RowKey { experiment: e.id.clone(), scenario: e.scenario.clone(), variant: name, planner: *label };
                 let sim = self.sims[index];

@@ -108,7 +108,7 @@ pub fn others_table(rows: &[Row]) -> Table {
         }
     }
     // The report's planners first.
-    labels.sort_by_key(|l| !l.is_report());
+    labels.sort_by_key(|l| !super::is_report(l));
     for label in labels {
         let mut seen: Vec<(&str, &str)> = Vec::new();
         let mine: Vec<&Row> = rows

@@ -12,7 +12,7 @@ use std::path::Path;
 
 use harness::error::input;
 use harness::executor;
-use harness::registry::PlannerLabel;
+use harness::registry::{Layers, PlannerLabel};
 use serde::Deserialize;
 use serde_json::Value;
 
@@ -99,7 +99,7 @@ pub(crate) fn check(spec: &ReadingsSpec) -> anyhow::Result<PlannerLabel> {
                 },
                 &[0],
             );
-            label.resolve([&one]).map_err(|e| input(format!("{at}.values[{i}]: {e}")))?;
+            Layers::new().with_overlay(label.id, &one, format!("{at}.values[{i}]")).resolve(label)?;
         }
     }
     Ok(label)

@@ -9,7 +9,7 @@ use harness::error::{input, input_in, is_input_error};
 use harness::executor::{Job, Jobs};
 use harness::io;
 use harness::random_fields::RandomFields;
-use harness::registry::{Blueprint, PlannerLabel};
+use harness::registry::{Blueprint, Layers, PlannerLabel};
 use harness::rng::SplitMix64;
 use harness::settings::Settings;
 use serde_json::Value;
@@ -290,12 +290,12 @@ impl Sweep {
         let planner_axes: Vec<usize> =
             self.axes.iter().enumerate().filter(|(_, a)| matches!(a.target, Target::Planner)).map(|(i, _)| i).collect();
         for p in &self.planners {
-            p.resolve(self.fixed.overlays(p.id)).map_err(|e| input(format!("field `settings`: {e}")))?;
+            Layers::new().with(&self.fixed, "field `settings`").resolve(*p)?;
             for &i in &planner_axes {
                 for v in &self.axes[i].values {
                     let mut one = self.fixed.clone();
                     one.set(&self.axes[i].key, v.value.clone());
-                    p.resolve(one.overlays(p.id)).map_err(|e| input(format!("field `axes[{i}]`: {e}")))?;
+                    Layers::new().with(one, format!("field `axes[{i}]`")).resolve(*p)?;
                 }
             }
         }
@@ -356,8 +356,13 @@ impl Sweep {
                 settings.set(&a.key, a.values[*d].value.clone());
             }
         }
-        let own = scenario.and_then(|s| s.settings.get(label.id.as_str()));
-        label.resolve(own.into_iter().chain(settings.overlays(label.id))).map_err(|e| input(e.to_string()))
+        // The settings were each checked alone when the sweep was read; the scenario's own
+        // settings come first, as everywhere.
+        let layers = match scenario {
+            Some(s) => Layers::new().scenario(s, "")?,
+            None => Layers::new(),
+        };
+        layers.with(settings, "").resolve_together(label).map_err(input)
     }
 
     /// Every scenario, and every variant the scenario axes make of it, must be valid.
