@@ -1,12 +1,12 @@
 //! `run`: one episode, recorded, as numpy columns; the registry's planners and their settings.
 
 use harness::episode::{record_episode, Recording};
-use harness::registry::{resolve_for_scenario, Blueprint, PlannerId, PlannerLabel};
+use harness::registry::{resolve_for_scenario, Blueprint, PlannerId, PlannerLabel, WrapperId};
 use harness::settings::Settings;
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList, PyString, PyTuple};
-use reports::columns::MetricRow;
+use reports::columns::{MetricRow, TraceKind, Value, METRIC_KEYS, TRACE_COLUMNS};
 use world::SimConfig;
 
 use crate::scenario::PyScenario;
@@ -20,8 +20,12 @@ pub(crate) fn label(planner: &str, profile: Option<&str>, guided: bool, safe: bo
         let amended = PlannerLabel::parse(&format!("{}/{p}", label.id)).map_err(|m| bad(format!("profile: {m}")))?;
         label.profile = amended.profile;
     }
-    label.guided |= guided;
-    label.safe |= safe;
+    // The keywords name wrappers by their suffixes; a label may name any registered one.
+    for (suffix, wanted) in [("guided", guided), ("safe", safe)] {
+        if let Some(w) = WrapperId::parse(suffix).filter(|_| wanted) {
+            label = label.with(w);
+        }
+    }
     Ok(label)
 }
 
@@ -78,9 +82,7 @@ pub(crate) fn settings(dict: Option<&Bound<'_, PyDict>>, kwargs: Option<&Bound<'
 
 /// The checked configuration of `label` with `extra` over the defaults (no scenario).
 pub(crate) fn blueprint(label: PlannerLabel, extra: &Settings) -> PyResult<Blueprint> {
-    label
-        .resolve(extra.overlays(label.id))
-        .map_err(|e| to_py(&harness::error::input(format!("settings: {e}")), Kind::Settings))
+    harness::registry::Layers::new().with(extra, "settings").resolve(label).map_err(|e| to_py(&e, Kind::Settings))
 }
 
 /// A recorded episode; the Python `Episode` reads its columns and metrics once.
@@ -99,20 +101,15 @@ fn metrics_dict<'py>(py: Python<'py>, rec: &Recording) -> PyResult<Bound<'py, Py
     let d = PyDict::new(py);
     let row = MetricRow::from(&rec.metrics);
     let m = &rec.metrics;
-    d.set_item("outcome", row.outcome.as_str())?;
-    d.set_item("reached", row.reached)?;
-    d.set_item("collided", row.collided)?;
-    d.set_item("completion_time", row.completion_time)?;
-    d.set_item("steps", row.steps)?;
-    d.set_item("path_length", row.path_length)?;
-    d.set_item("average_speed", row.average_speed)?;
-    d.set_item("min_clearance", row.min_clearance)?;
-    d.set_item("ldlj", row.ldlj)?;
-    d.set_item("sparc", row.sparc)?;
-    d.set_item("speed_peaks", row.speed_peaks)?;
-    d.set_item("acceleration_reversals", row.acceleration_reversals)?;
-    d.set_item("time_outside", row.time_outside)?;
-    d.set_item("infeasible_safety_steps", row.infeasible_steps)?;
+    // The tables' columns, under their Python keys; then what only the episode has.
+    for (key, value) in METRIC_KEYS.iter().zip(row.values()) {
+        match value {
+            Value::Text(t) => d.set_item(key, t)?,
+            Value::Flag(b) => d.set_item(key, b)?,
+            Value::Count(i) => d.set_item(key, i)?,
+            Value::Real(x) => d.set_item(key, x)?,
+        }
+    }
     d.set_item("final_distance", m.final_distance)?;
     d.set_item("mean_abs_acceleration", m.mean_abs_acceleration)?;
     d.set_item("rms_jerk", m.rms_jerk)?;
@@ -129,21 +126,21 @@ impl PyEpisodeData {
     fn columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = &self.recording.trace.records;
         let d = PyDict::new(py);
-        let col = |f: &dyn Fn(&world::StepRecord) -> f64| -> Vec<f64> { r.iter().map(f).collect() };
-        d.set_item("step", PyArray1::from_vec(py, r.iter().map(|s| s.step).collect::<Vec<u64>>()))?;
-        d.set_item("t", PyArray1::from_vec(py, col(&|s| s.t)))?;
-        d.set_item("x", PyArray1::from_vec(py, col(&|s| s.position.x)))?;
-        d.set_item("y", PyArray1::from_vec(py, col(&|s| s.position.y)))?;
-        d.set_item("vx", PyArray1::from_vec(py, col(&|s| s.velocity.x)))?;
-        d.set_item("vy", PyArray1::from_vec(py, col(&|s| s.velocity.y)))?;
-        d.set_item("ax", PyArray1::from_vec(py, col(&|s| s.acceleration.x)))?;
-        d.set_item("ay", PyArray1::from_vec(py, col(&|s| s.acceleration.y)))?;
-        d.set_item("tau_x", PyArray1::from_vec(py, col(&|s| s.tau.x)))?;
-        d.set_item("tau_y", PyArray1::from_vec(py, col(&|s| s.tau.y)))?;
-        d.set_item("speed", PyArray1::from_vec(py, col(&|s| s.velocity.norm())))?;
-        d.set_item("distance_to_target", PyArray1::from_vec(py, col(&|s| s.distance_to_target)))?;
-        d.set_item("clearance", PyArray1::from_vec(py, col(&|s| s.clearance.unwrap_or(f64::NAN))))?;
-        d.set_item("flags", PyArray1::from_vec(py, r.iter().map(|s| s.flags.0).collect::<Vec<u8>>()))?;
+        for c in TRACE_COLUMNS {
+            let values = r.iter().map(|s| (c.value)(s));
+            // Counts and bits are whole numbers, as `compare run --trace` writes them.
+            match c.kind {
+                TraceKind::Count => {
+                    d.set_item(c.name, PyArray1::from_vec(py, values.map(|v| v.unwrap_or(0.0) as u64).collect()))?
+                }
+                TraceKind::Bits => {
+                    d.set_item(c.name, PyArray1::from_vec(py, values.map(|v| v.unwrap_or(0.0) as u8).collect()))?
+                }
+                TraceKind::Real => {
+                    d.set_item(c.name, PyArray1::from_vec(py, values.map(|v| v.unwrap_or(f64::NAN)).collect()))?
+                }
+            }
+        }
         Ok(d)
     }
 
@@ -304,10 +301,16 @@ pub fn replay(
     Ok(html.len())
 }
 
+/// The trace's columns, in order: what `Episode.COLUMNS` lists.
+#[pyfunction]
+pub fn trace_columns() -> Vec<&'static str> {
+    TRACE_COLUMNS.iter().map(|c| c.name).collect()
+}
+
 /// Every registered planner: `(id, profiles)`.
 #[pyfunction]
 pub fn planners() -> Vec<(&'static str, Vec<&'static str>)> {
-    PlannerId::ALL.iter().map(|id| (id.as_str(), id.profiles().to_vec())).collect()
+    PlannerId::all().iter().map(|id| (id.as_str(), id.profiles().to_vec())).collect()
 }
 
 /// A planner's configuration with `settings` applied, as JSON: what `compare planners ID

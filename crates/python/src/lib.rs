@@ -89,6 +89,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<stepping::PyCommand>()?;
     m.add_function(wrap_pyfunction!(episode::run, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planners, m)?)?;
+    m.add_function(wrap_pyfunction!(episode::trace_columns, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planner_config, m)?)?;
     m.add_function(wrap_pyfunction!(episode::replay, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;

@@ -63,15 +63,16 @@ impl PyScenario {
         max_obstacles: Option<usize>,
         max_steps_limit: Option<u64>,
     ) -> PyResult<Self> {
-        Scenario::from_json_with(text, &limits(max_obstacles, max_steps_limit))
-            .map(|s| PyScenario::new(s, source.map(str::to_string)))
-            .map_err(|e| {
-                let e = match source {
-                    Some(s) => harness::error::input(format!("{s}: {e}")),
-                    None => harness::error::input(e.to_string()),
-                };
-                to_py(&with_hint(e), Kind::Scenario)
-            })
+        let scenario = Scenario::from_json_with(text, &limits(max_obstacles, max_steps_limit)).map_err(|e| {
+            let e = match source {
+                Some(s) => harness::error::input(format!("{s}: {e}")),
+                None => harness::error::input(e.to_string()),
+            };
+            to_py(&with_hint(e), Kind::Scenario)
+        })?;
+        harness::registry::check_scenario_settings(&scenario, source.unwrap_or(""))
+            .map_err(|e| to_py(&e, Kind::Scenario))?;
+        Ok(PyScenario::new(scenario, source.map(str::to_string)))
     }
 
     /// A scenario from a dict of the project's JSON format (or the appendix style), checked

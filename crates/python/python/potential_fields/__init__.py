@@ -166,24 +166,9 @@ class Episode:
     (NaN where there is no obstacle) and ``flags`` (the planner's bits; :attr:`flag_names`).
     """
 
-    COLUMNS = (
-        "step", "t", "x", "y", "vx", "vy", "ax", "ay", "tau_x", "tau_y",
-        "speed", "distance_to_target", "clearance", "flags",
-    )
-    step: np.ndarray
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    ax: np.ndarray
-    ay: np.ndarray
-    tau_x: np.ndarray
-    tau_y: np.ndarray
-    speed: np.ndarray
-    distance_to_target: np.ndarray
-    clearance: np.ndarray
-    flags: np.ndarray
+    #: The trace's columns, in order, as the Rust side lists them (one list for the CSV trace
+    #: and these arrays); each is an attribute, a read-only numpy array.
+    COLUMNS = tuple(_core.trace_columns())
 
     def __init__(self, data: "_core.EpisodeData") -> None:
         self._data = data
