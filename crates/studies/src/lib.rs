@@ -31,3 +31,8 @@ pub use spec::read_json;
 #[doc = include_str!("../../../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+/// The book's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../../../docs/scenarios-and-planners.md")]
+#[cfg(doctest)]
+pub struct BookDoctests;
