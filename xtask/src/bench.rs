@@ -250,14 +250,18 @@ pub(crate) fn bench_steps(md: &mut String) -> anyhow::Result<()> {
         &std::fs::read_to_string(root().join("results/perf-baseline.json")).unwrap_or_else(|_| "[]".into()),
     )
     .unwrap_or_default();
-    for (label, dir, target10, target300) in [
-        ("wilschut/corrected", "wilschut_corrected", Some(150.0), Some(3000.0)),
-        ("wilschut/as-printed", "wilschut_as-printed", Some(300.0), None),
-        ("mouton", "mouton", Some(300.0), None),
-        ("dwa", "dwa", None, None),
-        ("orca", "orca", None, None),
-        ("khatib", "khatib", None, None),
-    ] {
+    // The targets of the report's planners, ns at 10 and 300 obstacles; the other planners
+    // are held to their published figures (below).
+    let targets = [
+        ("wilschut/corrected", Some(150.0), Some(3000.0)),
+        ("wilschut/as-printed", Some(300.0), None),
+        ("mouton", Some(300.0), None),
+    ];
+    for label in perf::perfcount::gated_planners() {
+        let label = label.as_str();
+        let dir = label.replace('/', "_");
+        let (target10, target300) =
+            targets.iter().find(|(l, _, _)| *l == label).map_or((None, None), |(_, a, b)| (*a, *b));
         let t: Vec<Option<f64>> =
             [1, 10, 100, 300].iter().map(|n| criterion_median(&format!("step/{dir}/{n}"))).collect();
         let cell = |x: Option<f64>| {
@@ -286,7 +290,7 @@ pub(crate) fn bench_steps(md: &mut String) -> anyhow::Result<()> {
         )?;
     }
     writeln!(md, "\nInstructions per step (callgrind; the linearity test fits these):\n\n| planner | 1 | 10 | 100 | 300 | per added obstacle (100 → 300) |\n|---|---:|---:|---:|---:|---:|")?;
-    for label in ["wilschut/corrected", "wilschut/as-printed", "mouton", "dwa", "orca", "khatib"] {
+    for label in perf::perfcount::gated_planners() {
         let ins: Vec<Option<f64>> = [1, 10, 100, 300]
             .iter()
             .map(|n| baseline.iter().find(|m| m.name == format!("step/{label}/{n}")).map(|m| m.instructions_per_unit))

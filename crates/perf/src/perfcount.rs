@@ -37,16 +37,34 @@ pub struct Measurement {
 /// The obstacle counts of the step benchmarks.
 pub const STEP_OBSTACLES: [usize; 4] = [1, 10, 100, 300];
 
+/// The registered planners whose step is not gated here, each with its reason.
+pub const STEP_EXEMPT: &[(&str, &str)] = &[
+    ("straight-line", "it computes one direction and avoids nothing"),
+    ("spacetime", "a search over the cells round the robot: its step costs O(cells), not O(obstacles); criterion's spacetime group measures it"),
+];
+
+/// Every registered planner and profile whose step the gate counts: the registry's, less
+/// [`STEP_EXEMPT`], so that a new planner is gated from its first commit.
+#[must_use]
+pub fn gated_planners() -> Vec<String> {
+    harness::registry::PlannerLabel::every()
+        .iter()
+        .map(ToString::to_string)
+        .filter(|p| !STEP_EXEMPT.iter().any(|(e, _)| e == p))
+        .collect()
+}
+
 /// The gated workloads; `scenarios` is the folder of the bundled scenarios.
 #[must_use]
 pub fn benches(scenarios: &Path) -> Vec<Bench> {
+    // The report's planners run whole episodes too.
     let planners = ["mouton", "wilschut/as-printed", "wilschut/corrected"];
     let mut out = Vec::new();
-    for p in planners.into_iter().chain(["dwa", "orca", "khatib"]) {
+    for p in gated_planners() {
         for n in STEP_OBSTACLES {
             out.push(Bench {
                 name: format!("step/{p}/{n}"),
-                args: vec!["step".into(), p.into(), n.to_string()],
+                args: vec!["step".into(), p.clone(), n.to_string()],
                 small: 50,
                 large: 550,
                 unit: "step",

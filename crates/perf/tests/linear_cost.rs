@@ -14,7 +14,7 @@ fn step_cost_is_linear_in_the_obstacle_count() {
     }
     let exe = Path::new(env!("CARGO_BIN_EXE_perf-workload"));
     let benches = perfcount::benches(Path::new(env!("CARGO_MANIFEST_DIR")));
-    for planner in ["mouton", "wilschut/as-printed", "wilschut/corrected", "dwa", "orca", "khatib"] {
+    for planner in perfcount::gated_planners() {
         let mut points = Vec::new();
         for n in STEP_OBSTACLES {
             let b = benches.iter().find(|b| b.name == format!("step/{planner}/{n}")).expect("bench");
