@@ -128,6 +128,7 @@ fn cases() -> Vec<Case> {
         scenario_case("negative robot radius", edit(|v| v["robot"]["radius"] = (-0.1).into()), &["scenario.json", "`robot.radius`", "zero or positive"]),
         scenario_case("dt longer than the episode", edit(|v| v["time_limit"] = 0.01.into()), &["scenario.json", "`time_limit`", "shorter than one step"]),
         scenario_case("robot starts inside an obstacle", edit(|v| v["robot"]["position"] = serde_json::json!([1.5, 1.4])), &["scenario.json", "`robot.position`", "starts inside obstacles[0]"]),
+        scenario_case("settings for no planner", edit(|v| v["settings"] = serde_json::json!({"wilschutt": {"zeta": 1}})), &["scenario.json", "field `settings.wilschutt`", "no planner is named `wilschutt`"]),
         scenario_case("target inside an obstacle", edit(|v| v["target"]["position"] = serde_json::json!([1.6, 1.5])), &["scenario.json", "`target.position`", "inside obstacles[0]"]),
         scenario_case("start and target overlap", edit(|v| v["target"]["position"] = serde_json::json!([0.05, 0.05])), &["scenario.json", "`target.position`", "completion tolerance"]),
         scenario_case("field of zero area", edit(|v| v["field"]["top"] = 0.into()), &["scenario.json", "`field.top`", "no area"]),

@@ -32,6 +32,7 @@ mod builtin;
 mod error;
 mod label;
 mod layers;
+mod read;
 mod table;
 
 pub use blueprint::Blueprint;
