@@ -138,7 +138,7 @@ impl PositionLog {
             return;
         }
         self.pushes += 1;
-        if (self.pushes - 1) % self.stride != 0 {
+        if !(self.pushes - 1).is_multiple_of(self.stride) {
             return;
         }
         self.ring[self.next] = p;

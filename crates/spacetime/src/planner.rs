@@ -356,7 +356,7 @@ impl VelocityPlanner for SpaceTime {
         if let Some(r) = &mut self.replay {
             r.observe(obs.obstacles);
         }
-        if obs.step % u64::from(self.config.replan_every) != 0 {
+        if !obs.step.is_multiple_of(u64::from(self.config.replan_every)) {
             return self.last;
         }
         // Watching ends early once every obstacle is replayed.

@@ -138,7 +138,7 @@ impl Replay {
                     self.lags[i] = None;
                 }
             }
-            if self.lags[i].is_none() && now % search_period == 0 {
+            if self.lags[i].is_none() && now.is_multiple_of(search_period) {
                 self.lags[i] = self.search(i, o, now);
             }
         }

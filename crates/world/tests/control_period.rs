@@ -91,7 +91,7 @@ fn the_lidar_scans_only_when_the_planner_steps() {
     let mut scanned_from = sim.robot().position;
     for _ in 0..20 {
         sim.step(&mut planner);
-        if sim.steps() % 4 == 0 {
+        if sim.steps().is_multiple_of(4) {
             scanned_from = sim.robot().position;
         }
         let scan = sim.sensor().expect("a lidar").scan();
