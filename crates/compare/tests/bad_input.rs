@@ -377,6 +377,100 @@ fn condition_cases() -> Vec<Case> {
     ]
 }
 
+/// Benchmark files with values the loaders must refuse: each case a small file of its own.
+fn benchmark_file_cases() -> Vec<Case> {
+    let paths = |t: &str| format!("world,path_length_m,optimal_time_s\n1,12.4312,{t}\n");
+    // The file not under test is the vendored one.
+    let reference = |f: &str| root().join("reference/benchmarks/barn").join(f).display().to_string();
+    let barn = |title: &'static str, worlds: &str, paths: String, expect: &'static [&'static str]| {
+        let (file, body, circles, optimal) = if worlds.is_empty() {
+            ("paths.csv", paths, reference("barn_circles.csv"), "{file}".to_string())
+        } else {
+            ("circles.csv", worlds.to_string(), "{file}".to_string(), reference("barn_optimal_paths.csv"))
+        };
+        let entrants = root().join("bench-scenarios/studies/barn_entrants.json").display().to_string();
+        let mut args: Vec<String> =
+            ["barn", "--entrants", &entrants, "--planner", "dwa", "--condition", "ideal"].map(String::from).to_vec();
+        args.extend(["--worlds".into(), circles, "--paths".into(), optimal]);
+        args.extend(["--out", "{dir}/out", "--quiet"].map(String::from));
+        Case { title, file: Some((file, body)), args, expect }
+    };
+    let entrants = root().join("bench-scenarios/studies/dynabarn_entrants.json").display().to_string();
+    let dynabarn = |title: &'static str, rows: &str, expect: &'static [&'static str]| Case {
+        title,
+        file: Some(("keyframes.csv", format!("world,obstacle,plugin,r,duration_s,t,x,y\n{rows}"))),
+        args: [
+            "dynabarn",
+            "--entrants",
+            entrants.as_str(),
+            "--keyframes",
+            "{file}",
+            "--planner",
+            "dwa",
+            "--condition",
+            "ideal",
+            "--out",
+            "{dir}/out",
+            "--quiet",
+        ]
+        .map(String::from)
+        .to_vec(),
+        expect,
+    };
+    let good = "1,0,a.so,0.5,40,0.0,7.98,-10.0\n1,0,a.so,0.5,40,5.0,5.56,-5.8\n";
+    vec![
+        barn(
+            "negative optimal time",
+            "",
+            paths("-6.2"),
+            &["paths.csv", "line 2", "`optimal_time_s` must be positive, got -6.2"],
+        ),
+        barn("zero optimal time", "", paths("0"), &["paths.csv", "line 2", "`optimal_time_s` must be positive, got 0"]),
+        barn(
+            "negative path length",
+            "",
+            "world,path_length_m,optimal_time_s\n1,-1,6.2\n".into(),
+            &["paths.csv", "line 2", "`path_length_m` must be positive, got -1"],
+        ),
+        barn(
+            "zero cylinder radius",
+            "world,x,y,r\n1,-2.0,7.0,0\n",
+            String::new(),
+            &["circles.csv", "line 2", "`r` must be positive, got 0"],
+        ),
+        dynabarn(
+            "two keyframes at one instant",
+            &format!("{good}1,0,a.so,0.5,40,5.0,6.0,-5.0\n"),
+            &[
+                "keyframes.csv",
+                "line 4",
+                "column `t`",
+                "obstacle 0 of world 1 has a keyframe at t = 5 s on line 3 already",
+            ],
+        ),
+        dynabarn(
+            "zero loop period",
+            "1,0,a.so,0.5,0,0.0,7.98,-10.0\n",
+            &["keyframes.csv", "line 2", "`duration_s` must be positive, got 0"],
+        ),
+        dynabarn(
+            "negative obstacle radius",
+            "1,0,a.so,-0.5,40,0.0,7.98,-10.0\n",
+            &["keyframes.csv", "line 2", "`r` must be positive, got -0.5"],
+        ),
+        dynabarn(
+            "keyframe past the loop",
+            &format!("{good}1,0,a.so,0.5,40,41.0,6.0,-5.0\n"),
+            &["keyframes.csv", "line 4", "`t` must lie in [0, duration_s = 40], got 41"],
+        ),
+        dynabarn(
+            "one obstacle with two periods",
+            "1,0,a.so,0.5,40,0.0,7.98,-10.0\n1,0,a.so,0.5,30,5.0,5.56,-5.8\n",
+            &["keyframes.csv", "line 3", "obstacle 0 of world 1 has r = 0.5 and duration_s = 40 on an earlier line"],
+        ),
+    ]
+}
+
 fn planner_setting_cases() -> Vec<Case> {
     vec![
         Case {
@@ -451,6 +545,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
         .chain(planner_setting_cases())
         .chain(condition_cases())
         .chain(replay_cases())
+        .chain(benchmark_file_cases())
         .collect();
     assert!(all.len() >= 25, "the catalogue has {} cases", all.len());
     let mut catalogue = Vec::new();

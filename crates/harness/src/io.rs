@@ -20,10 +20,16 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
 
 /// Reads and validates a scenario in either format.
 pub fn read_scenario(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
-    let text = read_text(path)?;
-    let scenario = Scenario::from_json_with(&text, limits).map_err(|e| input_in(path, e))?;
+    let scenario = read_scenario_unchecked(path, limits)?;
     crate::registry::check_scenario_settings(&scenario, &path.display().to_string())?;
     Ok(scenario)
+}
+
+/// [`read_scenario`] without the check that its `settings` name registered planners, for a
+/// caller that reports that check apart (Python raises a `SettingsError` for it).
+pub fn read_scenario_unchecked(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
+    let text = read_text(path)?;
+    Scenario::from_json_with(&text, limits).map_err(|e| input_in(path, e))
 }
 
 /// Writes `bytes` to `path` so that a reader sees either the old file or the whole new one:

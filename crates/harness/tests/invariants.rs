@@ -6,8 +6,10 @@ use harness::registry::{Blueprint, PlannerLabel};
 use proptest::prelude::*;
 use world::{ObstacleSpec, Outcome, Planner, Scenario, SimConfig, Simulator, Trace};
 
-const ALL: [PlannerLabel; 4] =
-    [PlannerLabel::MOUTON, PlannerLabel::AS_PRINTED, PlannerLabel::CORRECTED, PlannerLabel::STRAIGHT_LINE];
+/// Every registered planner and profile.
+fn all() -> Vec<PlannerLabel> {
+    PlannerLabel::every()
+}
 
 mod common {
     include!("common/fuzz_step.rs");
@@ -96,7 +98,7 @@ proptest! {
     #[test]
     fn traces_are_finite_limited_and_repeatable(s in scenario_strategy()) {
         prop_assume!(s.validate().is_ok());
-        for spec in ALL {
+        for spec in all() {
             let blueprint = Blueprint::default_for(spec);
             let sim = SimConfig { completion: blueprint.completion(), ..SimConfig::default() };
             let mut trace = Trace::new();
@@ -153,7 +155,7 @@ fn fuzzer_findings_stay_fixed() {
 /// Every planner and profile on one hand-made observation.
 fn commands_on(obs: &world::Observation<'_>) -> Vec<(String, world::Command)> {
     let mut out = Vec::new();
-    for spec in ALL {
+    for spec in all() {
         for hessian in [false, true] {
             let settings =
                 harness::settings::Settings::from_assignments(&[format!("wilschut.hessian={hessian}")]).unwrap();

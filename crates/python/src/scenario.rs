@@ -49,9 +49,12 @@ impl PyScenario {
     #[staticmethod]
     #[pyo3(signature = (path, *, max_obstacles = None, max_steps_limit = None))]
     fn load(path: PathBuf, max_obstacles: Option<usize>, max_steps_limit: Option<u64>) -> PyResult<Self> {
-        harness::io::read_scenario(&path, &limits(max_obstacles, max_steps_limit))
-            .map(|s| PyScenario::new(s, Some(path.display().to_string())))
-            .map_err(|e| to_py(&with_hint(e), Kind::Scenario))
+        let scenario = harness::io::read_scenario_unchecked(&path, &limits(max_obstacles, max_steps_limit))
+            .map_err(|e| to_py(&with_hint(e), Kind::Scenario))?;
+        // The file's settings for planners are settings, as everywhere.
+        harness::registry::check_scenario_settings(&scenario, &path.display().to_string())
+            .map_err(|e| to_py(&e, Kind::Settings))?;
+        Ok(PyScenario::new(scenario, Some(path.display().to_string())))
     }
 
     /// Reads and validates a scenario from JSON text; `source` names it in messages.
@@ -71,7 +74,7 @@ impl PyScenario {
             to_py(&with_hint(e), Kind::Scenario)
         })?;
         harness::registry::check_scenario_settings(&scenario, source.unwrap_or(""))
-            .map_err(|e| to_py(&e, Kind::Scenario))?;
+            .map_err(|e| to_py(&e, Kind::Settings))?;
         Ok(PyScenario::new(scenario, source.map(str::to_string)))
     }
 

@@ -98,8 +98,11 @@ def replay(command, flags, positional, folder):
         pf.sweep(positional[0], out=one(flags, "out"), shard=one(flags, "shard"), progress=False)
     elif command in ("barn", "dynabarn"):
         run = pf.barn if command == "barn" else pf.dynabarn
+        files = ({"worlds": one(flags, "worlds"), "paths": one(flags, "paths")} if command == "barn"
+                 else {"keyframes": one(flags, "keyframes")})
         run(
             root=ROOT,
+            **files,
             entrants=one(flags, "entrants"),
             planners=flags.get("planner", []),
             robot=one(flags, "robot"),

@@ -59,18 +59,28 @@ pub fn run_all(worlds: &[World], entrants: &[Entrant], options: &executor::Optio
         .into_iter()
         .map(|e| {
             let w = &worlds[e.index as usize / n];
-            let time = e.metrics.completion_time.unwrap_or(TIME_LIMIT);
+            let (score, score_2022) = run_scores(&e.metrics, w.t_opt);
             Run {
                 world: w.id,
                 entrant: e.index as usize % n,
                 metrics: e.metrics,
-                score: score(e.metrics.reached, time, w.t_opt),
-                score_2022: score_2022(e.metrics.reached, time, w.t_opt),
+                score,
+                score_2022,
                 ceiling: score_ceiling(w, w.scenario.robot.v_max, w.scenario.robot.a_max),
                 t_opt: w.t_opt,
             }
         })
         .collect())
+}
+
+/// A run's scores on both of the challenge's scales. Only a success scores: a run that
+/// collides scores 0 whatever its distance to the goal, also when it arrives on the step it
+/// collides (the challenge ends a run at its first collision, as a failure).
+#[must_use]
+pub fn run_scores(metrics: &world::metrics::Metrics, t_opt: f64) -> (f64, f64) {
+    let succeeded = metrics.reached && !metrics.collided;
+    let time = metrics.completion_time.unwrap_or(TIME_LIMIT);
+    (score(succeeded, time, t_opt), score_2022(succeeded, time, t_opt))
 }
 
 /// Records one run again for its figure.
@@ -332,4 +342,32 @@ pub fn conditions_table(title: &str, columns: &[(String, Vec<Entrant>, Vec<Run>)
         t.push(row);
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use world::{ObstacleSpec, Scenario, SimConfig, Simulator, Trace};
+
+    use super::*;
+
+    /// A robot that arrives on the step it collides: the obstacle's surface sits just past
+    /// the edge of the success circle, on the robot's way.
+    #[test]
+    fn a_run_that_arrives_and_collides_on_the_same_step_scores_nothing() {
+        let mut scenario = Scenario::report("arrive-and-collide", vec![ObstacleSpec::fixed(4.12, 0.0, 0.1)]);
+        scenario.robot.position = [0.0, 0.0];
+        scenario.robot.velocity = [0.0, 0.0];
+        scenario.target.position = [5.0, 0.0];
+        scenario.field = world::Field { left: -1.0, bottom: -2.0, right: 6.0, top: 2.0 };
+        scenario.completion_tolerance = 1.0;
+        let mut planner = world::planner::StraightLine;
+        let mut trace = Trace::new();
+        let result = Simulator::run(&scenario, &mut planner, SimConfig::default(), &mut trace);
+        let metrics = world::metrics::MetricsWorkspace::new().metrics(&trace, &result, &scenario.robot.params());
+        assert!(metrics.reached && metrics.collided, "{:?}", result.outcome);
+        assert_eq!(result.arrival_step, result.first_collision_step, "not on the same step");
+        let time = metrics.completion_time.expect("it arrived");
+        assert!(score(true, time, 2.0) > 0.0, "the score it would have had");
+        assert_eq!(run_scores(&metrics, 2.0), (0.0, 0.0));
+    }
 }

@@ -125,6 +125,16 @@ fn read_csv(path: &Path, columns: &[&str]) -> anyhow::Result<Vec<csv::StringReco
         .collect()
 }
 
+/// A number above zero (a radius, a time, a length).
+fn positive(path: &Path, rec: &csv::StringRecord, i: usize, name: &str) -> anyhow::Result<f64> {
+    let x = number(path, rec, i, name)?;
+    if x <= 0.0 {
+        let line = rec.position().map_or(0, csv::Position::line);
+        return Err(input_in(path, format!("line {line}: column `{name}` must be positive, got {x}")));
+    }
+    Ok(x)
+}
+
 fn number(path: &Path, rec: &csv::StringRecord, i: usize, name: &str) -> anyhow::Result<f64> {
     let line = rec.position().map_or(0, csv::Position::line);
     let x: f64 = rec
@@ -146,12 +156,13 @@ pub fn load_barn(circles: &Path, paths: &Path, robot: &BenchmarkRobot) -> anyhow
     for rec in read_csv(circles, &["world", "x", "y", "r"])? {
         let id = number(circles, &rec, 0, "world")? as u32;
         let (x, y, r) =
-            (number(circles, &rec, 1, "x")?, number(circles, &rec, 2, "y")?, number(circles, &rec, 3, "r")?);
+            (number(circles, &rec, 1, "x")?, number(circles, &rec, 2, "y")?, positive(circles, &rec, 3, "r")?);
         cylinders.entry(id).or_default().push(ObstacleSpec::fixed(x, y, r));
     }
     let mut t_opt = BTreeMap::new();
     for rec in read_csv(paths, &["world", "path_length_m", "optimal_time_s"])? {
-        t_opt.insert(number(paths, &rec, 0, "world")? as u32, number(paths, &rec, 2, "optimal_time_s")?);
+        positive(paths, &rec, 1, "path_length_m")?;
+        t_opt.insert(number(paths, &rec, 0, "world")? as u32, positive(paths, &rec, 2, "optimal_time_s")?);
     }
     let field = Field { left: -4.6, bottom: 0.0, right: 0.1, top: 14.0 };
     let mut worlds = Vec::new();
@@ -183,19 +194,44 @@ fn wall(a: Vec2, b: Vec2, radius: f64) -> impl Iterator<Item = ObstacleSpec> {
 /// obstacle loops through its keyframes; the arena's walls (x = −10, y = ±10) are rows of
 /// cylinders. Start (11, 0), goal (−9, 0), `t_opt` = 10 s.
 pub fn load_dynabarn(keyframes: &Path, robot: &BenchmarkRobot) -> anyhow::Result<Vec<World>> {
-    /// One obstacle's radius, loop period and `[t, x, y]` keyframes.
-    struct Track(f64, f64, Vec<[f64; 3]>);
+    /// One obstacle's radius, loop period, and `[t, x, y]` keyframes with their lines.
+    struct Track(f64, f64, Vec<([f64; 3], u64)>);
     let mut tracks: BTreeMap<(u32, u32), Track> = BTreeMap::new();
     for rec in read_csv(keyframes, &["world", "obstacle", "plugin", "r", "duration_s", "t", "x", "y"])? {
+        let line = rec.position().map_or(0, csv::Position::line);
         let key = (number(keyframes, &rec, 0, "world")? as u32, number(keyframes, &rec, 1, "obstacle")? as u32);
-        let (r, period) = (number(keyframes, &rec, 3, "r")?, number(keyframes, &rec, 4, "duration_s")?);
+        let (r, period) = (positive(keyframes, &rec, 3, "r")?, positive(keyframes, &rec, 4, "duration_s")?);
         let k = [number(keyframes, &rec, 5, "t")?, number(keyframes, &rec, 6, "x")?, number(keyframes, &rec, 7, "y")?];
-        tracks.entry(key).or_insert(Track(r, period, Vec::new())).2.push(k);
+        if !(0.0..=period).contains(&k[0]) {
+            return Err(input_in(
+                keyframes,
+                format!("line {line}: column `t` must lie in [0, duration_s = {period}], got {}", k[0]),
+            ));
+        }
+        let track = tracks.entry(key).or_insert(Track(r, period, Vec::new()));
+        if track.0 != r || track.1 != period {
+            return Err(input_in(keyframes, format!(
+                "line {line}: columns `r` and `duration_s`: obstacle {} of world {} has r = {} and duration_s = {} on an earlier line",
+                key.1, key.0, track.0, track.1
+            )));
+        }
+        track.2.push((k, line));
     }
     let mut by_world: BTreeMap<u32, Vec<ObstacleSpec>> = BTreeMap::new();
-    for ((w, _), Track(r, period, mut keys)) in tracks {
-        keys.sort_by(|a, b| a[0].total_cmp(&b[0]));
-        by_world.entry(w).or_default().push(ObstacleSpec::keyframed(period, keys, r));
+    for ((w, o), Track(r, period, mut keys)) in tracks {
+        keys.sort_by(|a, b| a.0[0].total_cmp(&b.0[0]).then(a.1.cmp(&b.1)));
+        // An obstacle is at one place at a time: two keyframes at one instant are a jump.
+        if let Some(pair) = keys.windows(2).find(|p| p[0].0[0] == p[1].0[0]) {
+            return Err(input_in(keyframes, format!(
+                "line {}: column `t`: obstacle {o} of world {w} has a keyframe at t = {} s on line {} already (an obstacle is at one place at a time)",
+                pair[1].1, pair[1].0[0], pair[0].1
+            )));
+        }
+        by_world.entry(w).or_default().push(ObstacleSpec::keyframed(
+            period,
+            keys.into_iter().map(|k| k.0).collect(),
+            r,
+        ));
     }
     let field = Field { left: -10.0, bottom: -10.0, right: 12.0, top: 10.0 };
     let mut worlds = Vec::new();
