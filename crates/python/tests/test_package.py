@@ -21,13 +21,17 @@ def test_the_stubs_match_the_module():
 
 
 def readme_python_blocks():
+    """The README's Python example, and the book's Python page's."""
     text = (ROOT / "README.md").read_text()
-    section = text.split("\n## Python\n", 1)[1].split("\n## ", 1)[0]
-    return re.findall(r"```python\n(.*?)```", section, re.S)
+    section = text.split("\n## From Python\n", 1)[1].split("\n## ", 1)[0]
+    book = (ROOT / "docs/python.md").read_text()
+    return [("README.md", b) for b in re.findall(r"```python\n(.*?)```", section, re.S)] + [
+        ("docs/python.md", b) for b in re.findall(r"```python\n(.*?)```", book, re.S)
+    ]
 
 
 def test_the_readme_examples_run(in_root):
     blocks = readme_python_blocks()
-    assert len(blocks) >= 2
-    for code in blocks:
-        exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
+    assert len(blocks) >= 3
+    for name, code in blocks:
+        exec(compile(code, name, "exec"), {"__name__": "readme"})

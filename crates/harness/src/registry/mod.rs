@@ -4,7 +4,7 @@
 //! A planner is a crate implementing [`world::Planner`] with a typed configuration that
 //! implements [`world::PlannerConfig`] (serde, `Default`, unknown fields rejected, its
 //! profiles declared there). A wrapper is a crate with a configuration that implements
-//! [`world::WrapperConfig`]. Registering either takes one line: of [`builtin`] for the
+//! [`world::WrapperConfig`]. Registering either takes one line: of `registry/builtin.rs` for the
 //! toolkit's own, or a call of [`register_planner`] or [`register_wrapper`] for a program's
 //! own at run time. Every runner, table and figure then knows it by name.
 //!
