@@ -103,7 +103,7 @@ fn main() -> std::process::ExitCode {
         Task::Sweeps => sweeps(),
         Task::Perf { bless } => perf(*bless),
         Task::Bench { skip_criterion } => bench(*skip_criterion),
-        Task::Benchmarks { neighbourhood: true } => barn_neighbourhood().and_then(|()| dynabarn_neighbourhood()),
+        Task::Benchmarks { neighbourhood: true } => neighbourhoods(),
         Task::Benchmarks { neighbourhood: false } => benchmarks(),
         Task::Python { pytest_args } => python(&strs(pytest_args).iter().map(String::as_str).collect::<Vec<_>>()),
         Task::Browser { pytest_args } => browser(&strs(pytest_args).iter().map(String::as_str).collect::<Vec<_>>()),

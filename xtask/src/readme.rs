@@ -145,15 +145,6 @@ impl CsvRow<'_> {
         self.fields.get(i).map(String::as_str).with_context(|| format!("{}: a row without {column:?}", self.file.path))
     }
 
-    /// A `0`/`1` flag column.
-    pub(crate) fn flag(&self, column: &str) -> anyhow::Result<bool> {
-        match self.get(column)? {
-            "1" => Ok(true),
-            "0" => Ok(false),
-            other => bail!("{}: {column} is {other:?}, not 0 or 1", self.file.path),
-        }
-    }
-
     /// A number, or `None` for `-` or empty (not entered, no value).
     pub(crate) fn number(&self, column: &str) -> anyhow::Result<Option<f64>> {
         match self.get(column)? {

@@ -149,9 +149,10 @@ pub fn readme(scenarios: &[Scenario]) -> String {
         ));
     }
     out.push_str(
-        "\nSweep presets are in `sweeps/`; see the main README for the sweep format. The studies that run\n\
-         on these scenarios are data too, in `studies/`: `chapter8.json` (the report's chapter 7 and 8\n\
-         experiments) and the BARN and DynaBARN entrants.\n",
+        "\nSweep presets are in `sweeps/`; `docs/sweeps-and-clusters.md` gives the sweep format. The\n\
+         studies that run on these scenarios are data too, in `studies/`: `chapter8.json` (the report's\n\
+         chapter 7 and 8 experiments), the BARN and DynaBARN entrants, and `neighbourhoods.json` (the\n\
+         chosen entrants again at every point of a grid of settings round their own).\n",
     );
     out
 }

@@ -15,6 +15,7 @@
 pub mod conditions;
 pub mod entrants;
 pub mod hindsight;
+pub mod neighbourhood;
 pub mod plan;
 mod run;
 mod worlds;
