@@ -96,9 +96,15 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
 
     #[test]
-    fn traces_are_finite_limited_and_repeatable(s in scenario_strategy()) {
+    fn traces_are_finite_limited_and_repeatable(s in scenario_strategy(), pick in any::<usize>()) {
         prop_assume!(s.validate().is_ok());
-        for spec in all() {
+        // The report's planners (and the trivial one) on every case; each other registered
+        // planner on its share of the cases, in turn, so that a new planner is held to the
+        // invariants too without multiplying the test's time by the registry's size.
+        let (report, others): (Vec<PlannerLabel>, Vec<PlannerLabel>) = all().into_iter().partition(|l| {
+            ["mouton", "wilschut", "straight-line"].contains(&l.id.as_str())
+        });
+        for spec in report.into_iter().chain(others.get(pick % others.len().max(1)).copied()) {
             let blueprint = Blueprint::default_for(spec);
             let sim = SimConfig { completion: blueprint.completion(), ..SimConfig::default() };
             let mut trace = Trace::new();
