@@ -191,6 +191,11 @@ class Episode:
         self._heading: Optional[np.ndarray] = None
         self._perceived: Optional[list] = None
 
+    def __getattr__(self, name: str) -> np.ndarray:
+        """A trace column by name (``ep.x``, ``ep.flags``): one of :attr:`COLUMNS`."""
+        # Only reached for names that are not attributes: the columns are set in __init__.
+        raise AttributeError(f"Episode has no attribute {name!r} (its columns: {', '.join(self.COLUMNS)})")
+
     @property
     def obstacles(self) -> np.ndarray:
         """Obstacle centres at every step, shape ``(steps, obstacles, 2)``."""
@@ -234,7 +239,7 @@ class Episode:
         if not bits:
             known = ", ".join(sorted(self.flag_names.values())) or "none"
             raise KeyError(f"{self.planner} sets no flag called {name!r} (known: {known})")
-        return (self.flags & bits[0]) != 0
+        return (self.trace["flags"] & bits[0]) != 0
 
     def replay(self, path: PathLike, *others: "Episode", title: Optional[str] = None) -> Path:
         """Writes an interactive replay of this episode (and of ``others``, episodes of the same
@@ -248,7 +253,7 @@ class Episode:
         return pd.DataFrame({name: self.trace[name] for name in self.COLUMNS})
 
     def __len__(self) -> int:
-        return len(self.t)
+        return len(self.trace["t"])
 
     def __repr__(self) -> str:
         t = "-" if self.completion_time is None else f"{self.completion_time:g} s"
