@@ -60,7 +60,7 @@ pub struct Mouton {
     wall_ghost: WallGhost,
     stuck_ghosts: StuckGhosts,
     log: PositionLog,
-    /// Every ghost and virtual obstacle, refreshed each step, for [`Planner::markers`].
+    /// Every ghost and virtual obstacle, refreshed each step, for [`world::PlannerInfo::markers`].
     ghost_view: Vec<Marker>,
     diagnostics: Diagnostics,
     /// `cos θ_c`, computed once per episode.

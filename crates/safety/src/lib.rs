@@ -55,7 +55,7 @@ pub enum Condition {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InnerMargin {
-    /// As the planner declares ([`Planner::plans_to_contact`]): DWA, ORCA and the space-time
+    /// As the planner declares ([`world::PlannerInfo::plans_to_contact`]): DWA, ORCA and the space-time
     /// search see the grown robot, the potential fields the true one.
     #[default]
     AsDeclared,

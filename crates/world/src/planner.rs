@@ -28,7 +28,7 @@ pub struct Observation<'a> {
 }
 
 /// What happened inside the planner this step, for the trace: a bit set whose bits each
-/// planner defines and names itself ([`Planner::flag_names`]). The world gives meaning to two
+/// planner defines and names itself ([`PlannerInfo::flag_names`]). The world gives meaning to two
 /// bits only, reserved for a safety filter wrapped round any planner:
 /// [`CommandFlags::SAFETY_ACTIVE`] and [`CommandFlags::SAFETY_INFEASIBLE`], which the metrics
 /// count; planners use the lower six.
