@@ -22,6 +22,7 @@ __all__ = [
     "Command",
     "run",
     "planners",
+    "trace_columns",
     "planner_config",
     "replay",
     "sweep",
