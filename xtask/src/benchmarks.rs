@@ -10,6 +10,8 @@ pub(crate) fn benchmarks() -> anyhow::Result<()> {
         compare(&[name, "--out", &out])?;
         splice(name, &table_of(&format!("{out}/overall.md"))?)?;
         splice(&format!("{name}-conditions"), &table_of(&format!("{out}/conditions.md"))?)?;
+        splice(&format!("{name}-validation"), &table_of(&format!("{out}/validation.md"))?)?;
+        splice(&format!("{name}-paired"), &table_of(&format!("{out}/paired.md"))?)?;
     }
     neighbourhoods()?;
     // What DynaBARN's worlds allow a robot that knows the obstacles' future.
@@ -27,7 +29,7 @@ pub(crate) fn neighbourhoods() -> anyhow::Result<()> {
     use studies::benchmarks::neighbourhood;
     let file = neighbourhood::load(&root().join("bench-scenarios/studies/neighbourhoods.json"))?;
     for spec in &file.studies {
-        eprintln!("xtask: the {} neighbourhood, {} points", spec.benchmark, spec.points());
+        eprintln!("xtask: the {} neighbourhood, {} points, on the tuning worlds", spec.benchmark, spec.points());
         let points = spec.run(&root(), None, &harness::executor::Options::default())?;
         let md = match spec.benchmark.as_str() {
             "barn" => barn_neighbourhood(spec, &points)?,
@@ -142,12 +144,59 @@ fn dynabarn_neighbourhood(
         md.push('\n');
     }
     let never: Vec<String> = never.unwrap_or_default().iter().map(u32::to_string).collect();
+    let plateau = plateau_choice(spec, points);
+    let worlds: std::collections::BTreeSet<u32> = points.iter().flat_map(|p| p.runs.iter().map(|r| r.world)).collect();
+    let even = worlds.iter().filter(|w| w.is_multiple_of(2)).count();
     md.push_str(&format!(
-        "\nWorlds reached of 40 (even-numbered / odd-numbered, of 20 each): {lowest} to {highest}, mean {:.1} over {sets} sets. Reached under none: {}.\n",
+        "\nWorlds reached of the {} tuning worlds (even-numbered / odd-numbered, of {even} and {}): {lowest} to {highest}, mean {:.1} over {sets} sets. Reached under none: {}.\n",
+        worlds.len(),
+        worlds.len() - even,
         total as f64 / sets as f64,
         if never.is_empty() { "none".to_string() } else { never.join(", ") }
     ));
+    md.push_str(&plateau);
     Ok(md)
+}
+
+/// The plateau's choice of a grid: the set whose box of neighbours (itself and every set at
+/// most one step away on each axis) reaches the most worlds on average; the first in the
+/// grid's order on a tie.
+fn plateau_choice(
+    spec: &studies::benchmarks::neighbourhood::NeighbourhoodSpec,
+    points: &[studies::benchmarks::neighbourhood::Point],
+) -> String {
+    let sizes: Vec<usize> = spec.grid.iter().map(|a| a.values.len()).collect();
+    let reached: Vec<f64> =
+        points.iter().map(|p| p.runs.iter().filter(|r| r.outcome.as_str() == "reached").count() as f64).collect();
+    // The grid's coordinates of point k, the last axis fastest.
+    let coordinates = |mut k: usize| {
+        let mut c = vec![0usize; sizes.len()];
+        for (slot, n) in c.iter_mut().zip(&sizes).rev() {
+            *slot = k % n;
+            k /= n;
+        }
+        c
+    };
+    let mut best: Option<(usize, f64)> = None;
+    for k in 0..points.len() {
+        let here = coordinates(k);
+        let box_of: Vec<f64> = (0..points.len())
+            .filter(|&j| coordinates(j).iter().zip(&here).all(|(a, b)| a.abs_diff(*b) <= 1))
+            .map(|j| reached[j])
+            .collect();
+        let mean = box_of.iter().sum::<f64>() / box_of.len() as f64;
+        if best.is_none_or(|(_, m)| mean > m) {
+            best = Some((k, mean));
+        }
+    }
+    let Some((k, mean)) = best else { return String::new() };
+    let values: Vec<String> =
+        spec.grid.iter().zip(&points[k].values).map(|(axis, v)| format!("`{}` = {v}", axis.key)).collect();
+    format!(
+        "\nThe plateau's choice (the set whose neighbours one step away on each axis, and itself, reach the most worlds on average): {}, {mean:.1} worlds on average, {} itself.\n",
+        values.join(", "),
+        reached[k]
+    )
 }
 
 /// Writes a neighbourhood table, titled, into `results/benchmarks/NAME/neighbourhood.md`

@@ -121,10 +121,6 @@ impl CsvRows {
         Ok(CsvRows { path: path.to_string(), header, rows })
     }
 
-    pub(crate) fn columns(&self) -> &[String] {
-        &self.header
-    }
-
     /// Every row, as a lookup by column name.
     pub(crate) fn rows(&self) -> impl Iterator<Item = CsvRow<'_>> {
         self.rows.iter().map(move |r| CsvRow { file: self, fields: r })
@@ -154,51 +150,107 @@ impl CsvRow<'_> {
     }
 }
 
-/// The README's headline table, from each condition's `overall.csv` (the ideal condition's
-/// in the benchmark's folder, the others' in their own; the conditions in the order of
-/// `conditions.csv`): under each, the entrant with the highest success (then fewer
-/// collisions, then the higher score), and Wilschut's best beside it.
+/// The README's headline table, from each benchmark's `validation.csv` (every entrant under
+/// every condition on the validation worlds alone, in the order the conditions ran) and
+/// `paired.csv`: under each condition, the entrant with the highest success (then fewer
+/// collisions, then the higher score), its intervals, the paired test against the runner-up,
+/// and Wilschut's best beside it.
 pub(crate) fn headlines() -> anyhow::Result<String> {
     let mut md = String::from(
-        "| benchmark | condition | best entrant | success | collision | score | Wilschut's best | success | collision |\n\
-         |---|---|---|---:|---:|---:|---|---:|---:|\n",
+        "| benchmark | condition | best entrant | runs | success (95% CI) | collision | score (95% CI) | vs the runner-up | Wilschut's best | success (95% CI) | collision |\n\
+         |---|---|---|---:|---:|---:|---:|---|---|---:|---:|\n",
     );
     for name in ["barn", "dynabarn"] {
-        let side = CsvRows::read(&format!("results/benchmarks/{name}/conditions.csv"))?;
-        let conditions: Vec<String> =
-            side.columns().iter().filter_map(|c| c.strip_suffix("_success")).map(|c| c.replace('_', "-")).collect();
-        for condition in &conditions {
-            let folder = if condition == "ideal" { String::new() } else { format!("/{condition}") };
-            let file = CsvRows::read(&format!("results/benchmarks/{name}{folder}/overall.csv"))?;
-            let mut entered = Vec::new();
-            for row in file.rows() {
-                let (planner, variant) = (row.get("planner")?, row.get("variant")?);
-                let entrant = if variant == "plain" { planner.to_string() } else { format!("{planner}+{variant}") };
-                let number = |c: &str| row.number(c).and_then(|x| x.with_context(|| format!("{}: no {c}", file.path)));
-                entered.push((entrant, number("success")?, number("collision")?, number("score")?));
+        let validation = CsvRows::read(&format!("results/benchmarks/{name}/validation.csv"))?;
+        let paired = CsvRows::read(&format!("results/benchmarks/{name}/paired.csv"))?;
+        let mut conditions: Vec<String> = Vec::new();
+        let mut entered: Vec<Entered> = Vec::new();
+        for row in validation.rows() {
+            let condition = row.get("condition")?.to_string();
+            if !conditions.contains(&condition) {
+                conditions.push(condition.clone());
             }
-            let better = |a: &(String, f64, f64, f64), b: &(String, f64, f64, f64)| {
-                (a.1, -a.2, a.3).partial_cmp(&(b.1, -b.2, b.3)).unwrap_or(std::cmp::Ordering::Equal)
-            };
-            let best = entered.iter().max_by(|a, b| better(a, b));
-            let wilschut = entered.iter().filter(|e| e.0.starts_with("wilschut")).max_by(|a, b| better(a, b));
-            let Some(best) = best else { continue };
-            let shown = |e: Option<&(String, f64, f64, f64)>| {
-                e.map_or("- | - | -".to_string(), |e| format!("`{}` | {:.3} | {:.3}", e.0, e.1, e.2))
-            };
-            md.push_str(&format!(
-                "| {} | {} | `{}` | {:.3} | {:.3} | {:.4} | {} |\n",
-                if name == "barn" { "BARN" } else { "DynaBARN" },
+            let number =
+                |c: &str| row.number(c).and_then(|x| x.with_context(|| format!("{}: no {c}", validation.path)));
+            entered.push(Entered {
                 condition,
-                best.0,
-                best.1,
-                best.2,
-                best.3,
-                shown(wilschut)
+                entrant: row.get("entrant")?.to_string(),
+                runs: number("runs")?,
+                success: number("success")?,
+                success_ci: row.get("success_95_ci")?.to_string(),
+                collision: number("collision")?,
+                score: number("score")?,
+                score_ci: row.get("score_95_ci")?.to_string(),
+            });
+        }
+        for condition in &conditions {
+            let here = || entered.iter().filter(|e| e.condition == *condition);
+            let Some(best) = here().max_by(|a, b| a.key().partial_cmp(&b.key()).unwrap_or(std::cmp::Ordering::Equal))
+            else {
+                continue;
+            };
+            let wilschut = here()
+                .filter(|e| e.entrant.starts_with("wilschut"))
+                .max_by(|a, b| a.key().partial_cmp(&b.key()).unwrap_or(std::cmp::Ordering::Equal));
+            // The paired test of the best against the runner-up: the first pair of the
+            // condition (paired.csv lists the best against the second first).
+            let mut versus = "-".to_string();
+            for row in paired.rows() {
+                if row.get("condition")? == condition && row.get("entrant_a")? == best.entrant {
+                    versus = format!(
+                        "`{}`: McNemar p {}, Wilcoxon p {}",
+                        row.get("entrant_b")?,
+                        p_value(row.number("mcnemar_p")?),
+                        p_value(row.number("wilcoxon_p")?)
+                    );
+                    break;
+                }
+            }
+            let shown = wilschut.map_or("- | - | -".to_string(), |w| {
+                format!("`{}` | {:.3} ({}) | {:.3}", w.entrant, w.success, w.success_ci, w.collision)
+            });
+            md.push_str(&format!(
+                "| {} | {condition} | `{}` | {} | {:.3} ({}) | {:.3} | {:.4} ({}) | {versus} | {shown} |\n",
+                if name == "barn" { "BARN" } else { "DynaBARN" },
+                best.entrant,
+                best.runs,
+                best.success,
+                best.success_ci,
+                best.collision,
+                best.score,
+                best.score_ci,
             ));
         }
     }
     Ok(md)
+}
+
+/// One entrant under one condition on the validation worlds, as `validation.csv` gives it.
+struct Entered {
+    condition: String,
+    entrant: String,
+    runs: f64,
+    success: f64,
+    success_ci: String,
+    collision: f64,
+    score: f64,
+    score_ci: String,
+}
+
+impl Entered {
+    /// Success first, then fewer collisions, then score.
+    fn key(&self) -> (f64, f64, f64) {
+        (self.success, -self.collision, self.score)
+    }
+}
+
+/// A p value as the headlines show it.
+fn p_value(p: Option<f64>) -> String {
+    match p {
+        Some(p) if p < 0.001 => "< 0.001".into(),
+        Some(p) => format!("{p:.3}"),
+        None => "-".into(),
+    }
 }
 
 /// Every table the README and the book carry, spliced again from the committed results
@@ -209,6 +261,8 @@ pub(crate) fn splice_all() -> anyhow::Result<()> {
         let out = format!("results/benchmarks/{name}");
         splice(name, &table_of(&format!("{out}/overall.md"))?)?;
         splice(&format!("{name}-conditions"), &table_of(&format!("{out}/conditions.md"))?)?;
+        splice(&format!("{name}-validation"), &table_of(&format!("{out}/validation.md"))?)?;
+        splice(&format!("{name}-paired"), &table_of(&format!("{out}/paired.md"))?)?;
         let neighbourhood = std::fs::read_to_string(root().join(&out).join("neighbourhood.md"))?;
         let body = neighbourhood.split_once("\n\n").map_or("", |(_, rest)| rest);
         splice(&format!("{name}-neighbourhood"), body)?;

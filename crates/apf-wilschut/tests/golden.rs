@@ -48,6 +48,7 @@ fn run(s: &Scenario, max_steps: u64) -> (world::EpisodeResult, Trace) {
         completion: CompletionRule::BeforeStep,
         max_steps: Some(max_steps),
         settle_steps: 0,
+        ..SimConfig::default()
     };
     let r = Simulator::run(s, &mut planner, cfg, &mut trace);
     (r, trace)

@@ -121,9 +121,25 @@ struct BenchmarkOptions {
     /// 1/32 s steps, the command held in between (default every step; 0.0625 is 16 Hz).
     #[arg(long, value_name = "S")]
     control_period: Option<f64>,
+    /// Run every chosen entrant this many times per world (over the entrants file's
+    /// `trials`): trial 0 is the world as it is, the others vary the start, the lidar's
+    /// noise, DynaBARN's obstacle phase and a start delay, each from a seed of (world, trial).
+    #[arg(long, value_name = "K")]
+    trials: Option<u32>,
+    /// How runs are timed: challenge (the default: from the first 0.1 m of motion, arrival
+    /// checked every 0.1 s, as the challenge's run.py) or episode (from the start, every step).
+    #[arg(long, value_name = "CLOCK")]
+    clock: Option<String>,
+    /// What collisions are checked against on the Jackal: footprint (the default: its chassis
+    /// and wheels) or disc (the 0.27 m disc the planners plan with).
+    #[arg(long, value_name = "BODY")]
+    body: Option<String>,
     /// Run only this world (its number), for `--replay`.
     #[arg(long, value_name = "N")]
     world: Option<u32>,
+    /// With `--replay`: the trial to record (default 0, the world as it is).
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    trial: u32,
     /// Write an interactive replay of every chosen entrant on `--world N` (under the first
     /// chosen condition) instead of the tables.
     #[arg(long, value_name = "FILE.html")]
@@ -159,6 +175,7 @@ struct DynabarnArgs {
 fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan> {
     match (options.world, &options.replay) {
         (Some(_), None) => return Err(input("--world: only with --replay FILE.html")),
+        (_, None) if options.trial > 0 => return Err(input("--trial: only with --replay FILE.html")),
         (None, Some(_)) => return Err(input("--replay: name the world with --world N")),
         (_, Some(path)) => io::check_output_file(path)?,
         (None, None) => {}
@@ -173,6 +190,9 @@ fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan
         sensing: options.sensing.clone(),
         v_max: options.v_max,
         control_period: options.control_period,
+        trials: options.trials,
+        clock: options.clock.clone(),
+        body: options.body.clone(),
         style: ArgStyle::Cli,
     }
     .plan()
@@ -185,6 +205,7 @@ fn benchmark_replay(
     worlds: &[benchmarks::World],
     plan: &Plan,
     world: u32,
+    trial: u32,
     path: &std::path::Path,
 ) -> anyhow::Result<()> {
     let w = worlds.iter().find(|w| w.id == world).ok_or_else(|| {
@@ -200,17 +221,25 @@ fn benchmark_replay(
     let adapted = c.apply(std::slice::from_ref(w)).remove(0);
     let runs = entrants
         .iter()
-        .map(|e| Ok((e.label(), benchmarks::record(&adapted, e)?)))
+        .map(|e| Ok((e.label(), benchmarks::record(&adapted, e, &plan.protocol, trial)?)))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let title = format!("{name} world {world}, {}", c.name);
-    write_replay(path, &adapted.scenario, &runs, &title)
+    let scenario = match plan.protocol.variation.trial(&adapted, trial)? {
+        Some(t) => t.scenario,
+        None => adapted.scenario,
+    };
+    let title = if trial == 0 {
+        format!("{name} world {world}, {}", c.name)
+    } else {
+        format!("{name} world {world} trial {trial}, {}", c.name)
+    };
+    write_replay(path, &scenario, &runs, &title)
 }
 
 fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions, plan: Plan) -> anyhow::Result<()> {
     if let (Some(world), Some(path)) = (options.world, &options.replay) {
-        return benchmark_replay(name, worlds, &plan, world, path);
+        return benchmark_replay(name, worlds, &plan, world, options.trial, path);
     }
-    let Plan { entrants: chosen, conditions } = plan;
+    let Plan { entrants: chosen, conditions, protocol } = plan;
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
     io::prepare_output_dir(&out)?;
     if let Some(dir) = &options.export_scenarios {
@@ -224,7 +253,8 @@ fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOption
         progress: (!options.quiet).then(|| name.to_string()),
         ..harness::executor::Options::default()
     };
-    let (overall, side_by_side) = benchmarks::run_conditions(name, worlds, &chosen, &conditions, &out, &run)?;
+    let (overall, side_by_side) =
+        benchmarks::run_conditions(name, worlds, &chosen, &conditions, &protocol, &out, &run)?;
     if !options.quiet {
         print!("{overall}");
         if conditions.len() > 1 {
@@ -455,6 +485,7 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         max_steps: args.episode.max_steps,
         completion: blueprint.completion(),
         settle_steps,
+        ..SimConfig::default()
     };
     let rec = episode::record_episode(&scenario, &mut blueprint.build(), config);
 
@@ -552,6 +583,7 @@ fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
                 max_steps: args.episode.max_steps,
                 completion: b.completion(),
                 settle_steps: 0,
+                ..SimConfig::default()
             };
             (label.to_string(), episode::record_episode(&scenario, &mut b.build(), config))
         })

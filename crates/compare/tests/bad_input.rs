@@ -299,6 +299,14 @@ fn replay_cases() -> Vec<Case> {
     ]
 }
 
+/// BARN's bundled entrants file, edited.
+fn edit_entrants(f: impl FnOnce(&mut serde_json::Value)) -> String {
+    let text = std::fs::read_to_string(root().join("bench-scenarios/studies/barn_entrants.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    f(&mut v);
+    serde_json::to_string_pretty(&v).unwrap()
+}
+
 /// The challenge's conditions: the robot, the lidar, the conditions of an entrants file.
 fn condition_cases() -> Vec<Case> {
     let mut entrants: serde_json::Value = serde_json::from_str(
@@ -368,6 +376,52 @@ fn condition_cases() -> Vec<Case> {
             args: ["dynabarn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
             expect: &["entrants.json", "conditions[0].entrants", "no entrant is called \"nobody\""],
         },
+        bench_case("no trials", &["barn", "--trials", "0"], &["--trials", "must be at least 1"]),
+        bench_case("unknown clock", &["barn", "--clock", "wall"], &["--clock", "no clock is called \"wall\"", "episode"]),
+        bench_case("unknown body", &["dynabarn", "--body", "tank"], &["--body", "no body is called \"tank\"", "disc"]),
+        bench_case("a trial without a replay", &["barn", "--trial", "3"], &["--trial", "only with --replay"]),
+        Case {
+            title: "entrants file with a split of one",
+            file: Some(("entrants.json", edit_entrants(|v| v["split"] = serde_json::json!({"every": 1, "validation": 0})))),
+            args: ["barn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["entrants.json", "split.every: must be at least 2, got 1"],
+        },
+        Case {
+            title: "entrants file with a negative phase",
+            file: Some(("entrants.json", edit_entrants(|v| v["trial_variation"] = serde_json::json!({"phase": -1})))),
+            args: ["barn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["entrants.json", "trial_variation.phase: must be a number of at least 0, got -1"],
+        },
+        Case {
+            title: "entrants file with no headline trials",
+            file: Some(("entrants.json", edit_entrants(|v| v["headline_trials"] = serde_json::json!(0)))),
+            args: ["barn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["entrants.json", "headline_trials: must be at least 1"],
+        },
+        Case {
+            title: "a headline entrant a condition does not run",
+            file: Some(("entrants.json", edit_entrants(|v| v["conditions"][3]["headline"] = serde_json::json!(["khatib"])))),
+            args: ["barn", "--entrants", "{file}", "--out", "{dir}/out", "--quiet"].map(String::from).to_vec(),
+            expect: &["entrants.json", "conditions[3].headline", "\"khatib\" is not one of this condition's entrants"],
+        },
+        scenario_case(
+            "a footprint box of no width",
+            GOOD.replacen(
+                "\"v_max\"",
+                r#""footprint": {"boxes": [{"centre": [0, 0], "half_extents": [0.2, 0]}]}, "v_max""#,
+                1,
+            ),
+            &["robot.footprint.boxes[0].half_extents", "must be positive"],
+        ),
+        scenario_case(
+            "a keyframed obstacle's phase past its loop",
+            GOOD.replacen(
+                r#"{"centre": [1.5, 1.45], "radius": 0.5}"#,
+                r#"{"centre": [1.5, 1.45], "radius": 0.5, "motion": {"type": "keyframes", "period": 10, "keys": [[0, 1.5, 1.45]], "phase": 12}}"#,
+                1,
+            ),
+            &["obstacles[0]", "phase must lie in [0, period), got 12"],
+        ),
         scenario_case("lidar with one beam", lidar, &["sensing.lidar.sensor.beams", "must lie in [2, 100000], got 1"]),
         scenario_case(
             "unicycle that cannot turn",

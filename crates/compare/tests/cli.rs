@@ -71,9 +71,10 @@ fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
     assert!(table.contains("| straight-line | plain   | reactive |      2 |"), "{table}");
     assert!(table.contains("| mouton        | plain   | reactive |      2 |"), "{table}");
     let worlds = std::fs::read_to_string(bench.join("worlds.csv")).unwrap();
-    // World 1 has a cylinder on the straight line; world 2 does not.
-    assert!(worlds.contains("1,straight-line,plain,collided,0,1,"), "{worlds}");
-    assert!(worlds.contains("2,straight-line,plain,reached,1,0,"), "{worlds}");
+    // World 1 has a cylinder on the straight line; world 2 does not. Of two worlds the
+    // first validates and the second tunes (every third in order of number, from the first).
+    assert!(worlds.contains("1,0,validation,straight-line,plain,collided,0,1,"), "{worlds}");
+    assert!(worlds.contains("2,0,tuning,straight-line,plain,reached,1,0,"), "{worlds}");
     // Run again with one entrant: the other's figures go, a file of the user's own stays.
     let figures = |who: &str| -> usize {
         std::fs::read_dir(bench.join("figures"))

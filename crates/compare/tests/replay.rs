@@ -244,3 +244,30 @@ fn run_and_sweep_cells_replay_too_and_bad_flags_are_refused() {
         assert!(!root().join("x.html").exists());
     }
 }
+
+/// `--trial K` replays trial K of a world: its start moved by a few centimetres, its
+/// obstacles further into their loops, and the robot waiting for its controller at first.
+#[test]
+fn a_trial_replays_its_varied_world() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = |name: &str| tmp.path().join(name).to_str().unwrap().to_string();
+    let (first, third) = (path("t0.html"), path("t3.html"));
+    let args = |trial: &str, out: &str| {
+        ["dynabarn", "--world", "2", "--planner", "khatib", "--condition", "ideal", "--trial", trial, "--replay", out]
+            .map(String::from)
+    };
+    let a0 = args("0", &first);
+    let a3 = args("3", &third);
+    ok(&a0.iter().map(String::as_str).collect::<Vec<_>>());
+    ok(&a3.iter().map(String::as_str).collect::<Vec<_>>());
+    let (html0, html3) = (std::fs::read_to_string(&first).unwrap(), std::fs::read_to_string(&third).unwrap());
+    assert!(html3.contains("world 2 trial 3") && !html0.contains("trial"), "the title names the trial");
+    let (d0, d3) = (embedded(&html0), embedded(&html3));
+    let start =
+        |d: &serde_json::Value| (d["runs"][0]["x"][0].as_f64().unwrap(), d["runs"][0]["y"][0].as_f64().unwrap());
+    let (s0, s3) = (start(&d0), start(&d3));
+    assert_eq!(s0, (11_000.0, 0.0), "trial 0 starts at the challenge's start, in mm");
+    let moved = (s3.0 - s0.0).hypot(s3.1 - s0.1);
+    assert!(moved > 0.0 && moved <= 71.0, "{moved} mm");
+    assert_ne!(d0["obstacles"], d3["obstacles"], "the obstacles run from another phase");
+}

@@ -35,6 +35,7 @@
 pub mod episode;
 pub mod error;
 pub mod executor;
+pub mod inference;
 pub mod io;
 pub mod random_fields;
 pub mod registry;

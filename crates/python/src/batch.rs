@@ -135,7 +135,8 @@ pub fn sweep(
 #[pyfunction]
 #[pyo3(signature = (name, *, worlds, entrants, out, paths = None, planners = Vec::new(), settings = None,
                     conditions = Vec::new(), robot = None, sensing = None, v_max = None,
-                    control_period = None, threads = None, progress = None))]
+                    control_period = None, trials = None, clock = None, body = None, threads = None,
+                    progress = None))]
 #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
 pub fn benchmark(
     py: Python<'_>,
@@ -151,6 +152,9 @@ pub fn benchmark(
     sensing: Option<String>,
     v_max: Option<f64>,
     control_period: Option<f64>,
+    trials: Option<u32>,
+    clock: Option<String>,
+    body: Option<String>,
     threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(String, String, Folders)> {
@@ -167,6 +171,9 @@ pub fn benchmark(
         sensing,
         v_max,
         control_period,
+        trials,
+        clock,
+        body,
         style: ArgStyle::Python,
     };
     let plan = request.plan().map_err(fail)?;
@@ -180,14 +187,22 @@ pub fn benchmark(
     let worlds = loaded.map_err(fail)?;
     harness::io::prepare_output_dir(&out).map_err(fail)?;
     // Every chosen condition's episodes, for the progress bar.
-    let per_condition = |c: &benchmarks::Condition| (c.chosen(&plan.entrants).count() * worlds.len()) as u64;
+    let parts = plan.protocol.split.map(|s| s.resolve(&worlds));
+    let per_condition = |c: &benchmarks::Condition| {
+        benchmarks::episode_count(
+            &worlds,
+            &benchmarks::entrants_under(c, &plan.entrants, &plan.protocol),
+            parts.as_ref(),
+        )
+    };
     let total: u64 = plan.conditions.iter().map(per_condition).sum();
     // Where each condition that has entrants writes its tables.
     let folders: Vec<(String, PathBuf)> =
         plan.conditions.iter().filter(|c| per_condition(c) > 0).map(|c| (c.name.clone(), c.folder(&out))).collect();
     let monitor = Arc::new(Monitor::default());
     let options = harness::executor::Options { threads, monitor: Some(monitor.clone()), ..Default::default() };
-    let work = || benchmarks::run_conditions(name, &worlds, &plan.entrants, &plan.conditions, &out, &options);
+    let work =
+        || benchmarks::run_conditions(name, &worlds, &plan.entrants, &plan.conditions, &plan.protocol, &out, &options);
     let (overall, side_by_side) = run_polled(py, &monitor, || total, progress, work)?.map_err(fail)?;
     Ok((overall, side_by_side, folders))
 }

@@ -268,7 +268,13 @@ pub fn run(
         Some(t) => (t / sc.dt).round() as u64,
         None => 0,
     };
-    let config = SimConfig { stop_on_collision, max_steps, completion: blueprint.completion(), settle_steps };
+    let config = SimConfig {
+        stop_on_collision,
+        max_steps,
+        completion: blueprint.completion(),
+        settle_steps,
+        ..SimConfig::default()
+    };
     let recording = py.detach(|| record_episode(&sc, &mut blueprint.build(), config));
     Ok(PyEpisodeData { recording, label: label.to_string(), scenario: sc.name.clone(), world: sc.clone() })
 }

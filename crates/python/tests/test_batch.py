@@ -120,6 +120,23 @@ def test_benchmark_under_two_conditions_labels_its_rows(tmp_path):
     assert result.out is None
 
 
+def test_trials_run_on_the_validation_worlds_and_the_clock_and_body_are_keywords(tmp_path):
+    result = pf.dynabarn(root=ROOT, planners=["khatib"], conditions=["ideal"], trials=2, clock="episode",
+                         out=tmp_path / "py", progress=False)
+    # A third of the 40 worlds validate (14, every third in order of number) and run both
+    # trials; the 26 tuning worlds run trial 0.
+    episodes = result.episodes
+    assert len(episodes) == 26 + 2 * 14
+    assert set(episodes["trial"]) == {0, 1}
+    assert set(episodes[episodes["trial"] == 1]["split"]) == {"validation"}
+    summary = result.summary.iloc[0]
+    assert summary["worlds"] == 40 and summary["validation_worlds"] == 14 and summary["validation_runs"] == 28
+    low, high = (float(x) for x in summary["validation_success_95_ci"].split("–"))
+    assert low <= summary["validation_success"] <= high
+    with pytest.raises(pf.InputError, match="clock: no clock is called"):
+        pf.dynabarn(root=ROOT, planners=["khatib"], clock="wall", progress=False)
+
+
 def test_the_gil_is_released_while_episodes_run():
     """While one thread runs episodes in Rust, another runs Python: its loop gets through at
     least a fifth of what it does alone in the same time. Were the GIL held, it would stall but

@@ -25,6 +25,7 @@ NO_PYTHON_FORM = {
     "replay of a cell beyond the sweep",
     "a benchmark world without a replay",
     "a benchmark world that does not exist",
+    "a trial without a replay",
 }
 
 # How the binary's flags read in Python's messages.
@@ -36,6 +37,9 @@ KEYWORDS = [
     ("--sensing:", "sensing:"),
     ("--v-max:", "v_max:"),
     ("--control-period:", "control_period:"),
+    ("--trials:", "trials:"),
+    ("--clock:", "clock:"),
+    ("--body:", "body:"),
     ("--condition:", "conditions:"),
     ("--planner:", "planners:"),
     ("--robot, --sensing, --v-max and --control-period", "robot, sensing, v_max and control_period"),
@@ -109,6 +113,9 @@ def replay(command, flags, positional, folder):
             sensing=one(flags, "sensing"),
             v_max=one(flags, "v-max", float),
             control_period=one(flags, "control-period", float),
+            trials=one(flags, "trials", int),
+            clock=one(flags, "clock"),
+            body=one(flags, "body"),
             conditions=flags.get("condition", []),
             out=one(flags, "out"),
             progress=False,

@@ -77,7 +77,7 @@ pub struct Hindsight {
 pub fn top_speed(spec: &ObstacleSpec) -> Real {
     match &spec.motion {
         Motion::ConstantVelocity { velocity } => Vec2::from(*velocity).norm(),
-        Motion::Keyframes { period, keys } => {
+        Motion::Keyframes { period, keys, .. } => {
             let samples = 64 * keys.len().max(1);
             let fastest = (0..=samples)
                 .map(|k| keyframe_state(keys, *period, *period * k as Real / samples as Real).1.norm())
@@ -91,7 +91,8 @@ pub fn top_speed(spec: &ObstacleSpec) -> Real {
 fn obstacle_at(spec: &ObstacleSpec, t: Real, dt: Real) -> (Vec2, bool) {
     match &spec.motion {
         Motion::ConstantVelocity { velocity } => (Vec2::from(spec.centre) + Vec2::from(*velocity) * t, false),
-        Motion::Keyframes { period, keys } => {
+        Motion::Keyframes { period, keys, phase } => {
+            let t = t + phase;
             let jumped = (t - dt).div_euclid(*period) != t.div_euclid(*period);
             (keyframe_state(keys, *period, t).0, jumped)
         }

@@ -52,7 +52,7 @@ fn dynabarn_worlds_move_along_their_keyframes() {
     // World 1, obstacle 0 (easylibobs_66): at t = 0 it is at its first keyframe, (7.98, -10).
     assert!((Vec2::from(moving[0].centre) - Vec2::new(7.98, -10.0)).norm() < 1e-12);
     // Its velocity is the spline's derivative.
-    let Motion::Keyframes { period, keys } = &moving[0].motion else { unreachable!() };
+    let Motion::Keyframes { period, keys, .. } = &moving[0].motion else { unreachable!() };
     assert_eq!(*period, 40.95);
     let (p0, v) = world::obstacle::keyframe_state(keys, *period, 10.0);
     let (p1, _) = world::obstacle::keyframe_state(keys, *period, 10.0 + 1e-6);
@@ -94,10 +94,17 @@ fn bad_benchmark_files_name_the_file_and_line() {
 #[test]
 fn the_committed_barn_results_are_current_for_the_first_worlds() {
     // The whole table takes seconds in release; the first 12 worlds show any drift.
+    // Trial 0 of each: the trials after it are drawn from the same (world, trial) seeds.
     let worlds: Vec<_> = barn().into_iter().take(12).collect();
-    let entrants = bundled_entrants("barn");
-    let runs = benchmarks::run_all(&worlds, &entrants, &harness::executor::Options::default()).unwrap();
-    let now = reports::table::Csv.render_rows(&benchmarks::world_table("barn", &runs, &entrants));
+    let (mut entrants, _, protocol) =
+        entrants::load_with_conditions(&root().join(entrants::default_file("barn"))).unwrap();
+    entrants.iter_mut().for_each(|e| e.trials = 1);
+    let runs =
+        benchmarks::run_all(&worlds, &entrants, &protocol, None, &harness::executor::Options::default()).unwrap();
+    // The split as the whole benchmark resolves it.
+    let parts = protocol.split.map(|s| s.resolve(&barn()));
+    let table = benchmarks::world_table("barn", &runs, &entrants, parts.as_ref());
+    let now = reports::table::Csv.render_rows(&table);
     let committed = std::fs::read_to_string(root().join("results/benchmarks/barn/worlds.csv")).unwrap();
     for line in now.lines().skip(1) {
         assert!(
@@ -158,5 +165,51 @@ fn swept_path_repulsion_steps_aside_where_the_tuned_planner_is_run_down() {
         let w = worlds.iter().find(|w| w.id == id).unwrap();
         assert_eq!(corrected_on("dynabarn", w, "tuned").0, Outcome::Collided, "world {id}, tuned");
         assert_eq!(corrected_on("dynabarn", w, "tuned+swept-path").0, Outcome::Reached, "world {id}, tuned+swept-path");
+    }
+}
+
+/// Trials: trial 0 is the run of one trial, the others differ from it, and every run is the
+/// same whatever the thread count.
+#[test]
+fn trials_keep_trial_zero_vary_the_rest_and_repeat_on_any_thread_count() {
+    let path = root().join("reference/benchmarks/dynabarn/dynabarn_keyframes.csv");
+    let worlds: Vec<_> =
+        benchmarks::load_dynabarn(&path, &BenchmarkRobot::default()).unwrap().into_iter().take(3).collect();
+    let protocol = benchmarks::Protocol::default();
+    let dwa = |trials| benchmarks::Entrant { trials, ..benchmarks::Entrant::plain("dwa".parse().unwrap()) };
+    let options = |threads| harness::executor::Options { threads: Some(threads), ..Default::default() };
+    let one = benchmarks::run_all(&worlds, &[dwa(1)], &protocol, None, &options(1)).unwrap();
+    let three = benchmarks::run_all(&worlds, &[dwa(3)], &protocol, None, &options(1)).unwrap();
+    let again = benchmarks::run_all(&worlds, &[dwa(3)], &protocol, None, &options(2)).unwrap();
+    assert_eq!(three.len(), 9);
+    let key = |r: &benchmarks::Run| (r.world, r.trial, r.metrics, r.score.to_bits());
+    assert_eq!(three.iter().map(key).collect::<Vec<_>>(), again.iter().map(key).collect::<Vec<_>>());
+    for r in &one {
+        let t0 = three.iter().find(|t| t.world == r.world && t.trial == 0).unwrap();
+        assert_eq!(key(r), key(t0));
+        let t1 = three.iter().find(|t| t.world == r.world && t.trial == 1).unwrap();
+        assert_ne!(r.metrics.path_length, t1.metrics.path_length, "world {}: trial 1 is another run", r.world);
+    }
+}
+
+/// No trial starts in contact: the starts move by centimetres, and DynaBARN's obstacles, at
+/// any phase, never reach the start (they may lie on the goal, as at other times).
+#[test]
+fn no_trial_of_either_benchmark_starts_in_contact() {
+    let path = root().join("reference/benchmarks/dynabarn/dynabarn_keyframes.csv");
+    let dynabarn = benchmarks::load_dynabarn(&path, &BenchmarkRobot::default()).unwrap();
+    let variation = benchmarks::TrialVariation::default();
+    let jackal = world::Footprint::jackal();
+    for w in barn().iter().chain(&dynabarn) {
+        for trial in 1..10 {
+            let t = variation.trial(w, trial).unwrap().unwrap();
+            let s = &t.scenario;
+            let (p, heading) = (world::Vec2::from(s.robot.position), s.robot.heading.unwrap());
+            for o in s.obstacles.iter().map(world::ObstacleSpec::initial_state) {
+                let disc = (o.position - p).norm() - o.radius - s.robot.radius;
+                let body = jackal.distance(p, heading, o.position) - o.radius;
+                assert!(disc > 0.0 && body > 0.0, "{} trial {trial}: starts {disc} m from an obstacle", s.name);
+            }
+        }
     }
 }

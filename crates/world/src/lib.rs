@@ -38,6 +38,7 @@ pub mod collision;
 pub mod config;
 pub mod drive;
 pub mod field;
+pub mod footprint;
 pub mod math;
 pub mod metrics;
 pub mod obstacle;
@@ -52,6 +53,7 @@ pub mod velocity;
 pub use config::{ConfigError, PlannerConfig, WrapperConfig};
 pub use drive::Twist;
 pub use field::Field;
+pub use footprint::Footprint;
 pub use math::{Mat2, Real, Vec2};
 pub use obstacle::{Motion, ObstacleSpec, ObstacleState, TargetSpec, TargetState};
 pub use planner::{
@@ -60,5 +62,5 @@ pub use planner::{
 pub use robot::{DiffDrive, Drive, RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
 pub use sensing::Sensing;
-pub use sim::{EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};
+pub use sim::{Clock, EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};
 pub use velocity::{VelocityCommand, VelocityControl, VelocityPlanner};

@@ -233,7 +233,7 @@ impl MetricsWorkspace {
             reached: result.reached,
             collided: result.collided,
             steps: result.steps,
-            completion_time: result.reached.then_some(elapsed),
+            completion_time: result.reached.then_some(result.clocked_arrival.unwrap_or(elapsed)),
             path_length,
             average_speed: if elapsed > 0.0 { path_length / elapsed } else { 0.0 },
             min_clearance: result.min_clearance,

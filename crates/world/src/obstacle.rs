@@ -26,7 +26,19 @@ pub enum Motion {
     /// `[t, x, y]` with `t` rising from 0 to at most `period`; the position follows a
     /// Catmull-Rom spline through them in time and the velocity is its derivative. At the end
     /// of a period the obstacle starts again from the first keyframe (it may jump).
-    Keyframes { period: Real, keys: Vec<[Real; 3]> },
+    /// `phase`, s (default 0), is how far into its loop the obstacle is at `t = 0`: a run
+    /// that starts later on the same animation (a benchmark trial) sees it at `t + phase`.
+    Keyframes {
+        period: Real,
+        keys: Vec<[Real; 3]>,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        phase: Real,
+    },
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // serde's skip_serializing_if passes a reference
+fn is_zero(x: &Real) -> bool {
+    *x == 0.0
 }
 
 /// Catmull-Rom interpolation of keyframes in time: position and velocity at `t`.
@@ -116,7 +128,19 @@ impl ObstacleSpec {
     #[must_use]
     pub fn keyframed(period: Real, keys: Vec<[Real; 3]>, radius: Real) -> Self {
         let (p, _) = keyframe_state(&keys, period, 0.0);
-        ObstacleSpec { centre: [p.x, p.y], radius, motion: Motion::Keyframes { period, keys } }
+        ObstacleSpec { centre: [p.x, p.y], radius, motion: Motion::Keyframes { period, keys, phase: 0.0 } }
+    }
+
+    /// The same obstacle `phase` seconds further into its loop at `t = 0` (a keyframed one;
+    /// any other is returned as it is): its `centre` moves with it.
+    #[must_use]
+    pub fn with_phase(mut self, shift: Real) -> Self {
+        if let Motion::Keyframes { period, keys, phase } = &mut self.motion {
+            *phase = (*phase + shift).rem_euclid(*period);
+            let (p, _) = keyframe_state(keys, *period, *phase);
+            self.centre = [p.x, p.y];
+        }
+        self
     }
 
     /// The state at `t = 0`.
@@ -128,8 +152,8 @@ impl ObstacleSpec {
                 velocity: Vec2::from(*velocity),
                 radius: self.radius,
             },
-            Motion::Keyframes { period, keys } => {
-                let (position, velocity) = keyframe_state(keys, *period, 0.0);
+            Motion::Keyframes { period, keys, phase } => {
+                let (position, velocity) = keyframe_state(keys, *period, *phase);
                 ObstacleState { position, velocity, radius: self.radius }
             }
         }
@@ -145,7 +169,8 @@ impl ObstacleSpec {
                 state.position += state.velocity * dt;
                 true
             }
-            Motion::Keyframes { period, keys } => {
+            Motion::Keyframes { period, keys, phase } => {
+                let t = t + phase;
                 let (position, velocity) = keyframe_state(keys, *period, t);
                 state.position = position;
                 state.velocity = velocity;
@@ -165,9 +190,12 @@ impl ObstacleSpec {
                     Err("must hold finite numbers".into())
                 }
             }
-            Motion::Keyframes { period, keys } => {
+            Motion::Keyframes { period, keys, phase } => {
                 if !(period.is_finite() && *period > 0.0) {
                     return Err(format!("period must be positive, got {period}"));
+                }
+                if !(phase.is_finite() && (0.0..*period).contains(phase)) {
+                    return Err(format!("phase must lie in [0, period), got {phase}"));
                 }
                 if keys.is_empty() {
                     return Err("needs at least one keyframe".into());
@@ -248,7 +276,37 @@ mod tests {
         assert!(spec.advance(&mut state, 0.25, 4.9));
         assert!(!spec.advance(&mut state, 0.25, 5.1), "crossing the period is a jump");
         assert!(spec.check_motion().is_ok());
-        let bad = ObstacleSpec { motion: Motion::Keyframes { period: 1.0, keys: KEYS.to_vec() }, ..spec.clone() };
+        let bad =
+            ObstacleSpec { motion: Motion::Keyframes { period: 1.0, keys: KEYS.to_vec(), phase: 0.0 }, ..spec.clone() };
         assert!(bad.check_motion().is_err());
+    }
+
+    /// A trial's phase: the obstacle starts `phase` into its loop and then moves as the
+    /// unshifted one does `phase` later, jumps included.
+    #[test]
+    fn a_phase_is_a_later_start_on_the_same_loop() {
+        let plain = ObstacleSpec::keyframed(5.0, KEYS.to_vec(), 0.5);
+        let shifted = plain.clone().with_phase(6.25);
+        assert_eq!(shifted.motion, Motion::Keyframes { period: 5.0, keys: KEYS.to_vec(), phase: 1.25 });
+        assert!(shifted.check_motion().is_ok());
+        let (mut a, mut b) = (plain.initial_state(), shifted.initial_state());
+        assert_eq!(Vec2::from(shifted.centre), b.position);
+        let dt = 0.25;
+        // Bring the unshifted one to t = 1.25.
+        for k in 1..=5 {
+            plain.advance(&mut a, dt, k as Real * dt);
+        }
+        assert_eq!(a, b);
+        for k in 1..40 {
+            let ja = plain.advance(&mut a, dt, 1.25 + k as Real * dt);
+            let jb = shifted.advance(&mut b, dt, k as Real * dt);
+            assert_eq!((a, ja), (b, jb), "step {k}");
+        }
+        let out_of_range =
+            ObstacleSpec { motion: Motion::Keyframes { period: 5.0, keys: KEYS.to_vec(), phase: 5.0 }, ..plain };
+        assert_eq!(out_of_range.check_motion().unwrap_err(), "phase must lie in [0, period), got 5");
+        // Unshifted, the file reads and writes as before.
+        let json = serde_json::to_string(&ObstacleSpec::keyframed(5.0, vec![[0.0, 1.0, 2.0]], 0.5)).unwrap();
+        assert!(!json.contains("phase"), "{json}");
     }
 }

@@ -152,6 +152,10 @@ pub struct RobotSpec {
     /// command in between. Default: every step (`dt`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control_period: Option<Real>,
+    /// The body's shape for collisions (default: the disc of `radius`); planners still see
+    /// the disc ([`crate::footprint`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<crate::footprint::Footprint>,
 }
 
 impl RobotSpec {

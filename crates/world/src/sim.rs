@@ -27,6 +27,30 @@ enum StepPath {
     Arc(Real, Twist),
 }
 
+/// The body's motion over one step.
+#[derive(Clone, Copy)]
+struct BodyMotion {
+    path: StepPath,
+    p0: Vec2,
+    v0: Vec2,
+    h0: Real,
+    h1: Real,
+    dt: Real,
+    /// How far the centre can move over the step.
+    sweep: Real,
+}
+
+impl BodyMotion {
+    /// The pose `u` of the way through the step (`turn`: the heading's change).
+    fn pose(&self, u: Real, turn: Real) -> (Vec2, Real) {
+        let t = u * self.dt;
+        match self.path {
+            StepPath::Parabola(acc) => (self.p0 + self.v0 * t + acc * (0.5 * t * t), self.h0 + turn * u),
+            StepPath::Arc(heading, twist) => drive::integrate(self.p0, heading, twist, t),
+        }
+    }
+}
+
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Outcome {
@@ -66,12 +90,43 @@ pub struct SimConfig {
     /// chapter 8 rule). The report watches its chapter 7 runs past arrival; a contact in the
     /// window makes the outcome `Collided`. The step limit still applies.
     pub settle_steps: u64,
+    /// How the task's time is measured and arrival tested ([`Clock`]).
+    pub clock: Clock,
+    /// Steps before the planner first commands (a controller that comes up late): the robot
+    /// stays at rest and the world moves on. Default 0.
+    pub control_delay_steps: u64,
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig { stop_on_collision: true, completion: CompletionRule::AfterStep, max_steps: None, settle_steps: 0 }
+        SimConfig {
+            stop_on_collision: true,
+            completion: CompletionRule::AfterStep,
+            max_steps: None,
+            settle_steps: 0,
+            clock: Clock::Episode,
+            control_delay_steps: 0,
+        }
     }
+}
+
+/// How an episode's time is measured and its arrival tested.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Clock {
+    /// From the episode's start; arrival tested as [`SimConfig::completion`] says (every step).
+    #[default]
+    Episode,
+    /// The BARN challenge's `run.py`: the clock starts at the first step the robot is
+    /// `start_distance` from where it started (waiting at the start is free), arrival is
+    /// tested only every `check_period` from then, on the state at that instant, and the
+    /// time is the check's; the step limit counts from the clock's start. A contact at any
+    /// time up to the arrival check fails the run, as `run.py`'s collision count does.
+    Challenge { start_distance: Real, check_period: Real },
+}
+
+impl Clock {
+    /// `run.py`'s: 0.1 m of motion, a check every 0.1 s.
+    pub const CHALLENGE: Clock = Clock::Challenge { start_distance: 0.1, check_period: 0.1 };
 }
 
 /// The state after one step (or the initial state, `step == 0`).
@@ -134,6 +189,9 @@ pub struct EpisodeResult {
     /// The step at which the robot first came within the completion tolerance: the end of
     /// the task, which is `steps` unless the episode ran on for a settling window.
     pub arrival_step: Option<u64>,
+    /// Under [`Clock::Challenge`]: the step its clock started, and the time of arrival on it.
+    pub clock_start_step: Option<u64>,
+    pub clocked_arrival: Option<Real>,
 }
 
 /// An upper bound of how far an obstacle moves in one step (continuous motion).
@@ -188,6 +246,14 @@ pub struct Simulator<'s> {
     control_steps: u64,
     next_control: u64,
     held: Command,
+    /// The body for collisions, when it is not the disc, and its circumradius.
+    footprint: Option<(&'s crate::footprint::Footprint, Real)>,
+    /// Under [`Clock::Challenge`]: the step the clock started and the next check's number.
+    clock_start: Option<u64>,
+    next_check: u64,
+    clocked_arrival: Option<Real>,
+    /// The step limit as configured (under the challenge's clock it counts from its start).
+    base_limit: u64,
 }
 
 impl<'s> Simulator<'s> {
@@ -197,13 +263,20 @@ impl<'s> Simulator<'s> {
     pub fn new<P: Planner + ?Sized>(scenario: &'s Scenario, planner: &mut P, config: SimConfig) -> Self {
         let params = scenario.robot.params();
         let inverse_inertia = params.inertia.try_inverse().unwrap_or_else(Mat2::identity);
+        let limit = config.max_steps.unwrap_or_else(|| scenario.step_limit());
+        // A controller that is not up yet holds the robot at rest (a zero twist for a unicycle).
+        let held = if config.control_delay_steps > 0 {
+            Command { twist: Some(Twist::default()), ..Command::force(Vec2::zeros()) }
+        } else {
+            Command::force(Vec2::zeros())
+        };
         let mut sim = Simulator {
             scenario,
             params,
             inverse_inertia,
             rule: config.completion,
             config,
-            limit: config.max_steps.unwrap_or_else(|| scenario.step_limit()),
+            limit,
             robot: scenario.robot.start_state_towards(Vec2::from(scenario.target.position)),
             target: scenario.target.initial_state(),
             obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
@@ -223,14 +296,22 @@ impl<'s> Simulator<'s> {
                 Sensing::Lidar(s) => Some(Box::new(Sensor::new(s))),
             },
             control_steps: scenario.control_steps(),
-            next_control: 0,
-            held: Command::force(Vec2::zeros()),
+            next_control: config.control_delay_steps,
+            held,
+            footprint: scenario.robot.footprint.as_ref().map(|f| (f, f.circumradius())),
+            clock_start: None,
+            next_check: 0,
+            clocked_arrival: None,
+            base_limit: limit,
         };
         sim.sense();
         planner.reset(&sim.observation());
         sim.distance = sim.distance_to_target();
         sim.min_clearance = sim.clearance();
-        if sim.rule == CompletionRule::AfterStep && sim.distance_to_target() <= scenario.completion_tolerance {
+        if sim.rule == CompletionRule::AfterStep
+            && sim.config.clock == Clock::Episode
+            && sim.distance_to_target() <= scenario.completion_tolerance
+        {
             sim.reached = true;
             sim.arrival_step = Some(0);
             if config.settle_steps == 0 {
@@ -343,7 +424,14 @@ impl<'s> Simulator<'s> {
     fn clearance(&self) -> Option<Real> {
         let p = self.robot.position;
         let r = self.params.radius;
-        self.obstacles.iter().map(|o| (o.position - p).norm() - o.radius - r).min_by(Real::total_cmp)
+        match self.footprint {
+            Some((f, _)) => self
+                .obstacles
+                .iter()
+                .map(|o| f.distance(p, self.robot.heading, o.position) - o.radius)
+                .min_by(Real::total_cmp),
+            None => self.obstacles.iter().map(|o| (o.position - p).norm() - o.radius - r).min_by(Real::total_cmp),
+        }
     }
 
     /// Takes one step. Call only while [`Simulator::finished`] is `None`.
@@ -369,6 +457,7 @@ impl<'s> Simulator<'s> {
         let tau = clamp_norm(tau, self.params.tau0);
         let p0 = self.robot.position;
         let v0 = self.robot.velocity;
+        let h0 = self.robot.heading;
         let (path, robot_sweep) = match self.drive {
             Drive::Holonomic => {
                 let acc = clamp_norm(self.inverse_inertia * (tau - self.params.body_force), self.params.a_max);
@@ -387,9 +476,100 @@ impl<'s> Simulator<'s> {
         // Swept clearance over the step, against each obstacle's motion during it, and the
         // clearance at the new sample. Both loops over obstacles work in squared distances and
         // take a square root only for an obstacle that can lower the minimum found so far.
+        let motion = BodyMotion { path, p0, v0, h0, h1: self.robot.heading, dt, sweep: robot_sweep };
+        let step_min = self.min_clearance.unwrap_or(Real::INFINITY);
+        let (step_min, sample_min) = match self.footprint {
+            Some((body, body_reach)) => self.move_obstacles_past_body(body, body_reach, &motion, step_min),
+            None => self.move_obstacles_past_disc(&motion, step_min),
+        };
+        if !self.obstacles.is_empty() {
+            self.min_clearance = Some(step_min);
+        }
+        self.target.position += self.target.velocity * dt;
+        self.step += 1;
+        if self.controls_now() {
+            self.sense();
+        }
+
+        let record = StepRecord {
+            step: self.step,
+            t: self.step as Real * dt,
+            position: self.robot.position,
+            velocity: self.robot.velocity,
+            acceleration: (v1 - v0) / dt,
+            tau,
+            distance_to_target: self.distance_to_target(),
+            clearance: (!self.obstacles.is_empty()).then_some(sample_min),
+            flags: command.flags,
+        };
+        self.distance = record.distance_to_target;
+        if !self.scenario.field.contains(self.robot.position) {
+            self.outside_steps += 1;
+        }
+        if step_min < 0.0 && self.first_collision_step.is_none() {
+            self.first_collision_step = Some(self.step);
+        }
+        let done_reaching = match self.config.clock {
+            Clock::Episode => match self.rule {
+                CompletionRule::AfterStep => record.distance_to_target <= self.scenario.completion_tolerance,
+                CompletionRule::BeforeStep => pre_distance <= self.scenario.completion_tolerance,
+            },
+            Clock::Challenge { start_distance, check_period } => {
+                self.challenge_check(start_distance, check_period, record.distance_to_target)
+            }
+        };
+        if done_reaching && !self.reached {
+            self.reached = true;
+            self.arrival_step = Some(self.step);
+        }
+        let settled = self.arrival_step.is_some_and(|a| self.step >= a.saturating_add(self.config.settle_steps));
+        if self.first_collision_step.is_some() && self.config.stop_on_collision {
+            self.finished = Some(Outcome::Collided);
+        } else if settled || (self.reached && self.step >= self.limit) {
+            self.finished =
+                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::Reached });
+        } else if self.step >= self.limit {
+            self.finished =
+                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::TimedOut });
+        }
+        record
+    }
+
+    /// The challenge clock's step ([`Clock::Challenge`]): starts it once the robot has moved
+    /// `start_distance`, then tests arrival at each check that falls within this step's
+    /// instant `[k·dt, (k+1)·dt)`. Returns whether a check found the robot arrived.
+    fn challenge_check(&mut self, start_distance: Real, check_period: Real, distance: Real) -> bool {
+        let dt = self.scenario.dt;
+        if self.clock_start.is_none()
+            && (self.robot.position - Vec2::from(self.scenario.robot.position)).norm() >= start_distance
+        {
+            self.clock_start = Some(self.step);
+            self.limit = self.step.saturating_add(self.base_limit);
+        }
+        let Some(start) = self.clock_start else { return false };
+        let mut arrived = false;
+        loop {
+            let at = start as Real * dt + self.next_check as Real * check_period;
+            if at >= (self.step + 1) as Real * dt {
+                break;
+            }
+            if !arrived && !self.reached && distance <= self.scenario.completion_tolerance {
+                arrived = true;
+                self.clocked_arrival = Some(self.next_check as Real * check_period);
+            }
+            self.next_check += 1;
+        }
+        arrived
+    }
+
+    /// Moves the obstacles over a step against the disc: the smallest surface distance to
+    /// each obstacle over the whole step, exactly (to rounding), and at the step's end.
+    /// Returns the episode's minimum so far and the end sample's.
+    #[inline]
+    fn move_obstacles_past_disc(&mut self, m: &BodyMotion, mut step_min: Real) -> (Real, Real) {
+        let BodyMotion { path, p0, v0, dt, sweep: robot_sweep, .. } = *m;
         let reach = self.params.radius;
         let p1 = self.robot.position;
-        let mut step_min = self.min_clearance.unwrap_or(Real::INFINITY);
         let mut sample_min = Real::INFINITY;
         for ((state, spec), sweep) in self.obstacles.iter_mut().zip(&self.scenario.obstacles).zip(&self.obstacle_sweep)
         {
@@ -425,52 +605,47 @@ impl<'s> Simulator<'s> {
                 sample_min = sample_min.min(end.sqrt() - combined);
             }
         }
-        if !self.obstacles.is_empty() {
-            self.min_clearance = Some(step_min);
-        }
-        self.target.position += self.target.velocity * dt;
-        self.step += 1;
-        if self.controls_now() {
-            self.sense();
-        }
+        (step_min, sample_min)
+    }
 
-        let record = StepRecord {
-            step: self.step,
-            t: self.step as Real * dt,
-            position: self.robot.position,
-            velocity: self.robot.velocity,
-            acceleration: (v1 - v0) / dt,
-            tau,
-            distance_to_target: self.distance_to_target(),
-            clearance: (!self.obstacles.is_empty()).then_some(sample_min),
-            flags: command.flags,
-        };
-        self.distance = record.distance_to_target;
-        if !self.scenario.field.contains(self.robot.position) {
-            self.outside_steps += 1;
+    /// Moves the obstacles over a step against a body that is not a disc: the smallest
+    /// signed distance from the body to each obstacle, sampled along the step at least every
+    /// centimetre of relative motion (so a graze shallower than about half a centimetre can
+    /// pass unseen), and at the step's end. Returns the episode's minimum so far and the
+    /// end sample's.
+    fn move_obstacles_past_body(
+        &mut self,
+        body: &crate::footprint::Footprint,
+        body_reach: Real,
+        m: &BodyMotion,
+        mut step_min: Real,
+    ) -> (Real, Real) {
+        const SPACING: Real = 0.01;
+        let p1 = self.robot.position;
+        let turn = (m.h1 - m.h0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        let mut sample_min = Real::INFINITY;
+        let t1 = (self.step + 1) as Real * m.dt;
+        for ((state, spec), sweep) in self.obstacles.iter_mut().zip(&self.scenario.obstacles).zip(&self.obstacle_sweep)
+        {
+            let c0 = state.position;
+            let continuous = spec.advance(state, m.dt, t1);
+            let moved = if continuous { state.position - c0 } else { Vec2::zeros() };
+            let combined = state.radius + body_reach;
+            let relative = m.sweep + sweep + body_reach * turn.abs();
+            let slack = step_min + combined + relative;
+            if continuous && slack > 0.0 && (c0 - m.p0).norm_squared() < slack * slack {
+                let n = (relative / SPACING).ceil().clamp(1.0, 1024.0) as u64;
+                for i in 0..=n {
+                    let u = i as Real / n as Real;
+                    let (p, h) = m.pose(u, turn);
+                    step_min = step_min.min(body.distance(p, h, c0 + moved * u) - state.radius);
+                }
+            }
+            if (state.position - p1).norm() - combined < sample_min {
+                sample_min = sample_min.min(body.distance(p1, m.h1, state.position) - state.radius);
+            }
         }
-        if step_min < 0.0 && self.first_collision_step.is_none() {
-            self.first_collision_step = Some(self.step);
-        }
-        let done_reaching = match self.rule {
-            CompletionRule::AfterStep => record.distance_to_target <= self.scenario.completion_tolerance,
-            CompletionRule::BeforeStep => pre_distance <= self.scenario.completion_tolerance,
-        };
-        if done_reaching && !self.reached {
-            self.reached = true;
-            self.arrival_step = Some(self.step);
-        }
-        let settled = self.arrival_step.is_some_and(|a| self.step >= a.saturating_add(self.config.settle_steps));
-        if self.first_collision_step.is_some() && self.config.stop_on_collision {
-            self.finished = Some(Outcome::Collided);
-        } else if settled || (self.reached && self.step >= self.limit) {
-            self.finished =
-                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::Reached });
-        } else if self.step >= self.limit {
-            self.finished =
-                Some(if self.first_collision_step.is_some() { Outcome::Collided } else { Outcome::TimedOut });
-        }
-        record
+        (step_min, sample_min)
     }
 
     /// The report's `Movement` for the holonomic robot: constant acceleration over the step,
@@ -523,6 +698,8 @@ impl<'s> Simulator<'s> {
             invalid_commands: self.invalid_commands,
             final_distance: self.distance_to_target(),
             arrival_step: self.arrival_step,
+            clock_start_step: self.clock_start,
+            clocked_arrival: self.clocked_arrival,
         }
     }
 

@@ -446,6 +446,9 @@ def _benchmark(
     sensing: Optional[str],
     v_max: Optional[float],
     control_period: Optional[float],
+    trials: Optional[int],
+    clock: Optional[str],
+    body: Optional[str],
     out: Optional[PathLike],
     threads: Optional[int],
     progress: Progress,
@@ -469,6 +472,9 @@ def _benchmark(
             sensing=sensing,
             v_max=v_max,
             control_period=control_period,
+            trials=trials,
+            clock=clock,
+            body=body,
             threads=threads,
             progress=bar.callback,
         )
@@ -511,6 +517,9 @@ def barn(
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
     control_period: Optional[float] = None,
+    trials: Optional[int] = None,
+    clock: Optional[str] = None,
+    body: Optional[str] = None,
     out: Optional[PathLike] = None,
     threads: Optional[int] = None,
     progress: Progress = True,
@@ -519,7 +528,11 @@ def barn(
     (or those ``planners`` names) on the 250 worlds, under every condition of the file (or
     those ``conditions`` names; or one of your own from ``robot``, ``sensing``, ``v_max`` and
     ``control_period``, the seconds between planner steps: a whole number of 1/32 s steps, the
-    command held in between).
+    command held in between). ``trials`` runs every chosen entrant that many times per world
+    (default the entrants file's); ``clock`` is ``"challenge"`` (the default: timed from the
+    first 0.1 m of motion, arrival checked every 0.1 s, as the challenge's ``run.py``) or
+    ``"episode"``; ``body`` is ``"footprint"`` (the default: the Jackal's chassis and wheels)
+    or ``"disc"``.
 
     Files default to those of the checkout at ``root`` (default: the current folder):
     ``reference/benchmarks/barn/{barn_circles,barn_optimal_paths}.csv`` and
@@ -530,8 +543,8 @@ def barn(
         "barn",
         Path(worlds) if worlds is not None else _vendored(r, "barn/barn_circles.csv"),
         Path(paths) if paths is not None else _vendored(r, "barn/barn_optimal_paths.csv"),
-        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, out, threads,
-        progress,
+        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, trials, clock, body,
+        out, threads, progress,
     )
 
 
@@ -547,6 +560,9 @@ def dynabarn(
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
     control_period: Optional[float] = None,
+    trials: Optional[int] = None,
+    clock: Optional[str] = None,
+    body: Optional[str] = None,
     out: Optional[PathLike] = None,
     threads: Optional[int] = None,
     progress: Progress = True,
@@ -558,6 +574,6 @@ def dynabarn(
         "dynabarn",
         Path(keyframes) if keyframes is not None else _vendored(r, "dynabarn/dynabarn_keyframes.csv"),
         None,
-        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, out, threads,
-        progress,
+        r, entrants, planners, settings, conditions, robot, sensing, v_max, control_period, trials, clock, body,
+        out, threads, progress,
     )

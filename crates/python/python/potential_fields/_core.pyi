@@ -244,6 +244,9 @@ def benchmark(
     sensing: Optional[str] = None,
     v_max: Optional[float] = None,
     control_period: Optional[float] = None,
+    trials: Optional[int] = None,
+    clock: Optional[str] = None,
+    body: Optional[str] = None,
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[str, str, list[tuple[str, str]]]: ...

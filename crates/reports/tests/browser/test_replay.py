@@ -122,13 +122,19 @@ def test_play_pause_speed_and_toggles(browser, tmp_path):
     page, errors = open_page(browser, page_file)
     speeds = page.locator("#speed option").evaluate_all("os => os.map(o => Number(o.value))")
     assert min(speeds) == 0.1 and max(speeds) == 10 and 1 in speeds
-    page.locator("#speed").select_option("10")
+    # At 1x the episode lasts seconds, so the pause lands while it plays: at 10x it could end
+    # first, and the click would then start it again from the beginning (CI saw that race).
+    page.locator("#speed").select_option("1")
     page.locator("#play").click()
-    page.wait_for_function("Number(document.getElementById('frame').value) > 20")
+    page.wait_for_function("Number(document.getElementById('frame').value) > 5")
     page.locator("#play").click()                # pause
+    page.wait_for_function("document.getElementById('play').textContent === '\u25b6'")
     paused = frame_of(page)
+    last = int(page.locator("#frame").get_attribute("max"))
+    assert 5 < paused < last
     page.wait_for_timeout(300)
     assert frame_of(page) == paused
+    page.locator("#speed").select_option("10")
     page.locator("h1").click()
     page.keyboard.press(" ")                     # space plays again
     page.wait_for_function(f"Number(document.getElementById('frame').value) > {paused}")

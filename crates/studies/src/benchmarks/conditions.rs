@@ -7,6 +7,7 @@ use world::sensing::{LidarSensing, PerceptionConfig, Representation};
 use world::{DiffDrive, Drive, Sensing};
 
 use super::entrants::Entrant;
+use super::protocol::BodyChoice;
 use super::worlds::World;
 
 /// The robot of a condition.
@@ -80,6 +81,14 @@ pub struct Condition {
     /// The entrants that run under it, by label (empty: every entrant).
     #[serde(default)]
     pub entrants: Vec<String>,
+    /// What collisions are checked against on the Jackal (default its footprint); the
+    /// holonomic robot is always the disc.
+    #[serde(default)]
+    pub body: BodyChoice,
+    /// Its headline entrants, by label: they run the file's `headline_trials` on each
+    /// validation world, the others its `trials`.
+    #[serde(default)]
+    pub headline: Vec<String>,
 }
 
 impl Condition {
@@ -94,6 +103,8 @@ impl Condition {
             v_max: None,
             control_period: None,
             entrants: Vec::new(),
+            body: BodyChoice::default(),
+            headline: Vec::new(),
         }
     }
 
@@ -137,7 +148,12 @@ impl Condition {
             Some(p) => format!(", planner at {:.3} Hz", 1.0 / p),
             None => String::new(),
         };
-        format!("{robot}, {sensing}, v_max {} m/s{control}", self.v_max.unwrap_or(default_v_max))
+        let body = if self.robot == RobotModel::Jackal && self.body == BodyChoice::Footprint {
+            ", collisions on its footprint"
+        } else {
+            ""
+        };
+        format!("{robot}, {sensing}, v_max {} m/s{control}{body}", self.v_max.unwrap_or(default_v_max))
     }
 
     /// Checks the values; the error names the field.
@@ -173,6 +189,9 @@ impl Condition {
                 }
                 if self.robot == RobotModel::Jackal {
                     s.robot.drive = Drive::Differential(DiffDrive { reverse: false, ..DiffDrive::default() });
+                    if self.body == BodyChoice::Footprint {
+                        s.robot.footprint = Some(world::Footprint::jackal());
+                    }
                 }
                 let representation = match self.sensing {
                     SensingModel::Exact => None,
@@ -205,7 +224,9 @@ pub fn check_control_period(period: f64) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::benchmarks::worlds::{fastest_arrival, score, score_2022, score_ceiling};
+    use crate::benchmarks::worlds::{
+        fastest_arrival, fastest_clocked_arrival, score, score_2022, score_ceiling, score_ceiling_on,
+    };
     use world::{Scenario, Vec2};
 
     fn world(id: u32) -> World {
@@ -228,12 +249,17 @@ mod tests {
             v_max: Some(2.0),
             control_period: Some(0.0625),
             entrants: vec![],
+            body: BodyChoice::Footprint,
+            headline: vec![],
         };
         let out = c.apply(&[world(3), world(8)]);
         assert!(matches!(out[0].scenario.robot.drive, Drive::Differential(_)));
+        assert_eq!(out[0].scenario.robot.footprint, Some(world::Footprint::jackal()));
+        let disc = Condition { body: BodyChoice::Disc, ..c.clone() };
+        assert_eq!(disc.apply(&[world(3)])[0].scenario.robot.footprint, None);
         assert_eq!(out[1].scenario.robot.v_max, 2.0);
         assert_eq!(out[1].scenario.control_steps(), 2, "16 Hz: every second step of 1/32 s");
-        assert!(c.validate().is_ok() && c.summary(0.5).ends_with("planner at 16.000 Hz"));
+        assert!(c.validate().is_ok() && c.summary(0.5).ends_with("planner at 16.000 Hz, collisions on its footprint"));
         let between = Condition { control_period: Some(0.05), ..c.clone() };
         assert!(between.validate().unwrap_err().starts_with("control_period: must be a whole number"));
         let seeds: Vec<u64> = out
@@ -309,6 +335,18 @@ mod tests {
                 assert_eq!(arrived, bound, "a_max {a_max}");
             } else {
                 assert!(arrived >= bound, "{arrived} < {bound}");
+            }
+            // On the challenge's clock: from the first 0.1 m to the first 0.1 s check in.
+            let config = world::SimConfig { clock: world::Clock::CHALLENGE, ..world::SimConfig::default() };
+            let mut sim = world::Simulator::new(&w.scenario, &mut Thrust, config);
+            let clocked = sim.run_to_end(&mut Thrust, &mut world::Trace::default()).clocked_arrival.expect("arrives");
+            let bound = fastest_clocked_arrival(10.0, 0.5, a_max, w.scenario.dt, 0.1, 0.1).unwrap();
+            if !differential {
+                assert_eq!(clocked, bound, "a_max {a_max}");
+                let ceiling = score_ceiling_on(&w, 0.5, a_max, crate::benchmarks::ClockChoice::Challenge);
+                assert_eq!(ceiling, score(true, bound, w.t_opt));
+            } else {
+                assert!(clocked >= bound, "{clocked} < {bound}");
             }
         }
     }

@@ -37,6 +37,7 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::conditions::Condition;
+use super::protocol::{ClockChoice, Protocol, Split, TrialVariation};
 use crate::spec::{read_json, settings_of, Extends};
 
 /// An entrants file.
@@ -50,6 +51,25 @@ pub struct EntrantsFile {
     /// The conditions to run under besides the ideal one (which runs every entrant).
     #[serde(default)]
     pub conditions: Vec<Condition>,
+    /// Trials per validation world of every entrant (default 1; [`Protocol`]).
+    #[serde(default)]
+    pub trials: Option<u32>,
+    /// Trials per validation world of a condition's headline entrants (default 10, the
+    /// challenge's).
+    #[serde(default)]
+    pub headline_trials: Option<u32>,
+    /// The ideal condition's headline entrants, by label (each other condition names its own).
+    #[serde(default)]
+    pub headline: Vec<String>,
+    /// How runs are timed (default the challenge's, [`ClockChoice`]).
+    #[serde(default)]
+    pub clock: ClockChoice,
+    /// The worlds constants may be chosen on, and the rest, that judge them.
+    #[serde(default)]
+    pub split: Option<Split>,
+    /// What varies from trial to trial (default [`TrialVariation::default`]).
+    #[serde(default)]
+    pub trial_variation: TrialVariation,
 }
 
 /// One entrant as written.
@@ -90,13 +110,16 @@ pub struct Entrant {
     pub planner: PlannerLabel,
     pub variant: String,
     pub settings: Settings,
+    /// Trials per validation world under the condition it runs in (at least 1; trial 0 is
+    /// the world as it is): [`Protocol::trials_of`] sets it.
+    pub trials: u32,
 }
 
 impl Entrant {
     /// A planner with its defaults.
     #[must_use]
     pub fn plain(planner: PlannerLabel) -> Entrant {
-        Entrant { planner, variant: "plain".into(), settings: Settings::new() }
+        Entrant { planner, variant: "plain".into(), settings: Settings::new(), trials: 1 }
     }
 
     /// `wilschut/corrected`, or `wilschut/corrected+tuned` for a variant.
@@ -119,15 +142,39 @@ pub fn default_file(benchmark: &str) -> PathBuf {
 
 /// Reads an entrants file; every planner and setting is checked.
 pub fn load(path: &Path) -> anyhow::Result<Vec<Entrant>> {
-    load_with_conditions(path).map(|(e, _)| e)
+    load_with_conditions(path).map(|(e, _, _)| e)
 }
 
-/// Reads an entrants file with its conditions: the ideal one first, then the file's, each
-/// naming only entrants the file has.
-pub fn load_with_conditions(path: &Path) -> anyhow::Result<(Vec<Entrant>, Vec<Condition>)> {
+/// Reads an entrants file with its conditions (the ideal one first, then the file's, each
+/// naming only entrants the file has) and its protocol.
+pub fn load_with_conditions(path: &Path) -> anyhow::Result<(Vec<Entrant>, Vec<Condition>, Protocol)> {
     let file: EntrantsFile = read_json(path)?;
     let entrants = resolve(path, &file)?;
-    let mut conditions = vec![Condition::ideal()];
+    let at = |m: String| harness::error::input_in(path, m);
+    if let Some(split) = &file.split {
+        split.validate().map_err(at)?;
+    }
+    file.trial_variation.validate().map_err(at)?;
+    let trials = file.trials.unwrap_or(1);
+    let headline_trials = file.headline_trials.unwrap_or(10);
+    for (name, k) in [("trials", trials), ("headline_trials", headline_trials)] {
+        if k == 0 {
+            return Err(at(format!("{name}: must be at least 1")));
+        }
+    }
+    let protocol = Protocol {
+        clock: file.clock,
+        split: file.split,
+        variation: file.trial_variation,
+        trials,
+        headline_trials,
+        trials_override: None,
+    };
+    let known = |l: &String| entrants.iter().any(|e| e.label() == *l);
+    if let Some(bad) = file.headline.iter().find(|l| !known(l)) {
+        return Err(at(format!("headline: no entrant is called {bad:?}")));
+    }
+    let mut conditions = vec![Condition { headline: file.headline.clone(), ..Condition::ideal() }];
     for (i, c) in file.conditions.iter().enumerate() {
         let at = |m: String| harness::error::input_in(path, format!("conditions[{i}].{m}"));
         c.validate().map_err(at)?;
@@ -137,9 +184,12 @@ pub fn load_with_conditions(path: &Path) -> anyhow::Result<(Vec<Entrant>, Vec<Co
         if let Some(bad) = c.entrants.iter().find(|l| !entrants.iter().any(|e| e.label() == **l)) {
             return Err(at(format!("entrants: no entrant is called {bad:?}")));
         }
+        if let Some(bad) = c.headline.iter().find(|l| !c.chosen(&entrants).any(|e| e.label() == **l)) {
+            return Err(at(format!("headline: {bad:?} is not one of this condition's entrants")));
+        }
         conditions.push(c.clone());
     }
-    Ok((entrants, conditions))
+    Ok((entrants, conditions, protocol))
 }
 
 fn resolve(path: &Path, file: &EntrantsFile) -> anyhow::Result<Vec<Entrant>> {
@@ -148,7 +198,7 @@ fn resolve(path: &Path, file: &EntrantsFile) -> anyhow::Result<Vec<Entrant>> {
         for (i, e) in file.entrants.iter().enumerate() {
             let planner = PlannerLabel::parse(&e.planner).map_err(|m| input(format!("entrants[{i}].planner: {m}")))?;
             let settings = settings_of(&file.entrants, i, "entrants")?;
-            let entrant = Entrant { planner, variant: e.variant.clone(), settings };
+            let entrant = Entrant { planner, variant: e.variant.clone(), settings, trials: 1 };
             entrant.blueprint()?;
             out.push(entrant);
         }

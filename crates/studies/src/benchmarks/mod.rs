@@ -17,13 +17,17 @@ pub mod entrants;
 pub mod hindsight;
 pub mod neighbourhood;
 pub mod plan;
+pub mod protocol;
 mod run;
+pub mod tables;
 mod worlds;
 
 pub use conditions::{Condition, RobotModel, SensingModel};
 pub use entrants::Entrant;
-pub use run::{conditions_table, overall_table, record, run_all, run_and_write, run_conditions, world_table, Run};
+pub use protocol::{BodyChoice, ClockChoice, Parts, Protocol, Split, TrialVariation};
+pub use run::{entrants_under, episode_count, record, run_all, run_conditions, run_scores, Run};
+pub use tables::{conditions_table, overall_table, paired_table, validation_table, world_table};
 pub use worlds::{
-    default_file, default_file_in, fastest_arrival, load_barn, load_dynabarn, score, score_2022, score_ceiling,
-    BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT,
+    default_file, default_file_in, fastest_arrival, fastest_clocked_arrival, load_barn, load_dynabarn, score,
+    score_2022, score_ceiling, score_ceiling_on, BenchmarkRobot, World, SUCCESS_RADIUS, TIME_LIMIT,
 };

@@ -37,6 +37,19 @@ pub struct NeighbourhoodSpec {
     pub entrants: Vec<String>,
     /// The settings varied, each over its values; every combination is a point.
     pub grid: Vec<GridAxis>,
+    /// The worlds it runs on: the entrants file's tuning worlds (the default: constants are
+    /// chosen there), or every world.
+    #[serde(default)]
+    pub worlds: StudyWorlds,
+}
+
+/// Which worlds a neighbourhood study runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StudyWorlds {
+    #[default]
+    Tuning,
+    All,
 }
 
 /// One setting of a grid and its values.
@@ -126,12 +139,23 @@ impl NeighbourhoodSpec {
                     sensing: None,
                     v_max: None,
                     control_period: None,
+                    // One trial: a neighbourhood is many points, each a whole benchmark.
+                    trials: Some(1),
+                    clock: None,
+                    body: None,
                     style: ArgStyle::Cli,
                 };
                 let plan = request.plan()?;
                 let condition = &plan.conditions[0];
                 let chosen: Vec<_> = condition.chosen(&plan.entrants).cloned().collect();
-                let runs = run_all(&condition.apply(&worlds), &chosen, options)?;
+                let worlds: Vec<_> = match (self.worlds, plan.protocol.split) {
+                    (StudyWorlds::Tuning, Some(split)) => {
+                        let parts = split.resolve(&worlds);
+                        worlds.iter().filter(|w| !parts.is_validation(w.id)).cloned().collect()
+                    }
+                    _ => worlds.clone(),
+                };
+                let runs = run_all(&condition.apply(&worlds), &chosen, &plan.protocol, None, options)?;
                 let runs = runs
                     .iter()
                     .map(|r| WorldRun {
@@ -161,7 +185,7 @@ mod tests {
         let file = load(&root().join("bench-scenarios/studies/neighbourhoods.json")).unwrap();
         assert_eq!(file.studies.iter().map(|s| s.points()).collect::<Vec<_>>(), [9, 45]);
         for spec in &file.studies {
-            let (all, conditions) =
+            let (all, conditions, _) =
                 entrants::load_with_conditions(&root().join(entrants::default_file(&spec.benchmark))).unwrap();
             assert!(conditions.iter().any(|c| c.name == spec.condition), "{}", spec.condition);
             let mut chosen = entrants::select(all, &spec.entrants).unwrap();

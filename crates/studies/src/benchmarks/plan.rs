@@ -9,6 +9,7 @@ use harness::settings::Settings;
 
 use super::conditions::{Condition, RobotModel, SensingModel};
 use super::entrants::{self, Entrant};
+use super::protocol::{BodyChoice, ClockChoice, Protocol};
 
 /// How messages name the options: `--robot` on the command line, `robot` in Python.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,6 +50,12 @@ pub struct Request {
     pub sensing: Option<String>,
     pub v_max: Option<f64>,
     pub control_period: Option<f64>,
+    /// Trials per world for every chosen entrant, over the file's.
+    pub trials: Option<u32>,
+    /// The clock (`challenge`, `episode`), over the file's.
+    pub clock: Option<String>,
+    /// The Jackal's body (`footprint`, `disc`), over every condition's.
+    pub body: Option<String>,
     pub style: ArgStyle,
 }
 
@@ -57,6 +64,7 @@ pub struct Request {
 pub struct Plan {
     pub entrants: Vec<Entrant>,
     pub conditions: Vec<Condition>,
+    pub protocol: Protocol,
 }
 
 impl Request {
@@ -64,11 +72,26 @@ impl Request {
     /// (on every chosen entrant) and the conditions.
     pub fn plan(&self) -> anyhow::Result<Plan> {
         let custom = self.custom_condition()?;
-        let (all, conditions) = entrants::load_with_conditions(&self.entrants)?;
-        let conditions = match custom {
+        let n = |flag: &str| self.style.name(flag);
+        let clock: Option<ClockChoice> =
+            self.clock.as_deref().map(str::parse).transpose().map_err(|m| input(format!("{}: {m}", n("--clock"))))?;
+        let body: Option<BodyChoice> =
+            self.body.as_deref().map(str::parse).transpose().map_err(|m| input(format!("{}: {m}", n("--body"))))?;
+        if self.trials == Some(0) {
+            return Err(input(format!("{}: must be at least 1", n("--trials"))));
+        }
+        let (all, conditions, mut protocol) = entrants::load_with_conditions(&self.entrants)?;
+        let mut conditions = match custom {
             Some(c) => vec![c],
             None => self.chosen_conditions(conditions)?,
         };
+        if let Some(clock) = clock {
+            protocol.clock = clock;
+        }
+        protocol.trials_override = self.trials;
+        if let Some(body) = body {
+            conditions.iter_mut().for_each(|c| c.body = body);
+        }
         let set = self.style.name("--set");
         let mut chosen = entrants::select(all, &self.planners)?;
         for e in &mut chosen {
@@ -89,7 +112,7 @@ impl Request {
                 self.style.name("--control-period"),
             )));
         }
-        Ok(Plan { entrants: chosen, conditions })
+        Ok(Plan { entrants: chosen, conditions, protocol })
     }
 
     /// The condition that `robot`, `sensing`, `v_max` and `control_period` describe, if any.

@@ -1,4 +1,5 @@
-//! Running a benchmark through the harness, and its tables and figures.
+//! Running a benchmark through the harness: every world with every entrant, each for its
+//! trials, and the tables and figures of the runs.
 
 use std::borrow::Cow;
 use std::path::Path;
@@ -6,67 +7,120 @@ use std::path::Path;
 use harness::episode::Recording;
 use harness::executor::{self, Episode, Job, Jobs};
 use harness::registry::Blueprint;
-use reports::table::{Cell, Csv, Exporter, Markdown, Table};
+use reports::table::{Csv, Exporter, Markdown, Table};
 use world::metrics::Metrics;
 use world::SimConfig;
 
 use super::conditions::Condition;
 use super::entrants::Entrant;
-use super::worlds::{score, score_2022, score_ceiling, World, TIME_LIMIT};
+use super::protocol::{ClockChoice, Parts, Protocol};
+use super::tables::{conditions_table, overall_table, paired_table, validation_table, world_table, Column};
+use super::worlds::{score, score_2022, score_ceiling_on, World, TIME_LIMIT};
 
 /// One benchmark run.
 #[derive(Debug, Clone)]
 pub struct Run {
     pub world: u32,
+    /// The trial (0: the world as it is; [`super::protocol::TrialVariation`]).
+    pub trial: u32,
     /// The entrant's index.
     pub entrant: usize,
     pub metrics: Metrics,
     /// The challenge's score on its 2024 scale (lower clip 2·t_opt) and its 2022-23 one (4·t_opt).
     pub score: f64,
     pub score_2022: f64,
-    /// The best score the robot's top speed allows in this world (2024 scale).
+    /// The best score the robot's top speed allows in this world (2024 scale, on the clock).
     pub ceiling: f64,
     pub t_opt: f64,
 }
 
-/// Every world with every entrant, in world, entrant order.
+/// One job: a world, an entrant, a trial.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    world: usize,
+    entrant: usize,
+    trial: u32,
+}
+
+/// Every world with every entrant, each for its trials, in world, entrant, trial order.
 struct Benchmark<'a> {
     worlds: &'a [World],
     blueprints: Vec<Blueprint>,
+    slots: Vec<Slot>,
+    protocol: &'a Protocol,
 }
 
 impl Jobs for Benchmark<'_> {
     fn count(&self) -> u64 {
-        (self.worlds.len() * self.blueprints.len()) as u64
+        self.slots.len() as u64
     }
 
     fn job(&self, index: u64) -> anyhow::Result<Job<'_>> {
-        let (w, e) = (index as usize / self.blueprints.len(), index as usize % self.blueprints.len());
-        let scenario = Cow::Borrowed(&self.worlds[w].scenario);
-        Ok(Job { scenario, planner: Cow::Borrowed(&self.blueprints[e]), sim: SimConfig::default(), record: false })
+        let slot = self.slots[index as usize];
+        let world = &self.worlds[slot.world];
+        let (scenario, control_delay_steps) = match self.protocol.variation.trial(world, slot.trial)? {
+            None => (Cow::Borrowed(&world.scenario), 0),
+            Some(t) => (Cow::Owned(t.scenario), t.control_delay_steps),
+        };
+        let sim = SimConfig { clock: self.protocol.clock.clock(), control_delay_steps, ..SimConfig::default() };
+        Ok(Job { scenario, planner: Cow::Borrowed(&self.blueprints[slot.entrant]), sim, record: false })
     }
 }
 
-/// Runs every world with every entrant, in parallel (threads, progress and monitor from
-/// `options`); results in world, entrant order.
-pub fn run_all(worlds: &[World], entrants: &[Entrant], options: &executor::Options) -> anyhow::Result<Vec<Run>> {
+/// The trials of `entrant` on `world`: its own on a validation world (every world without a
+/// split), trial 0 alone on a tuning world.
+fn trials_on(entrant: &Entrant, world: &World, split: Option<&Parts>) -> u32 {
+    if split.is_none_or(|s| s.is_validation(world.id)) {
+        entrant.trials
+    } else {
+        1
+    }
+}
+
+/// The episodes [`run_all`] runs.
+#[must_use]
+pub fn episode_count(worlds: &[World], entrants: &[Entrant], split: Option<&Parts>) -> u64 {
+    worlds.iter().map(|w| entrants.iter().map(|e| u64::from(trials_on(e, w, split))).sum::<u64>()).sum()
+}
+
+/// Runs every world with every entrant, each for its trials (on the validation worlds of
+/// `split`; trial 0 alone on its tuning worlds), in parallel (threads, progress and monitor
+/// from `options`); results in world, entrant, trial order.
+pub fn run_all(
+    worlds: &[World],
+    entrants: &[Entrant],
+    protocol: &Protocol,
+    split: Option<&Parts>,
+    options: &executor::Options,
+) -> anyhow::Result<Vec<Run>> {
     let blueprints = entrants.iter().map(Entrant::blueprint).collect::<anyhow::Result<Vec<_>>>()?;
-    let bench = Benchmark { worlds, blueprints };
+    let slots: Vec<Slot> = worlds
+        .iter()
+        .enumerate()
+        .flat_map(|(world, w)| {
+            entrants.iter().enumerate().flat_map(move |(entrant, e)| {
+                (0..trials_on(e, w, split)).map(move |trial| Slot { world, entrant, trial })
+            })
+        })
+        .collect();
+    let bench = Benchmark { worlds, blueprints, slots, protocol };
     let mut episodes: Vec<Episode> = Vec::new();
     executor::execute(&bench, 0..bench.count(), options, &mut episodes)?;
-    let n = entrants.len();
     Ok(episodes
         .into_iter()
         .map(|e| {
-            let w = &worlds[e.index as usize / n];
+            let slot = bench.slots[e.index as usize];
+            let w = &worlds[slot.world];
             let (score, score_2022) = run_scores(&e.metrics, w.t_opt);
+            let robot = &w.scenario.robot;
             Run {
                 world: w.id,
-                entrant: e.index as usize % n,
+                trial: slot.trial,
+                entrant: slot.entrant,
                 metrics: e.metrics,
                 score,
                 score_2022,
-                ceiling: score_ceiling(w, w.scenario.robot.v_max, w.scenario.robot.a_max),
+                ceiling: score_ceiling_on(w, robot.v_max, robot.a_max, protocol.clock),
                 t_opt: w.t_opt,
             }
         })
@@ -83,21 +137,26 @@ pub fn run_scores(metrics: &world::metrics::Metrics, t_opt: f64) -> (f64, f64) {
     (score(succeeded, time, t_opt), score_2022(succeeded, time, t_opt))
 }
 
-/// Records one run again for its figure.
-pub fn record(world: &World, entrant: &Entrant) -> anyhow::Result<Recording> {
+/// Records one run again (trial `trial` of `world`, as `protocol` makes it), for a figure or
+/// a replay.
+pub fn record(world: &World, entrant: &Entrant, protocol: &Protocol, trial: u32) -> anyhow::Result<Recording> {
     let blueprint = entrant.blueprint()?;
+    let (scenario, control_delay_steps) = match protocol.variation.trial(world, trial)? {
+        None => (Cow::Borrowed(&world.scenario), 0),
+        Some(t) => (Cow::Owned(t.scenario), t.control_delay_steps),
+    };
     let job = Job {
-        scenario: Cow::Borrowed(&world.scenario),
+        scenario,
         planner: Cow::Owned(blueprint),
-        sim: SimConfig::default(),
+        sim: SimConfig { clock: protocol.clock.clock(), control_delay_steps, ..SimConfig::default() },
         record: true,
     };
     let episode = executor::run_job(&job, &mut world::Trace::new(), &mut world::metrics::MetricsWorkspace::new(), 0);
     Ok(episode.recording.expect("asked to record"))
 }
 
-/// The best and the worst world of an entrant: the highest score, and the lowest score with
-/// the robot left furthest from the goal.
+/// The best and the worst world of an entrant (its trial-0 runs): the highest score, and the
+/// lowest score with the robot left furthest from the goal.
 fn best_and_worst(mine: &[&Run]) -> [(&'static str, Option<u32>); 2] {
     let best = mine.iter().max_by(|a, b| a.score.total_cmp(&b.score).then(b.world.cmp(&a.world)));
     let worst = mine.iter().min_by(|a, b| {
@@ -109,15 +168,22 @@ fn best_and_worst(mine: &[&Run]) -> [(&'static str, Option<u32>); 2] {
     [("best", best.map(|r| r.world)), ("worst", worst.map(|r| r.world))]
 }
 
-fn write_figures(name: &str, worlds: &[World], entrants: &[Entrant], runs: &[Run], out: &Path) -> anyhow::Result<()> {
+fn write_figures(
+    name: &str,
+    worlds: &[World],
+    entrants: &[Entrant],
+    runs: &[Run],
+    protocol: &Protocol,
+    out: &Path,
+) -> anyhow::Result<()> {
     let figures = out.join("figures");
     harness::io::prepare_output_dir(&figures)?;
     for (k, e) in entrants.iter().enumerate() {
-        let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
+        let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k && r.trial == 0).collect();
         for (which, id) in best_and_worst(&mine) {
             let Some(run) = mine.iter().find(|r| Some(r.world) == id) else { continue };
             let Some(w) = worlds.iter().find(|w| w.id == run.world) else { continue };
-            let rec = record(w, e)?;
+            let rec = record(w, e, protocol, 0)?;
             let label = e.label();
             let ranges = reports::plot::Ranges { fixed_reach: None, influence: 0.0 };
             let title = format!("{name} world {} ({which} of {label}): score {:.3}", w.id, run.score);
@@ -129,34 +195,48 @@ fn write_figures(name: &str, worlds: &[World], entrants: &[Entrant], runs: &[Run
     Ok(())
 }
 
-/// Runs a benchmark and writes `worlds.md`, `worlds.csv`, `overall.md`, `overall.csv` and
-/// figures of each entrant's best and worst world into `out`; returns `overall.md`.
-pub fn run_and_write(
-    name: &str,
-    worlds: &[World],
-    entrants: &[Entrant],
-    out: &Path,
-    progress: bool,
-) -> anyhow::Result<String> {
-    let options = executor::Options { progress: progress.then(|| name.to_string()), ..executor::Options::default() };
-    let runs = run_all(worlds, entrants, &options)?;
-    write_runs(name, name, worlds, entrants, &runs, out)
+/// The entrants that run under `c`, each with its trials there.
+#[must_use]
+pub fn entrants_under(c: &Condition, entrants: &[Entrant], protocol: &Protocol) -> Vec<Entrant> {
+    c.chosen(entrants).map(|e| Entrant { trials: protocol.trials_of(c, &e.label()), ..e.clone() }).collect()
+}
+
+/// How a run was made, for table titles: the trials, the clock and the split.
+fn protocol_note(entrants: &[Entrant], protocol: &Protocol) -> String {
+    let (lo, hi) = entrants.iter().fold((u32::MAX, 0), |(lo, hi), e| (lo.min(e.trials), hi.max(e.trials)));
+    let trials = match (lo, hi) {
+        (1, 1) => "1 trial per world".to_string(),
+        (a, b) if a == b => format!("{a} trials per validation world"),
+        (a, b) => format!("{a} to {b} trials per validation world"),
+    };
+    let clock = match protocol.clock {
+        ClockChoice::Challenge => "the challenge's clock",
+        ClockChoice::Episode => "the episode's clock",
+    };
+    format!("{trials}, {clock}")
 }
 
 /// Writes the tables and figures of `runs` into `out`; `title` heads the tables.
+#[allow(clippy::too_many_arguments)] // one condition's parts, each used once; a struct would only rename them
 fn write_runs(
     name: &str,
     title: &str,
     worlds: &[World],
     entrants: &[Entrant],
     runs: &[Run],
+    protocol: &Protocol,
+    split: Option<&Parts>,
     out: &Path,
 ) -> anyhow::Result<String> {
-    let per_world = world_table(&format!("{title}: every world"), runs, entrants);
-    let overall = overall_table(&format!("{title}: over {} worlds", worlds.len()), runs, entrants);
+    let mut note = protocol_note(entrants, protocol);
+    if let Some(s) = split {
+        note = format!("{note}; {}", s.describe());
+    }
+    let per_world = world_table(&format!("{title}: every world ({note})"), runs, entrants, split);
+    let overall = overall_table(&format!("{title}: over {} worlds ({note})", worlds.len()), runs, entrants, split);
     write_table(out, "worlds", &per_world)?;
     let overall_md = write_table(out, "overall", &overall)?;
-    write_figures(name, worlds, entrants, runs, out)?;
+    write_figures(name, worlds, entrants, runs, protocol, out)?;
     Ok(overall_md)
 }
 
@@ -168,112 +248,30 @@ pub(crate) fn write_table(out: &Path, stem: &str, table: &Table) -> anyhow::Resu
     Ok(md)
 }
 
-/// Per world: every entrant's outcome, time and score.
-#[must_use]
-pub fn world_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
-    let mut t = Table::new(
-        title,
-        &[
-            "world",
-            "planner",
-            "variant",
-            "outcome",
-            "reached",
-            "collided",
-            "time s",
-            "t_opt s",
-            "score",
-            "score 4x (2022-23)",
-            "path length m",
-            "min clearance m",
-            "infeasible safety steps",
-        ],
-    );
-    for r in runs {
-        let e = &entrants[r.entrant];
-        t.push(vec![
-            Cell::Int(u64::from(r.world)),
-            Cell::text(e.planner.to_string()),
-            Cell::text(e.variant.clone()),
-            Cell::text(r.metrics.outcome.as_str()),
-            Cell::Bool(r.metrics.reached),
-            Cell::Bool(r.metrics.collided),
-            Cell::opt(r.metrics.completion_time, 2),
-            Cell::real(r.t_opt, 2),
-            Cell::real(r.score, 4),
-            Cell::real(r.score_2022, 4),
-            Cell::real(r.metrics.path_length, 2),
-            Cell::opt(r.metrics.min_clearance, 3),
-            Cell::Int(u64::from(r.metrics.infeasible_steps)),
-        ]);
-    }
-    t
-}
-
-/// Over all worlds, per entrant: success, collision and timeout rates, mean time of the
-/// successful runs, mean score.
-#[must_use]
-pub fn overall_table(title: &str, runs: &[Run], entrants: &[Entrant]) -> Table {
-    let mut t = Table::new(
-        title,
-        &[
-            "planner",
-            "variant",
-            "guidance",
-            "worlds",
-            "success",
-            "collision",
-            "timeout",
-            "infeasible safety",
-            "feasible collision",
-            "mean time s",
-            "score",
-            "score 4x (2022-23)",
-            "score ceiling",
-        ],
-    );
-    for (k, e) in entrants.iter().enumerate() {
-        let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
-        let n = mine.len() as f64;
-        let count = |f: &dyn Fn(&Run) -> bool| mine.iter().filter(|r| f(r)).count() as f64;
-        let times: Vec<f64> = mine.iter().filter_map(|r| r.metrics.completion_time).collect();
-        t.push(vec![
-            Cell::text(e.planner.to_string()),
-            Cell::text(e.variant.clone()),
-            Cell::text(if e.planner.has(harness::registry::WrapperId::GUIDED) { "global path" } else { "reactive" }),
-            Cell::Int(mine.len() as u64),
-            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Reached) / n, 3),
-            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::Collided) / n, 3),
-            Cell::real(count(&|r| r.metrics.outcome == world::Outcome::TimedOut) / n, 3),
-            Cell::real(count(&|r| r.metrics.infeasible_steps > 0) / n, 3),
-            Cell::real(count(&|r| r.metrics.collided && r.metrics.infeasible_steps == 0) / n, 3),
-            Cell::opt((!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64), 2),
-            Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
-            Cell::real(mine.iter().map(|r| r.score_2022).sum::<f64>() / n, 4),
-            Cell::real(mine.iter().map(|r| r.ceiling).sum::<f64>() / n, 4),
-        ]);
-    }
-    t
-}
-
 /// Runs a benchmark under every condition: the ideal one (and a `custom` one from the command
 /// line) into `out`, each other into `out/NAME`, with its own entrants, and, when more than one
-/// ran, `conditions.{md,csv}` side by side; returns the first condition's `overall.md` and the
-/// side-by-side table; what an earlier run of `name` wrote into `out` and this one did not is
-/// removed ([`harness::io::settle_outputs`]). `options` gives the threads and the monitor;
+/// ran, `conditions.{md,csv}` side by side; with a split, `validation.{md,csv}` (every
+/// condition's entrants on the validation worlds) and `paired.{md,csv}` (the top entrants of
+/// each condition compared world by world). Returns the first condition's `overall.md` and
+/// the side-by-side table; what an earlier run of `name` wrote into `out` and this one did not
+/// is removed ([`harness::io::settle_outputs`]). `options` gives the threads and the monitor;
 /// its progress label, when set, is replaced by the benchmark's and the condition's names.
 pub fn run_conditions(
     name: &str,
     worlds: &[World],
     entrants: &[Entrant],
     conditions: &[Condition],
+    protocol: &Protocol,
     out: &Path,
     options: &executor::Options,
 ) -> anyhow::Result<(String, String)> {
     let mut ideal = String::new();
-    let mut columns: Vec<(String, Vec<Entrant>, Vec<Run>)> = Vec::new();
+    let mut columns: Vec<Column> = Vec::new();
+    let parts = protocol.split.map(|s| s.resolve(worlds));
+    let split = parts.as_ref();
+    let running = conditions.iter().filter(|c| c.chosen(entrants).next().is_some()).count();
     for c in conditions {
-        let chosen: Vec<Entrant> = c.chosen(entrants).cloned().collect();
+        let chosen = entrants_under(c, entrants, protocol);
         if chosen.is_empty() {
             continue;
         }
@@ -284,11 +282,11 @@ pub fn run_conditions(
         let title = if c.is_ideal() { name.to_string() } else { format!("{name}, {}: {}", c.name, c.summary(v_max)) };
         let first = columns.is_empty();
         let here_options = executor::Options {
-            progress: options.progress.as_ref().map(|_| format!("{name} {}", c.name)),
+            progress: options.progress.as_ref().map(|_| format!("{name} {} ({}/{running})", c.name, columns.len() + 1)),
             ..options.clone()
         };
-        let runs = run_all(&adapted, &chosen, &here_options)?;
-        let md = write_runs(name, &title, &adapted, &chosen, &runs, &here)?;
+        let runs = run_all(&adapted, &chosen, protocol, split, &here_options)?;
+        let md = write_runs(name, &title, &adapted, &chosen, &runs, protocol, split, &here)?;
         if first {
             ideal = md;
         }
@@ -297,51 +295,23 @@ pub fn run_conditions(
     let md = if columns.len() < 2 {
         String::new()
     } else {
-        let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns);
+        let table = conditions_table(&format!("{name}: the same entrants under each condition"), &columns, split);
         write_table(out, "conditions", &table)?
     };
+    if let Some(s) = split {
+        let note = s.describe();
+        write_table(
+            out,
+            "validation",
+            &validation_table(&format!("{name}: the validation worlds ({note})"), &columns, split),
+        )?;
+        let title =
+            format!("{name}: the top entrants of each condition, paired world by world on the validation worlds");
+        write_table(out, "paired", &paired_table(&title, &columns, split))?;
+    }
     // The folder keeps only this run's tables and figures (and other commands' files).
     harness::io::settle_outputs(out, name)?;
     Ok((ideal, md))
-}
-
-/// One row per entrant that runs under a condition other than the ideal one: its success,
-/// collision rate and score under each condition ("-" where it did not run).
-#[must_use]
-pub fn conditions_table(title: &str, columns: &[(String, Vec<Entrant>, Vec<Run>)]) -> Table {
-    let mut labels: Vec<String> = Vec::new();
-    for (_, entrants, _) in columns.iter().skip(1) {
-        for e in entrants {
-            if !labels.contains(&e.label()) {
-                labels.push(e.label());
-            }
-        }
-    }
-    let mut headers = vec!["entrant".to_string()];
-    for (c, _, _) in columns {
-        headers.extend([format!("{c} success"), format!("{c} collision"), format!("{c} score")]);
-    }
-    let refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-    let mut t = Table::new(title, &refs);
-    for label in &labels {
-        let mut row = vec![Cell::text(label.clone())];
-        for (_, entrants, runs) in columns {
-            let Some(k) = entrants.iter().position(|e| e.label() == *label) else {
-                row.extend([Cell::text("-"), Cell::text("-"), Cell::text("-")]);
-                continue;
-            };
-            let mine: Vec<&Run> = runs.iter().filter(|r| r.entrant == k).collect();
-            let n = mine.len().max(1) as f64;
-            let share = |f: &dyn Fn(&Run) -> bool| mine.iter().filter(|r| f(r)).count() as f64 / n;
-            row.extend([
-                Cell::real(share(&|r| r.metrics.outcome == world::Outcome::Reached), 3),
-                Cell::real(share(&|r| r.metrics.outcome == world::Outcome::Collided), 3),
-                Cell::real(mine.iter().map(|r| r.score).sum::<f64>() / n, 4),
-            ]);
-        }
-        t.push(row);
-    }
-    t
 }
 
 #[cfg(test)]

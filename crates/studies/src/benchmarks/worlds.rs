@@ -71,6 +71,63 @@ pub fn score_ceiling(world: &World, v_max: f64, a_max: f64) -> f64 {
     fastest_arrival(d, v_max, a_max, s.dt).map_or(0.0, |t| score(true, t, world.t_opt))
 }
 
+/// [`score_ceiling`] on a benchmark's clock: on the challenge's, the time of a robot at full
+/// thrust from the first 0.1 m of its motion to the first 0.1 s check that finds it arrived
+/// ([`fastest_clocked_arrival`]).
+#[must_use]
+pub fn score_ceiling_on(world: &World, v_max: f64, a_max: f64, clock: super::protocol::ClockChoice) -> f64 {
+    let world::Clock::Challenge { start_distance, check_period } = clock.clock() else {
+        return score_ceiling(world, v_max, a_max);
+    };
+    let s = &world.scenario;
+    let d = (Vec2::from(s.target.position) - Vec2::from(s.robot.position)).norm() - s.completion_tolerance;
+    fastest_clocked_arrival(d, v_max, a_max, s.dt, start_distance, check_period)
+        .map_or(0.0, |t| score(true, t, world.t_opt))
+}
+
+/// The time on the challenge's clock ([`world::Clock::Challenge`]) of a robot at full thrust
+/// from rest, straight on, under either drive's step ([`fastest_arrival`]): the clock starts
+/// at the first step `start_distance` out, and stops at the first check, every
+/// `check_period` from then, at or after the step it covers `distance`. The shorter of the
+/// two drives'; `None` when it cannot move.
+#[must_use]
+pub fn fastest_clocked_arrival(
+    distance: f64,
+    v_max: f64,
+    a_max: f64,
+    dt: f64,
+    start_distance: f64,
+    check_period: f64,
+) -> Option<f64> {
+    if !(v_max > 0.0 && a_max > 0.0 && dt > 0.0 && distance.is_finite() && check_period > 0.0) {
+        return None;
+    }
+    // Each drive's distance after each step, until it has covered `distance`.
+    let clocked = |holonomic: bool| {
+        let (mut covered, mut v, mut step, mut start) = (0.0_f64, 0.0_f64, 0u64, None);
+        loop {
+            let next = (v + a_max * dt).min(v_max);
+            covered += if holonomic { v * dt + 0.5 * a_max * dt * dt } else { next * dt };
+            v = next;
+            step += 1;
+            if start.is_none() && covered >= start_distance {
+                start = Some(step);
+            }
+            if covered >= distance.max(start_distance) {
+                break;
+            }
+        }
+        let start = start.unwrap_or(step);
+        // The check `j` falls in the step whose instant holds `start·dt + j·period`.
+        let mut j = 0u64;
+        while start as f64 * dt + j as f64 * check_period < step as f64 * dt {
+            j += 1;
+        }
+        j as f64 * check_period
+    };
+    Some(clocked(true).min(clocked(false)))
+}
+
 /// The earliest time, a whole number of steps `dt`, at which a robot starting at rest can have
 /// covered `distance` (`Some(0.0)` for none), or `None` when it cannot move at all. Each step
 /// its speed grows by at most `a_max·dt` up to `v_max`, and it moves, holonomic, `v·dt +

@@ -146,6 +146,7 @@ impl AppendixScenario {
                 heading: None,
                 drive: crate::robot::Drive::Holonomic,
                 control_period: None,
+                footprint: None,
             },
             target: TargetSpec {
                 position: [self.Target[0], self.Target[1]],

@@ -167,6 +167,7 @@ impl Scenario {
                 heading: None,
                 drive: crate::robot::Drive::Holonomic,
                 control_period: None,
+                footprint: None,
             },
             target: TargetSpec { position: [4.0, 4.0], velocity: [0.0, 0.0] },
             obstacles,
@@ -438,6 +439,12 @@ fn validate_control_period(r: &RobotSpec, dt: Real) -> Result<(), ScenarioError>
 fn validate_drive(r: &RobotSpec) -> Result<(), ScenarioError> {
     if let Some(h) = r.heading {
         finite("robot.heading", h)?;
+    }
+    if let Some(f) = &r.footprint {
+        f.check().map_err(|why| match why.split_once(": ") {
+            Some((field, why)) => ScenarioError::invalid(format!("robot.footprint.{field}"), why),
+            None => ScenarioError::invalid("robot.footprint", why),
+        })?;
     }
     if let crate::robot::Drive::Differential(d) = &r.drive {
         positive("robot.drive.differential.omega_max", d.omega_max)?;
