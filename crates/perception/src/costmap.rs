@@ -1,0 +1,282 @@
+//! A rolling local costmap as Nav2's `costmap_2d` builds one, with a persistent global layer
+//! beside it and the exact distance field of its occupied cells.
+//!
+//! Each scan (ros-navigation/navigation2 at a3a9704, `nav2_costmap_2d`):
+//! 1. **Roll** the window so the robot is at its centre (`updateOrigin`); cells both windows
+//!    share keep their state, the rest become unknown.
+//! 2. **Obstacle layer** (`plugins/obstacle_layer.cpp`): clear every cell each beam passes
+//!    through, from the sensor to its return, up to `raytrace_max_range` (`raytraceFreespace`),
+//!    then mark each return within `obstacle_min_range..obstacle_max_range` lethal
+//!    (`updateBounds`). A beam without a return neither clears nor marks (`inf_is_valid`
+//!    false, Nav2's default). Returns the caller sets aside (the tracker's movers) clear but do
+//!    not mark.
+//! 3. **Distance field** of the lethal cells ([`DistanceField`]).
+//! 4. **Inflation layer** (`plugins/inflation_layer.cpp`, `computeCost`): lethal at distance 0,
+//!    inscribed within `inscribed_radius`, else `252·exp(−cost_scaling_factor·(d − inscribed))`
+//!    out to `inflation_radius`, free beyond; from the exact distance where Nav2 propagates
+//!    cell by cell.
+//! 5. **Global layer**: the obstacle layer's rules on a fixed window that never rolls, so what
+//!    was seen is remembered (Nav2's global costmap with an obstacle layer; the BARN baseline's
+//!    40 × 40 m at 0.05 m).
+//!
+//! Nothing allocates per scan once the buffers exist.
+
+use serde::{Deserialize, Serialize};
+
+use crate::edt::DistanceField;
+use crate::grid::Grid;
+use crate::math::{Real, Vec2};
+use crate::raytrace::traverse;
+
+/// Nav2's cost values (`cost_values.hpp`).
+pub mod cost {
+    pub const FREE_SPACE: u8 = 0;
+    pub const INSCRIBED_INFLATED_OBSTACLE: u8 = 253;
+    pub const LETHAL_OBSTACLE: u8 = 254;
+    pub const NO_INFORMATION: u8 = 255;
+}
+
+/// The costmap's constants: Nav2's defaults where it has one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CostmapConfig {
+    /// Cell side, m (Nav2 and the BARN baseline: 0.05).
+    pub resolution: Real,
+    /// Side of the rolling window, m.
+    pub size: Real,
+    /// Returns marked lethal only within these ranges, m (Nav2: 0 and 2.5).
+    pub obstacle_min_range: Real,
+    pub obstacle_max_range: Real,
+    /// Beams clear cells only within these ranges, m (Nav2: 0 and 3.0).
+    pub raytrace_min_range: Real,
+    pub raytrace_max_range: Real,
+    /// Inflation (Nav2: 0.55 m and 10 per metre).
+    pub inflation_radius: Real,
+    pub cost_scaling_factor: Real,
+    /// The robot's inscribed radius, m: the Jackal's chassis half-width, 0.155.
+    pub inscribed_radius: Real,
+    /// Side of the global layer's fixed window, centred on where the episode starts, m; 0: no
+    /// global layer.
+    pub global_size: Real,
+}
+
+impl Default for CostmapConfig {
+    fn default() -> Self {
+        CostmapConfig {
+            resolution: 0.05,
+            size: 6.0,
+            obstacle_min_range: 0.0,
+            obstacle_max_range: 2.5,
+            raytrace_min_range: 0.0,
+            raytrace_max_range: 3.0,
+            inflation_radius: 0.55,
+            cost_scaling_factor: 10.0,
+            inscribed_radius: 0.155,
+            global_size: 0.0,
+        }
+    }
+}
+
+impl CostmapConfig {
+    /// Checks every constant; the error names the field and says why.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        let positive = [("resolution", self.resolution), ("size", self.size), ("obstacle_max_range", self.obstacle_max_range), ("raytrace_max_range", self.raytrace_max_range)];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((name, format!("must be positive and finite, got {v}")));
+            }
+        }
+        let non_negative = [
+            ("obstacle_min_range", self.obstacle_min_range),
+            ("raytrace_min_range", self.raytrace_min_range),
+            ("inflation_radius", self.inflation_radius),
+            ("cost_scaling_factor", self.cost_scaling_factor),
+            ("inscribed_radius", self.inscribed_radius),
+            ("global_size", self.global_size),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((name, format!("must be non-negative and finite, got {v}")));
+            }
+        }
+        if self.size / self.resolution > 4000.0 || self.global_size / self.resolution > 8000.0 {
+            return Err(("size", "more than 4000 cells a side (8000 for global_size)".to_owned()));
+        }
+        Ok(())
+    }
+
+    fn cells(&self, size: Real) -> usize {
+        ((size / self.resolution).round() as usize).max(1)
+    }
+}
+
+/// One scan as the costmap reads it.
+#[derive(Debug, Clone, Copy)]
+pub struct ScanView<'a> {
+    /// Where the sensor was.
+    pub origin: Vec2,
+    /// Each beam's range (`INFINITY`: no return) and unit direction in the world.
+    pub ranges: &'a [Real],
+    pub directions: &'a [Vec2],
+}
+
+/// The local costmap, its distance field and the global layer.
+#[derive(Debug, Clone)]
+pub struct Costmap {
+    config: CostmapConfig,
+    obstacles: Grid,
+    master: Grid,
+    global: Option<Grid>,
+    field: DistanceField,
+    occupied: Vec<u32>,
+}
+
+impl Costmap {
+    #[must_use]
+    pub fn new(config: CostmapConfig) -> Self {
+        let n = config.cells(config.size);
+        let global = (config.global_size > 0.0)
+            .then(|| Grid::new(config.resolution, config.cells(config.global_size), (0, 0), cost::NO_INFORMATION));
+        Costmap {
+            config,
+            obstacles: Grid::new(config.resolution, n, (0, 0), cost::NO_INFORMATION),
+            master: Grid::new(config.resolution, n, (0, 0), cost::NO_INFORMATION),
+            global,
+            field: DistanceField::default(),
+            // Every cell may be occupied: reserved once, so no scan grows it.
+            occupied: Vec::with_capacity(n * n),
+        }
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &CostmapConfig {
+        &self.config
+    }
+
+    /// A new episode from `start`: everything unknown, the windows centred there.
+    pub fn reset(&mut self, start: Vec2) {
+        let origin = self.obstacles.origin_centred_on(start);
+        self.obstacles.reset(origin);
+        self.master.reset(origin);
+        self.occupied.clear();
+        if let Some(g) = &mut self.global {
+            let o = g.origin_centred_on(start);
+            g.reset(o);
+        }
+    }
+
+    /// Steps 1 to 5 of the module docs for one scan taken with the robot at `robot`. Beams
+    /// with `set_aside(i)` clear but do not mark.
+    pub fn update(&mut self, robot: Vec2, scan: ScanView<'_>, set_aside: impl Fn(usize) -> bool) {
+        let origin = self.obstacles.origin_centred_on(robot);
+        self.obstacles.roll_to(origin);
+        self.master.roll_to(origin);
+        let c = self.config;
+        obstacle_layer(&mut self.obstacles, &c, scan, &set_aside);
+        if let Some(g) = &mut self.global {
+            obstacle_layer(g, &c, scan, &set_aside);
+        }
+        let n = self.obstacles.side();
+        let corner = Vec2::new(origin.0 as Real, origin.1 as Real) * c.resolution;
+        let cells = self.obstacles.cells();
+        self.field.compute(n, c.resolution, corner, |i| cells[i] == cost::LETHAL_OBSTACLE);
+        self.occupied.clear();
+        self.occupied.extend((0..n * n).filter(|&i| cells[i] == cost::LETHAL_OBSTACLE).map(|i| i as u32));
+        for i in 0..n * n {
+            let inflated = inflated_cost(&c, self.field.squared_cells(i).sqrt());
+            // An unknown cell takes only a lethal or inscribed cost (Nav2's `updateCosts` with
+            // `inflate_unknown` false, its default).
+            self.master.cells_mut()[i] = if self.obstacles.cells()[i] == cost::NO_INFORMATION
+                && inflated < cost::INSCRIBED_INFLATED_OBSTACLE
+            {
+                cost::NO_INFORMATION
+            } else {
+                inflated
+            };
+        }
+    }
+
+    /// The master grid: Nav2's cost of each cell.
+    #[must_use]
+    pub fn costs(&self) -> &Grid {
+        &self.master
+    }
+
+    /// The obstacle layer: lethal, free or unknown.
+    #[must_use]
+    pub fn obstacle_layer(&self) -> &Grid {
+        &self.obstacles
+    }
+
+    /// The global layer, when configured.
+    #[must_use]
+    pub fn global_layer(&self) -> Option<&Grid> {
+        self.global.as_ref()
+    }
+
+    /// The distance field of the lethal cells.
+    #[must_use]
+    pub fn distance_field(&self) -> &DistanceField {
+        &self.field
+    }
+
+    /// The lethal cells' indices in the window, in order.
+    #[must_use]
+    pub fn occupied(&self) -> &[u32] {
+        &self.occupied
+    }
+
+    /// Nav2's cost at `p` (`NO_INFORMATION` outside the window).
+    #[must_use]
+    pub fn cost_at(&self, p: Vec2) -> u8 {
+        self.master.index_of(p).map_or(cost::NO_INFORMATION, |i| self.master.cells()[i])
+    }
+}
+
+/// Nav2's `computeCost` for a cell `distance_cells` from the nearest lethal cell.
+#[must_use]
+pub fn inflated_cost(c: &CostmapConfig, distance_cells: Real) -> u8 {
+    let d = distance_cells * c.resolution;
+    if distance_cells == 0.0 {
+        cost::LETHAL_OBSTACLE
+    } else if d <= c.inscribed_radius {
+        cost::INSCRIBED_INFLATED_OBSTACLE
+    } else if d <= c.inflation_radius {
+        let factor = (-c.cost_scaling_factor * (d - c.inscribed_radius)).exp();
+        (Real::from(cost::INSCRIBED_INFLATED_OBSTACLE - 1) * factor) as u8
+    } else {
+        cost::FREE_SPACE
+    }
+}
+
+/// Clear along each beam, then mark its return (step 2 of the module docs).
+fn obstacle_layer(grid: &mut Grid, c: &CostmapConfig, scan: ScanView<'_>, set_aside: &impl Fn(usize) -> bool) {
+    let res = c.resolution;
+    let (ox, oy) = grid.origin();
+    let n = grid.side() as i64;
+    let start = scan.origin / res;
+    for (&range, dir) in scan.ranges.iter().zip(scan.directions) {
+        if !range.is_finite() {
+            continue;
+        }
+        let reach = range.min(c.raytrace_max_range);
+        let (from, to) = (start + dir * (c.raytrace_min_range.min(reach) / res), start + dir * (reach / res));
+        let cells = grid.cells_mut();
+        traverse(from, to, |x, y| {
+            let (lx, ly) = (x - ox, y - oy);
+            if lx < 0 || ly < 0 || lx >= n || ly >= n {
+                return false;
+            }
+            cells[(ly * n + lx) as usize] = cost::FREE_SPACE;
+            true
+        });
+    }
+    for (i, (&range, dir)) in scan.ranges.iter().zip(scan.directions).enumerate() {
+        if !range.is_finite() || range < c.obstacle_min_range || range > c.obstacle_max_range || set_aside(i) {
+            continue;
+        }
+        if let Some(k) = grid.index_of(scan.origin + dir * range) {
+            grid.cells_mut()[k] = cost::LETHAL_OBSTACLE;
+        }
+    }
+}
