@@ -16,6 +16,21 @@ pub struct Hungarian {
 }
 
 impl Hungarian {
+    /// Buffers for problems of up to `n` rows and columns.
+    #[must_use]
+    pub fn with_capacity(n: usize) -> Self {
+        let n = n + 1;
+        Hungarian {
+            u: Vec::with_capacity(n),
+            v: Vec::with_capacity(n),
+            way: Vec::with_capacity(n),
+            column_row: Vec::with_capacity(n),
+            min_to: Vec::with_capacity(n),
+            used: Vec::with_capacity(n),
+            assignment: Vec::with_capacity(n),
+        }
+    }
+
     /// The assignment of `rows` rows to `columns` columns (`rows ≤ columns` or not) that
     /// minimises the total of `cost(row, column)`; `result[r]` is row `r`'s column, `None` when
     /// there are more rows than columns and `r` got none. Costs must be finite.

@@ -186,17 +186,20 @@ pub struct Tracker {
 impl Tracker {
     #[must_use]
     pub fn new(config: TrackerConfig) -> Self {
+        // Room for what a busy scan holds, so that scans after the first few allocate nothing.
+        const OBJECTS: usize = 256;
+        const RETURNS: usize = 4096;
         Tracker {
             config,
-            tracks: Vec::new(),
+            tracks: Vec::with_capacity(OBJECTS),
             next_id: 0,
-            points: Vec::new(),
-            beams: Vec::new(),
-            clusters: Vec::new(),
-            hungarian: Hungarian::default(),
-            matches: Vec::new(),
-            assigned: Vec::new(),
-            set_aside: Vec::new(),
+            points: Vec::with_capacity(RETURNS),
+            beams: Vec::with_capacity(RETURNS),
+            clusters: Vec::with_capacity(OBJECTS),
+            hungarian: Hungarian::with_capacity(OBJECTS),
+            matches: Vec::with_capacity(OBJECTS),
+            assigned: Vec::with_capacity(OBJECTS),
+            set_aside: Vec::with_capacity(RETURNS),
         }
     }
 
