@@ -121,7 +121,7 @@ impl<'a> Potential<'a> {
         });
         // From outside the field the velocity ray crosses a wall on its way back in, and a
         // ghost there would bar the way home: the wall ghost acts only from inside.
-        let inside = self.obs.field.contains(self.obs.robot.position);
+        let inside = self.obs.field.is_none_or(|f| f.contains(self.obs.robot.position));
         let wall = self.ghost.filter(|g| inside && g.is_placed() && g.weight > 0.0);
         let ghosts = wall.into_iter().chain(self.extra_ghosts.iter().filter(|g| g.is_placed() && g.weight > 0.0));
         let as_body = |g: &Ghost| {
@@ -495,17 +495,19 @@ fn escape_force(
     if side.dot(&reference) < 0.0 {
         side = -side;
     }
-    let f = obs.field;
-    let m = e.boundary_margin;
-    if p.x < f.left + m {
-        side.x = side.x.abs();
-    } else if p.x > f.right - m {
-        side.x = -side.x.abs();
-    }
-    if p.y < f.bottom + m {
-        side.y = side.y.abs();
-    } else if p.y > f.top - m {
-        side.y = -side.y.abs();
+    // Near a wall the escape turns away from it; a robot not told the walls cannot.
+    if let Some(f) = obs.field {
+        let m = e.boundary_margin;
+        if p.x < f.left + m {
+            side.x = side.x.abs();
+        } else if p.x > f.right - m {
+            side.x = -side.x.abs();
+        }
+        if p.y < f.bottom + m {
+            side.y = side.y.abs();
+        } else if p.y > f.top - m {
+            side.y = -side.y.abs();
+        }
     }
     if triggered {
         memory.hold = (e.hold_time / obs.dt).round() as u32;

@@ -211,7 +211,7 @@ fn an_exact_equilibrium_gives_a_finite_command() {
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: &[],
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     for profile in [Profile::AsPrinted, Profile::Corrected] {
@@ -254,7 +254,7 @@ fn adaptive_weights_grow_while_stalled_up_to_their_cap() {
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
         obstacles: &[],
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     let mut w = Wilschut::new(c.clone());

@@ -57,7 +57,7 @@ impl Scene {
             limits: &self.limits,
             target: self.target,
             obstacles: &self.obstacles,
-            field: &self.field,
+            field: Some(&self.field),
             path: &[],
         }
     }
@@ -240,7 +240,7 @@ fn one_obstacle_obs<'a>(
         limits,
         target: TargetState { position: target, velocity: Vec2::zeros() },
         obstacles,
-        field,
+        field: Some(field),
         path: &[],
     }
 }

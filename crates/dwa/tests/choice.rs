@@ -36,7 +36,7 @@ proptest! {
             robot: RobotState { position: p, velocity: v0, ..RobotState::default() },
             limits: &limits,
             target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
-            obstacles: &obstacles, field: &field, path: &[],
+            obstacles: &obstacles, field: Some(&field), path: &[],
         };
         let reject = if braking { Reject::Braking } else { Reject::Horizon };
         let config = DwaConfig { reject, ..DwaConfig::default() };
@@ -83,7 +83,7 @@ fn a_wall_ahead_makes_the_fast_samples_inadmissible() {
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 0.0), velocity: Vec2::zeros() },
         obstacles: &wall,
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     let mut dwa = Dwa::new(DwaConfig::default());

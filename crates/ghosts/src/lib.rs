@@ -57,7 +57,14 @@ impl WallGhost {
     /// Every wall whose crossing lies ahead (`ttc > 0`) and inside the wall's extent proposes a
     /// candidate; later walls in the order left, bottom, right, top overwrite earlier ones. A
     /// robot at rest proposes none (`ttc` is `±∞` or NaN, and every test fails, as in MATLAB).
-    pub fn update(&mut self, robot: &RobotState, field: &Field) {
+    ///
+    /// Without a field (a robot that is not told the walls) no candidate is ever proposed,
+    /// and a ghost already placed fades as if none were in range.
+    pub fn update(&mut self, robot: &RobotState, field: Option<&Field>) {
+        let Some(field) = field else {
+            self.ghost.weight = (self.ghost.weight - Self::DECAY).max(0.0);
+            return;
+        };
         let previous = self.ghost.position;
         let p = robot.position;
         let candidate = Self::candidate(robot, field).unwrap_or(self.ghost.position);
@@ -246,20 +253,20 @@ mod tests {
         assert_eq!(WallGhost::candidate(&robot, &Field::REPORT), Some(vec2(5.1, 2.5)));
         // It is 2.6 m away, so it is not committed and the ghost keeps its (unset) position.
         let mut g = WallGhost::default();
-        g.update(&at(vec2(2.5, 2.5), vec2(1.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(2.5, 2.5), vec2(1.0, 0.0)), Some(&Field::REPORT));
         assert!(!g.ghost.is_placed());
         assert_eq!(g.ghost.weight, 0.0);
 
         // From 0.5 m before the wall the same ray commits it, radius 0.1, weight min(1, 1/0.6).
         let mut g = WallGhost::default();
-        g.update(&at(vec2(4.5, 2.5), vec2(1.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(4.5, 2.5), vec2(1.0, 0.0)), Some(&Field::REPORT));
         assert_eq!(g.ghost.position, vec2(5.1, 2.5));
         assert_eq!(g.ghost.radius, 0.1);
         assert_eq!(g.ghost.weight, 1.0);
 
         // Committed at 0.8 m: weight min(1, 1/0.8) = 1; at 0.95 m the weight is still 1.
         let mut g = WallGhost::default();
-        g.update(&at(vec2(4.3, 2.5), vec2(2.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(4.3, 2.5), vec2(2.0, 0.0)), Some(&Field::REPORT));
         assert!((g.ghost.position - vec2(5.1, 2.5)).norm() < 1e-15);
         assert_eq!(g.ghost.weight, 1.0);
     }
@@ -267,7 +274,7 @@ mod tests {
     #[test]
     fn exactly_one_wall_is_hit_and_the_candidate_follows_the_velocity() {
         let mut g = WallGhost::default();
-        g.update(&at(vec2(2.0, 4.6), vec2(0.3, 1.0)), &Field::REPORT);
+        g.update(&at(vec2(2.0, 4.6), vec2(0.3, 1.0)), Some(&Field::REPORT));
         // Top wall at x = 2 + 0.4·0.3 = 2.12, plus 0.1 along v.
         let u = vec2(0.3, 1.0).normalize();
         let expect = vec2(2.12, 5.0) + u * 0.1;
@@ -278,13 +285,13 @@ mod tests {
     #[test]
     fn an_uncommitted_candidate_keeps_the_old_place_and_decays_the_weight() {
         let mut g = WallGhost::default();
-        g.update(&at(vec2(4.5, 2.5), vec2(1.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(4.5, 2.5), vec2(1.0, 0.0)), Some(&Field::REPORT));
         let placed = g.ghost.position;
-        g.update(&at(vec2(2.0, 2.5), vec2(-1.0, 0.0)), &Field::REPORT);
+        g.update(&at(vec2(2.0, 2.5), vec2(-1.0, 0.0)), Some(&Field::REPORT));
         assert_eq!(g.ghost.position, placed);
         assert!((g.ghost.weight - 0.95).abs() < 1e-15);
         for _ in 0..30 {
-            g.update(&at(vec2(2.0, 2.5), vec2(-1.0, 0.0)), &Field::REPORT);
+            g.update(&at(vec2(2.0, 2.5), vec2(-1.0, 0.0)), Some(&Field::REPORT));
         }
         assert_eq!(g.ghost.weight, 0.0);
     }
@@ -293,7 +300,7 @@ mod tests {
     fn a_robot_at_rest_proposes_nothing() {
         assert_eq!(WallGhost::candidate(&at(vec2(4.9, 2.5), Vec2::zeros()), &Field::REPORT), None);
         let mut g = WallGhost::default();
-        g.update(&at(vec2(4.9, 2.5), Vec2::zeros()), &Field::REPORT);
+        g.update(&at(vec2(4.9, 2.5), Vec2::zeros()), Some(&Field::REPORT));
         assert!(!g.ghost.is_placed());
     }
 

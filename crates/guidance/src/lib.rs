@@ -44,6 +44,10 @@ pub struct GuidanceConfig {
     /// checked against the map at every replanning period. Off by default (with exact
     /// obstacles it changes nothing but the cost).
     pub remember: bool,
+    /// Without the arena's rectangle (a robot under a lidar is not told it), the grid covers
+    /// the robot and the target grown by this much, m; a robot that leaves it is covered
+    /// afresh.
+    pub unknown_margin: Real,
 }
 
 impl Default for GuidanceConfig {
@@ -57,6 +61,7 @@ impl Default for GuidanceConfig {
             margin: 1.0,
             max_expansions: 250_000,
             remember: false,
+            unknown_margin: 5.0,
         }
     }
 }
@@ -70,6 +75,7 @@ impl GuidanceConfig {
         config::positive("stray_distance", self.stray_distance)?;
         config::positive("replan_period", self.replan_period)?;
         config::non_negative("margin", self.margin)?;
+        config::non_negative("unknown_margin", self.unknown_margin)?;
         if self.max_expansions == 0 {
             return Err(ConfigError::new("max_expansions", "must be at least 1, got 0"));
         }
@@ -216,11 +222,18 @@ impl<P: Planner> Guided<P> {
     }
 
     fn cover(&mut self, obs: &Observation<'_>) {
-        let f = obs.field;
         let m = self.config.margin;
         let (p, t) = (obs.robot.position, obs.target.position);
-        let low = Vec2::new(f.left.min(p.x).min(t.x) - m, f.bottom.min(p.y).min(t.y) - m);
-        let high = Vec2::new(f.right.max(p.x).max(t.x) + m, f.top.max(p.y).max(t.y) + m);
+        let (low, high) = match obs.field {
+            Some(f) => (
+                Vec2::new(f.left.min(p.x).min(t.x) - m, f.bottom.min(p.y).min(t.y) - m),
+                Vec2::new(f.right.max(p.x).max(t.x) + m, f.top.max(p.y).max(t.y) + m),
+            ),
+            None => {
+                let grow = m + self.config.unknown_margin;
+                (Vec2::new(p.x.min(t.x) - grow, p.y.min(t.y) - grow), Vec2::new(p.x.max(t.x) + grow, p.y.max(t.y) + grow))
+            }
+        };
         // A world too large for the resolution gets coarser cells, so that the grid stays
         // within MAX_CELLS; one that cannot be covered at all gets no guidance.
         let size = high - low;

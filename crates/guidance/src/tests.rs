@@ -25,6 +25,7 @@ const CAUTIOUS: GuidanceConfig = GuidanceConfig {
     margin: 1.0,
     max_expansions: 250_000,
     remember: false,
+    unknown_margin: 5.0,
 };
 
 /// Runs `planner` guided and records the guidance after every step.

@@ -187,7 +187,7 @@ fn degenerate_states_give_finite_commands() {
         limits: &limits,
         target: TargetState { position: Vec2::new(4.0, 4.0), velocity: Vec2::zeros() },
         obstacles: std::slice::from_ref(&obstacle),
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     let on_boundary = Observation {

@@ -38,7 +38,7 @@ proptest! {
             robot: RobotState { position: Vec2::zeros(), velocity: v0, ..RobotState::default() },
             limits: &limits,
             target: TargetState { position: Vec2::new(6.0, 1.0), velocity: Vec2::zeros() },
-            obstacles: &obstacles, field: &field, path: &[],
+            obstacles: &obstacles, field: Some(&field), path: &[],
         };
         let mut orca = Orca::new(config);
         orca.reset(&obs);
@@ -61,7 +61,7 @@ fn with_no_obstacle_the_robot_goes_at_the_preferred_velocity() {
         limits: &limits,
         target: TargetState { position: Vec2::new(3.0, 4.0), velocity: Vec2::zeros() },
         obstacles: &[],
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     let v = Orca::new(OrcaConfig::default()).avoiding_velocity(&obs);

@@ -125,6 +125,8 @@ pub struct ScanView<'a> {
 pub struct Costmap {
     config: CostmapConfig,
     obstacles: Grid,
+    /// Each lethal cell's latest return, rolled with the obstacle layer.
+    returns: Grid<Vec2>,
     master: Grid,
     global: Option<Grid>,
     field: DistanceField,
@@ -140,6 +142,7 @@ impl Costmap {
         Costmap {
             config,
             obstacles: Grid::new(config.resolution, n, (0, 0), cost::NO_INFORMATION),
+            returns: Grid::new(config.resolution, n, (0, 0), Vec2::zeros()),
             master: Grid::new(config.resolution, n, (0, 0), cost::NO_INFORMATION),
             global,
             field: DistanceField::default(),
@@ -157,6 +160,7 @@ impl Costmap {
     pub fn reset(&mut self, start: Vec2) {
         let origin = self.obstacles.origin_centred_on(start);
         self.obstacles.reset(origin);
+        self.returns.reset(origin);
         self.master.reset(origin);
         self.occupied.clear();
         if let Some(g) = &mut self.global {
@@ -170,11 +174,12 @@ impl Costmap {
     pub fn update(&mut self, robot: Vec2, scan: ScanView<'_>, set_aside: impl Fn(usize) -> bool) {
         let origin = self.obstacles.origin_centred_on(robot);
         self.obstacles.roll_to(origin);
+        self.returns.roll_to(origin);
         self.master.roll_to(origin);
         let c = self.config;
-        obstacle_layer(&mut self.obstacles, &c, scan, &set_aside);
+        obstacle_layer(&mut self.obstacles, Some(&mut self.returns), &c, scan, &set_aside);
         if let Some(g) = &mut self.global {
-            obstacle_layer(g, &c, scan, &set_aside);
+            obstacle_layer(g, None, &c, scan, &set_aside);
         }
         let n = self.obstacles.side();
         let corner = Vec2::new(origin.0 as Real, origin.1 as Real) * c.resolution;
@@ -220,6 +225,12 @@ impl Costmap {
         &self.field
     }
 
+    /// The latest return that marked each lethal cell (meaningless for other cells).
+    #[must_use]
+    pub fn returns(&self) -> &Grid<Vec2> {
+        &self.returns
+    }
+
     /// The lethal cells' indices in the window, in order.
     #[must_use]
     pub fn occupied(&self) -> &[u32] {
@@ -250,7 +261,13 @@ pub fn inflated_cost(c: &CostmapConfig, distance_cells: Real) -> u8 {
 }
 
 /// Clear along each beam, then mark its return (step 2 of the module docs).
-fn obstacle_layer(grid: &mut Grid, c: &CostmapConfig, scan: ScanView<'_>, set_aside: &impl Fn(usize) -> bool) {
+fn obstacle_layer(
+    grid: &mut Grid,
+    mut returns: Option<&mut Grid<Vec2>>,
+    c: &CostmapConfig,
+    scan: ScanView<'_>,
+    set_aside: &impl Fn(usize) -> bool,
+) {
     let res = c.resolution;
     let (ox, oy) = grid.origin();
     let n = grid.side() as i64;
@@ -275,8 +292,12 @@ fn obstacle_layer(grid: &mut Grid, c: &CostmapConfig, scan: ScanView<'_>, set_as
         if !range.is_finite() || range < c.obstacle_min_range || range > c.obstacle_max_range || set_aside(i) {
             continue;
         }
-        if let Some(k) = grid.index_of(scan.origin + dir * range) {
+        let p = scan.origin + dir * range;
+        if let Some(k) = grid.index_of(p) {
             grid.cells_mut()[k] = cost::LETHAL_OBSTACLE;
+            if let Some(r) = returns.as_deref_mut() {
+                r.cells_mut()[k] = p;
+            }
         }
     }
 }

@@ -7,21 +7,21 @@
 
 use crate::math::{Real, Vec2};
 
-/// A window of `u8` cells.
+/// A window of cells of `T` (Nav2's costs by default).
 #[derive(Debug, Clone)]
-pub struct Grid {
+pub struct Grid<T = u8> {
     resolution: Real,
     n: usize,
     origin: (i64, i64),
-    cells: Vec<u8>,
-    scratch: Vec<u8>,
-    fill: u8,
+    cells: Vec<T>,
+    scratch: Vec<T>,
+    fill: T,
 }
 
-impl Grid {
+impl<T: Copy> Grid<T> {
     /// `n × n` cells of `resolution` metres, every one `fill`, the origin cell at `origin`.
     #[must_use]
-    pub fn new(resolution: Real, n: usize, origin: (i64, i64), fill: u8) -> Self {
+    pub fn new(resolution: Real, n: usize, origin: (i64, i64), fill: T) -> Self {
         Grid { resolution, n, origin, cells: vec![fill; n * n], scratch: vec![fill; n * n], fill }
     }
 
@@ -43,11 +43,11 @@ impl Grid {
     }
 
     #[must_use]
-    pub fn cells(&self) -> &[u8] {
+    pub fn cells(&self) -> &[T] {
         &self.cells
     }
 
-    pub fn cells_mut(&mut self) -> &mut [u8] {
+    pub fn cells_mut(&mut self) -> &mut [T] {
         &mut self.cells
     }
 

@@ -37,7 +37,7 @@ fn observation<'a>(limits: &'a RobotParams, field: &'a Field, obs: &'a [Obstacle
         limits,
         target: TargetState { position: Vec2::new(10.0, 10.0), velocity: Vec2::zeros() },
         obstacles: obs,
-        field,
+        field: Some(field),
         path: &[],
     }
 }

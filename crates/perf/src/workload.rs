@@ -94,7 +94,7 @@ impl StepBench {
                 limits: &self.params,
                 target: self.scenario.target.initial_state(),
                 obstacles: &self.obstacles,
-                field: &self.scenario.field,
+                field: Some(&self.scenario.field),
                 path: &[],
             };
             let c = std::hint::black_box(&mut self.planner).command(std::hint::black_box(&obs));
@@ -203,7 +203,7 @@ pub fn replay(blueprint: &Blueprint, episodes: &[Recorded]) -> (u64, f64) {
             limits: &params,
             target: e.targets[k],
             obstacles: &e.obstacles[k * n..(k + 1) * n],
-            field: &e.scenario.field,
+            field: Some(&e.scenario.field),
             path: &[],
         };
         if e.robots.is_empty() {

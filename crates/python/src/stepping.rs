@@ -45,7 +45,7 @@ impl PyObservation {
             limits: &self.limits,
             target: self.target,
             obstacles: &self.obstacles,
-            field: &self.field,
+            field: Some(&self.field),
             path: &[],
         }
     }

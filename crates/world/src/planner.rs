@@ -20,7 +20,10 @@ pub struct Observation<'a> {
     pub target: TargetState,
     /// Real obstacles only; ghosts are the planner's own business.
     pub obstacles: &'a [ObstacleState],
-    pub field: &'a Field,
+    /// The arena's rectangle, when the robot is told it: always with exact sensing, under a
+    /// lidar only when the condition says so ([`crate::Sensing::field_known`]). A planner
+    /// that uses the walls (ghosts, margins, a grid's bounds) does without them when `None`.
+    pub field: Option<&'a Field>,
     /// The global path the planner is guided along, from near the robot up to a little
     /// beyond the target it was given (see the `guidance` crate); empty without guidance.
     /// A planner that has no use for a path ignores it.

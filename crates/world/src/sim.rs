@@ -341,7 +341,7 @@ impl<'s> Simulator<'s> {
                 Some(sensor) => sensor.perceived(),
                 None => &self.obstacles,
             },
-            field: &self.scenario.field,
+            field: self.scenario.sensing.field_known().then_some(&self.scenario.field),
             path: &[],
         }
     }

@@ -61,7 +61,7 @@ pub fn check_planner_step(data: &[u8]) {
         limits: &limits,
         target: TargetState { position: target, velocity: target_v },
         obstacles: &obstacles,
-        field: &field,
+        field: Some(&field),
         path: &[],
     };
     let profiles = [apf_wilschut::Profile::AsPrinted, apf_wilschut::Profile::Corrected];

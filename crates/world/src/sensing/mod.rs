@@ -8,6 +8,7 @@
 
 pub mod lidar;
 pub mod perception;
+pub mod stack;
 pub mod tracker;
 
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,7 @@ use crate::math::{Real, Vec2};
 use crate::obstacle::ObstacleState;
 pub use lidar::{Lidar, LidarConfig, Scan};
 pub use perception::{Circle, Perception, PerceptionConfig, Representation};
+pub use stack::{Stack, StackConfig};
 pub use tracker::{Tracker, TrackerConfig};
 
 /// How the planner perceives obstacles (a scenario's `sensing`).
@@ -36,12 +38,28 @@ pub enum Sensing {
 pub struct LidarSensing {
     pub sensor: LidarConfig,
     pub perception: PerceptionConfig,
+    /// Whether the planner is told the arena's rectangle (`Observation::field`). A robot does
+    /// not know it; unset, it is told under the circles and points pipelines (as before there
+    /// was a choice, so their tables stay as they were) and not under the costmap.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field_known: Option<bool>,
 }
 
 impl Sensing {
     #[must_use]
     pub fn is_exact(&self) -> bool {
         matches!(self, Sensing::Exact)
+    }
+
+    /// Whether the planner is told the arena's rectangle.
+    #[must_use]
+    pub fn field_known(&self) -> bool {
+        match self {
+            Sensing::Exact => true,
+            Sensing::Lidar(s) => {
+                s.field_known.unwrap_or(!matches!(s.perception.representation, Representation::Costmap(_)))
+            }
+        }
     }
 
     /// Checks every constant; the error names the field below `sensing`

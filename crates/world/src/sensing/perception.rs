@@ -27,10 +27,11 @@ use crate::config::{self, ConfigError};
 use crate::math::{Real, Vec2};
 use crate::obstacle::ObstacleState;
 use crate::sensing::lidar::Scan;
+use crate::sensing::stack::{Stack, StackConfig};
 use crate::sensing::tracker::{Tracker, TrackerConfig};
 
 /// What the planner is given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Representation {
     /// Round objects and wall pieces as circles, with tracked velocities.
@@ -39,6 +40,9 @@ pub enum Representation {
     /// Every return as a point obstacle (radius 0, at rest): the report's chapter 9 asks for
     /// obstacles as arrays of points.
     Points,
+    /// What a robot's stack hands a local planner: a rolling costmap's occupied cells and the
+    /// tracked movers ([`crate::sensing::stack`]).
+    Costmap(StackConfig),
 }
 
 /// The perception's constants.
@@ -82,6 +86,9 @@ impl PerceptionConfig {
         config::positive("fit_tolerance", self.fit_tolerance)?;
         config::positive("chunk_length", self.chunk_length)?;
         config::positive("min_radius", self.min_radius)?;
+        if let Representation::Costmap(stack) = &self.representation {
+            stack.validate().map_err(|e| e.within("costmap").within("representation"))?;
+        }
         self.tracker.validate().map_err(|e| e.within("tracker"))
     }
 }
@@ -101,17 +108,32 @@ pub struct Perception {
     points: Vec<Vec2>,
     circles: Vec<Circle>,
     tracker: Tracker,
+    /// The costmap and tracks, under [`Representation::Costmap`].
+    stack: Option<Box<Stack>>,
 }
 
 impl Perception {
     #[must_use]
     pub fn new(config: PerceptionConfig) -> Self {
-        Perception { config, points: Vec::new(), circles: Vec::new(), tracker: Tracker::new(config.tracker) }
+        let stack = match config.representation {
+            Representation::Costmap(c) => Some(Box::new(Stack::new(c))),
+            _ => None,
+        };
+        Perception { config, points: Vec::new(), circles: Vec::new(), tracker: Tracker::new(config.tracker), stack }
     }
 
     /// Forgets every track (a new episode).
     pub fn reset(&mut self) {
         self.tracker.reset();
+        if let Some(s) = &mut self.stack {
+            s.reset();
+        }
+    }
+
+    /// The costmap and its tracks, under [`Representation::Costmap`].
+    #[must_use]
+    pub fn stack(&self) -> Option<&Stack> {
+        self.stack.as_deref()
     }
 
     /// The circles of the last scan (empty for points).
@@ -136,6 +158,11 @@ impl Perception {
                 self.tracker.update(&self.circles, dt);
                 for (c, v) in self.circles.iter().zip(self.tracker.velocities()) {
                     out.push(ObstacleState { position: c.centre, velocity: *v, radius: c.radius });
+                }
+            }
+            Representation::Costmap(_) => {
+                if let Some(stack) = &mut self.stack {
+                    stack.perceive(scan, dt, out);
                 }
             }
         }
