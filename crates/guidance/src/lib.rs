@@ -231,7 +231,10 @@ impl<P: Planner> Guided<P> {
             ),
             None => {
                 let grow = m + self.config.unknown_margin;
-                (Vec2::new(p.x.min(t.x) - grow, p.y.min(t.y) - grow), Vec2::new(p.x.max(t.x) + grow, p.y.max(t.y) + grow))
+                (
+                    Vec2::new(p.x.min(t.x) - grow, p.y.min(t.y) - grow),
+                    Vec2::new(p.x.max(t.x) + grow, p.y.max(t.y) + grow),
+                )
             }
         };
         // A world too large for the resolution gets coarser cells, so that the grid stays

@@ -52,10 +52,15 @@ fn bench(c: &mut Criterion) {
     c.bench_function("costmap/update (720 beams, 6 m at 0.05 m)", |b| {
         b.iter(|| map.update(black_box(robot), view, |_| false));
     });
-    let lethal: Vec<bool> = map.obstacle_layer().cells().iter().map(|&v| v == perception::cost::LETHAL_OBSTACLE).collect();
+    c.bench_function("costmap/update_obstacles (the layers that remember)", |b| {
+        b.iter(|| map.update_obstacles(black_box(robot), view, |_| false));
+    });
+    let cells = map.obstacle_layer().cells().to_vec();
     let mut field = DistanceField::default();
     c.bench_function("distance transform (120 x 120)", |b| {
-        b.iter(|| field.compute(120, 0.05, Vec2::new(-3.0, -3.0), |i| lethal[i]));
+        b.iter(|| {
+            field.compute(120, 0.05, Vec2::new(-3.0, -3.0), black_box(&cells), perception::cost::LETHAL_OBSTACLE)
+        });
     });
     // Twenty movers of 0.5 m about the robot, each seen as an arc.
     let movers: Vec<(Vec2, f64)> =

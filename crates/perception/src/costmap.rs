@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::edt::DistanceField;
 use crate::grid::Grid;
 use crate::math::{Real, Vec2};
-use crate::raytrace::traverse;
+use crate::raytrace::fill_along;
 
 /// Nav2's cost values (`cost_values.hpp`).
 pub mod cost {
@@ -80,7 +80,12 @@ impl Default for CostmapConfig {
 impl CostmapConfig {
     /// Checks every constant; the error names the field and says why.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let positive = [("resolution", self.resolution), ("size", self.size), ("obstacle_max_range", self.obstacle_max_range), ("raytrace_max_range", self.raytrace_max_range)];
+        let positive = [
+            ("resolution", self.resolution),
+            ("size", self.size),
+            ("obstacle_max_range", self.obstacle_max_range),
+            ("raytrace_max_range", self.raytrace_max_range),
+        ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err((name, format!("must be positive and finite, got {v}")));
@@ -131,6 +136,9 @@ pub struct Costmap {
     global: Option<Grid>,
     field: DistanceField,
     occupied: Vec<u32>,
+    /// Nav2's cost by squared distance in cells, out to the inflation radius (Nav2 caches the
+    /// same table, `cached_costs_`).
+    costs_by_squared: Vec<u8>,
 }
 
 impl Costmap {
@@ -148,6 +156,10 @@ impl Costmap {
             field: DistanceField::default(),
             // Every cell may be occupied: reserved once, so no scan grows it.
             occupied: Vec::with_capacity(n * n),
+            costs_by_squared: {
+                let reach = (config.inflation_radius / config.resolution).floor() as usize + 1;
+                (0..=reach * reach).map(|d2| inflated_cost(&config, (d2 as Real).sqrt())).collect()
+            },
         }
     }
 
@@ -172,28 +184,44 @@ impl Costmap {
     /// Steps 1 to 5 of the module docs for one scan taken with the robot at `robot`. Beams
     /// with `set_aside(i)` clear but do not mark.
     pub fn update(&mut self, robot: Vec2, scan: ScanView<'_>, set_aside: impl Fn(usize) -> bool) {
+        self.update_obstacles(robot, scan, set_aside);
+        self.derive();
+    }
+
+    /// Steps 1, 2 and 5 only: the layers that remember, and the occupied cells. The distance
+    /// field and the costs are left as they were until [`Costmap::derive`]; a planner that
+    /// takes the occupied cells needs neither, and they are most of an update's work.
+    pub fn update_obstacles(&mut self, robot: Vec2, scan: ScanView<'_>, set_aside: impl Fn(usize) -> bool) {
         let origin = self.obstacles.origin_centred_on(robot);
         self.obstacles.roll_to(origin);
         self.returns.roll_to(origin);
-        self.master.roll_to(origin);
         let c = self.config;
         obstacle_layer(&mut self.obstacles, Some(&mut self.returns), &c, scan, &set_aside);
         if let Some(g) = &mut self.global {
             obstacle_layer(g, None, &c, scan, &set_aside);
         }
+        let cells = self.obstacles.cells();
+        self.occupied.clear();
+        self.occupied.extend((0..cells.len()).filter(|&i| cells[i] == cost::LETHAL_OBSTACLE).map(|i| i as u32));
+    }
+
+    /// Steps 3 and 4: the distance field of the lethal cells and Nav2's costs from it.
+    pub fn derive(&mut self) {
+        let c = self.config;
+        let origin = self.obstacles.origin();
+        self.master.roll_to(origin);
         let n = self.obstacles.side();
         let corner = Vec2::new(origin.0 as Real, origin.1 as Real) * c.resolution;
         let cells = self.obstacles.cells();
-        self.field.compute(n, c.resolution, corner, |i| cells[i] == cost::LETHAL_OBSTACLE);
-        self.occupied.clear();
-        self.occupied.extend((0..n * n).filter(|&i| cells[i] == cost::LETHAL_OBSTACLE).map(|i| i as u32));
-        for i in 0..n * n {
-            let inflated = inflated_cost(&c, self.field.squared_cells(i).sqrt());
+        self.field.compute(n, c.resolution, corner, cells, cost::LETHAL_OBSTACLE);
+        let (table, field) = (&self.costs_by_squared, &self.field);
+        for (i, (out, &state)) in self.master.cells_mut().iter_mut().zip(cells).enumerate() {
+            // Squared distances between cells are whole numbers: an exact index.
+            let d2 = field.squared_cells(i);
+            let inflated = if d2 < table.len() as f64 { table[d2 as usize] } else { cost::FREE_SPACE };
             // An unknown cell takes only a lethal or inscribed cost (Nav2's `updateCosts` with
             // `inflate_unknown` false, its default).
-            self.master.cells_mut()[i] = if self.obstacles.cells()[i] == cost::NO_INFORMATION
-                && inflated < cost::INSCRIBED_INFLATED_OBSTACLE
-            {
+            *out = if state == cost::NO_INFORMATION && inflated < cost::INSCRIBED_INFLATED_OBSTACLE {
                 cost::NO_INFORMATION
             } else {
                 inflated
@@ -269,8 +297,7 @@ fn obstacle_layer(
     set_aside: &impl Fn(usize) -> bool,
 ) {
     let res = c.resolution;
-    let (ox, oy) = grid.origin();
-    let n = grid.side() as i64;
+    let (origin, n) = (grid.origin(), grid.side());
     let start = scan.origin / res;
     for (&range, dir) in scan.ranges.iter().zip(scan.directions) {
         if !range.is_finite() {
@@ -278,15 +305,7 @@ fn obstacle_layer(
         }
         let reach = range.min(c.raytrace_max_range);
         let (from, to) = (start + dir * (c.raytrace_min_range.min(reach) / res), start + dir * (reach / res));
-        let cells = grid.cells_mut();
-        traverse(from, to, |x, y| {
-            let (lx, ly) = (x - ox, y - oy);
-            if lx < 0 || ly < 0 || lx >= n || ly >= n {
-                return false;
-            }
-            cells[(ly * n + lx) as usize] = cost::FREE_SPACE;
-            true
-        });
+        fill_along(grid.cells_mut(), n, origin, from, to, cost::FREE_SPACE);
     }
     for (i, (&range, dir)) in scan.ranges.iter().zip(scan.directions).enumerate() {
         if !range.is_finite() || range < c.obstacle_min_range || range > c.obstacle_max_range || set_aside(i) {

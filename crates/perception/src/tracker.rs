@@ -19,7 +19,8 @@
 //!    Navigation*, 2001, §6.3.2). Once a track has `settled_hits` fits its radius is the mean
 //!    of them and its centre is fitted with that radius known ([`crate::fit::known_radius`]):
 //!    a lidar sees less than half a cylinder, and the free fit's centre wanders.
-//! 5. **Life**: a new cluster starts a tentative track at rest; `confirm_hits` hits confirm it;
+//! 5. **Life**: a new cluster starts a tentative track at rest, unless its centre lies inside a
+//!    live track's circle (a piece of that object); `confirm_hits` hits confirm it;
 //!    a tentative track missed once is deleted; a confirmed one coasts on its prediction for
 //!    `coast_time`, then is deleted.
 //! 6. **Movers**: a confirmed track with `mover_fits` fits, a mean radius of at least
@@ -101,7 +102,12 @@ impl TrackerConfig {
                 return Err((name, format!("must be positive and finite, got {v}")));
             }
         }
-        for (name, v) in [("range_sigma", self.range_sigma), ("coast_time", self.coast_time), ("mover_speed", self.mover_speed), ("min_mover_radius", self.min_mover_radius)] {
+        for (name, v) in [
+            ("range_sigma", self.range_sigma),
+            ("coast_time", self.coast_time),
+            ("mover_speed", self.mover_speed),
+            ("min_mover_radius", self.min_mover_radius),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err((name, format!("must be non-negative and finite, got {v}")));
             }
@@ -252,6 +258,8 @@ impl Tracker {
         self.clusters.clear();
         let slack = spacing.sin() / (c.breakpoint_angle - spacing).sin().max(1e-9);
         let mut start = 0;
+        // One step past the last beam closes the last cluster.
+        #[allow(clippy::needless_range_loop)] // `i` runs one past the end of both slices
         for i in 0..=ranges.len() {
             let next = ranges.get(i).filter(|r| r.is_finite()).map(|&r| (origin + directions[i] * r, r));
             let split = match (next, self.points.last()) {
@@ -331,7 +339,8 @@ impl Tracker {
                     };
                     track.fits += 1;
                     track.radius_sum += radius;
-                    track.radius = if track.fits > c.settled_hits { track.radius_sum / Real::from(track.fits) } else { radius };
+                    track.radius =
+                        if track.fits > c.settled_hits { track.radius_sum / Real::from(track.fits) } else { radius };
                     correct(track, centre, c.measurement_sigma);
                     track.hits += 1;
                     track.unseen = 0.0;
@@ -360,10 +369,13 @@ impl Tracker {
             _ => t.unseen <= c.coast_time,
         });
         for k in 0..self.clusters.len() {
-            if self.assigned[k] {
+            let cl = self.clusters[k];
+            // A cluster inside a live track's circle is a piece of that object (an arc split by
+            // an occlusion, say), not a new one.
+            let inside = |t: &Track| (t.position - cl.centre).norm() < t.radius;
+            if self.assigned[k] || self.tracks.iter().any(inside) {
                 continue;
             }
-            let cl = self.clusters[k];
             let (p, v) = (c.measurement_sigma * c.measurement_sigma, c.initial_speed_sigma * c.initial_speed_sigma);
             self.tracks.push(Track {
                 id: self.next_id,

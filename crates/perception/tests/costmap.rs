@@ -4,7 +4,7 @@ mod common;
 
 use common::{allocations, beams, cast, Counting, Rng};
 use perception::costmap::inflated_cost;
-use perception::raytrace::traverse;
+use perception::raytrace::{fill_along, traverse};
 use perception::{cost, Costmap, CostmapConfig, DistanceField, Grid, ScanView, Vec2};
 
 #[global_allocator]
@@ -57,6 +57,18 @@ fn raytrace_visits_exactly_the_cells_a_brute_force_finds() {
         for w in visited.windows(2) {
             assert_eq!((w[0].0 - w[1].0).abs() + (w[0].1 - w[1].1).abs(), 1);
         }
+        // Filling a window along the segment sets exactly the crossed cells inside it.
+        let (n, origin) = (24usize, (-12i64, -8i64));
+        let mut cells = vec![0u8; n * n];
+        fill_along(&mut cells, n, origin, a, b, 1);
+        let inside =
+            |&(x, y): &(i64, i64)| (0..n as i64).contains(&(x - origin.0)) && (0..n as i64).contains(&(y - origin.1));
+        let want: Vec<(i64, i64)> = expected.iter().copied().filter(inside).collect();
+        let got: Vec<(i64, i64)> = (0..n * n)
+            .filter(|&i| cells[i] == 1)
+            .map(|i| ((i % n) as i64 + origin.0, (i / n) as i64 + origin.1))
+            .collect();
+        assert_eq!(got, want, "fill {a:?} → {b:?}");
     }
 }
 
@@ -68,7 +80,7 @@ fn the_distance_transform_is_exact_against_brute_force() {
         let n = 1 + (rng.next_u64() % 40) as usize;
         let density = [0.0, 0.002, 0.02, 0.2, 0.9][case % 5];
         let occupied: Vec<bool> = (0..n * n).map(|_| rng.uniform() < density).collect();
-        field.compute(n, 0.05, Vec2::new(-1.0, 2.0), |i| occupied[i]);
+        field.compute(n, 0.05, Vec2::new(-1.0, 2.0), &occupied, true);
         let sites: Vec<usize> = (0..n * n).filter(|&i| occupied[i]).collect();
         for i in 0..n * n {
             let (x, y) = ((i % n) as i64, (i / n) as i64);
@@ -92,7 +104,7 @@ fn the_nearest_cell_anywhere_is_within_a_cell_diagonal_and_its_gradient_is_the_d
     let (n, res, corner) = (60, 0.05, Vec2::new(-1.5, -1.5));
     let occupied: Vec<bool> = (0..n * n).map(|_| rng.uniform() < 0.01).collect();
     let mut field = DistanceField::default();
-    field.compute(n, res, corner, |i| occupied[i]);
+    field.compute(n, res, corner, &occupied, true);
     let centres: Vec<Vec2> = (0..n * n)
         .filter(|&i| occupied[i])
         .map(|i| corner + Vec2::new((i % n) as f64 + 0.5, (i / n) as f64 + 0.5) * res)
@@ -180,8 +192,14 @@ fn the_layers_follow_nav2s_rules() {
     assert!(c > 0 && c < cost::INSCRIBED_INFLATED_OBSTACLE, "{c}");
     // A later beam through that cell clears it.
     map.update(robot, view(robot, &[2.0], &east), |_| false);
-    assert_eq!(map.cost_at(Vec2::new(1.01, 0.02)), cost::INSCRIBED_INFLATED_OBSTACLE.min(map.cost_at(Vec2::new(1.01, 0.02))));
-    assert_ne!(map.obstacle_layer().cells()[map.obstacle_layer().index_of(Vec2::new(1.01, 0.02)).unwrap()], cost::LETHAL_OBSTACLE);
+    assert_eq!(
+        map.cost_at(Vec2::new(1.01, 0.02)),
+        cost::INSCRIBED_INFLATED_OBSTACLE.min(map.cost_at(Vec2::new(1.01, 0.02)))
+    );
+    assert_ne!(
+        map.obstacle_layer().cells()[map.obstacle_layer().index_of(Vec2::new(1.01, 0.02)).unwrap()],
+        cost::LETHAL_OBSTACLE
+    );
     assert_eq!(map.cost_at(Vec2::new(2.01, 0.02)), cost::LETHAL_OBSTACLE);
     // Beyond obstacle_max_range: cleared up to raytrace_max_range, not marked.
     map.update(robot, view(robot, &[2.8], &east), |_| false);
@@ -194,8 +212,11 @@ fn the_layers_follow_nav2s_rules() {
     assert_eq!(map.cost_at(Vec2::new(1.51, 0.02)), cost::LETHAL_OBSTACLE);
     map.update(robot, view(robot, &[1.2], &east), |_| true);
     assert_ne!(map.cost_at(Vec2::new(1.21, 0.02)), cost::LETHAL_OBSTACLE);
-    assert_eq!(map.obstacle_layer().cells()[map.obstacle_layer().index_of(Vec2::new(1.51, 0.02)).unwrap()], cost::LETHAL_OBSTACLE); // a shorter beam leaves it
-    // The global layer remembers after the window has rolled away from it.
+    assert_eq!(
+        map.obstacle_layer().cells()[map.obstacle_layer().index_of(Vec2::new(1.51, 0.02)).unwrap()],
+        cost::LETHAL_OBSTACLE
+    ); // a shorter beam leaves it
+       // The global layer remembers after the window has rolled away from it.
     map.update(robot, view(robot, &[1.0], &east), |_| false);
     let far = Vec2::new(-6.0, 0.02);
     map.update(far, view(far, &[f64::INFINITY], &east), |_| false);
@@ -233,5 +254,16 @@ fn the_distance_field_matches_the_marked_returns_and_no_scan_allocates_once_warm
         let gap = posts.iter().map(|(p, r)| (c - p).norm() - r).fold(f64::INFINITY, f64::min);
         assert!(gap.abs() < 0.05, "{c:?} is {gap} from a post");
         assert_eq!(map.distance_field().distance_at(k as usize), 0.0);
+    }
+    // Every known cell's cost is Nav2's formula at its exact distance (the cost table).
+    let config = *map.config();
+    for (i, &state) in grid.cells().iter().enumerate() {
+        let expected = inflated_cost(&config, map.distance_field().squared_cells(i).sqrt());
+        let got = map.costs().cells()[i];
+        if state != cost::NO_INFORMATION {
+            assert_eq!(got, expected, "cell {i}");
+        } else {
+            assert!(got == cost::NO_INFORMATION || got == expected && expected >= cost::INSCRIBED_INFLATED_OBSTACLE);
+        }
     }
 }

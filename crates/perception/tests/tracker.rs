@@ -19,7 +19,8 @@ fn the_hungarian_method_finds_the_optimal_assignment() {
     for _ in 0..300 {
         let rows = 1 + (rng.next_u64() % 8) as usize;
         let columns = rows + (rng.next_u64() % 5) as usize;
-        let costs: Vec<Vec<i64>> = (0..rows).map(|_| (0..columns).map(|_| (rng.next_u64() % 1000) as i64).collect()).collect();
+        let costs: Vec<Vec<i64>> =
+            (0..rows).map(|_| (0..columns).map(|_| (rng.next_u64() % 1000) as i64).collect()).collect();
         let weights = pathfinding::matrix::Matrix::from_rows(costs.clone()).unwrap();
         let (best, _) = pathfinding::kuhn_munkres::kuhn_munkres_min(&weights);
         let answer = ours.solve(rows, columns, |r, c| costs[r][c] as f64).to_vec();
@@ -39,7 +40,12 @@ fn the_hungarian_method_finds_the_optimal_assignment() {
 
 /// Runs `steps` scans of circles at `positions(t)` from a robot at rest at the origin, and
 /// returns, per step, each truth's track id (the nearest confirmed track within 0.3 m).
-fn run(tracker: &mut Tracker, steps: usize, positions: impl Fn(f64) -> Vec<(Vec2, f64)>, mut each: impl FnMut(usize, &Tracker)) {
+fn run(
+    tracker: &mut Tracker,
+    steps: usize,
+    positions: impl Fn(f64) -> Vec<(Vec2, f64)>,
+    mut each: impl FnMut(usize, &Tracker),
+) {
     let (dirs, spacing) = beams(0.0);
     let mut rng = Rng(9);
     let mut ranges = Vec::with_capacity(720);
@@ -62,21 +68,26 @@ fn identities_survive_a_crossing_and_velocities_converge() {
     let b = |t: f64| Vec2::new(3.0 + 0.5 * t, 3.0 - 0.5 * t);
     let mut tracker = Tracker::new(TrackerConfig::default());
     let (mut ids_a, mut ids_b) = (Vec::new(), Vec::new());
-    run(&mut tracker, 200, |t| vec![(a(t), 0.5), (b(t), 0.5)], |k, tr| {
-        let t = k as f64 * DT;
-        if k > 20 {
-            ids_a.push(id_near(tr, a(t)));
-            ids_b.push(id_near(tr, b(t)));
-        }
-        if k > 60 {
-            for (p, v) in [(a(t), Vec2::new(0.0, 0.5)), (b(t), Vec2::new(0.5, -0.5))] {
-                if let Some(track) = tr.tracks().iter().find(|x| (x.position - p).norm() < 0.3) {
-                    assert!((track.velocity - v).norm() < 0.15, "step {k}: {:?} vs {v:?}", track.velocity);
-                    assert!(track.mover, "step {k}: a disc at 0.5 m/s is a mover");
+    run(
+        &mut tracker,
+        200,
+        |t| vec![(a(t), 0.5), (b(t), 0.5)],
+        |k, tr| {
+            let t = k as f64 * DT;
+            if k > 20 {
+                ids_a.push(id_near(tr, a(t)));
+                ids_b.push(id_near(tr, b(t)));
+            }
+            if k > 60 {
+                for (p, v) in [(a(t), Vec2::new(0.0, 0.5)), (b(t), Vec2::new(0.5, -0.5))] {
+                    if let Some(track) = tr.tracks().iter().find(|x| (x.position - p).norm() < 0.3) {
+                        assert!((track.velocity - v).norm() < 0.15, "step {k}: {:?} vs {v:?}", track.velocity);
+                        assert!(track.mover, "step {k}: a disc at 0.5 m/s is a mover");
+                    }
                 }
             }
-        }
-    });
+        },
+    );
     // The discs overlap in view for a while (one hides the other); each keeps one id.
     let distinct = |ids: &[Option<u64>]| {
         let mut v: Vec<u64> = ids.iter().flatten().copied().collect();
@@ -98,20 +109,27 @@ fn a_track_coasts_through_an_occlusion_and_keeps_its_id() {
     let mut tracker = Tracker::new(TrackerConfig::default());
     let mut ids = Vec::new();
     let mut hidden_coasting = false;
-    run(&mut tracker, 160, |t| vec![pillar, (mover(t), 0.5)], |k, tr| {
-        let t = k as f64 * DT;
-        let p = mover(t);
-        if (-0.1..0.1).contains(&p.y) {
-            hidden_coasting |= tr.tracks().iter().any(|x| x.state == TrackState::Coasting && (x.position - p).norm() < 0.5);
-        } else if k > 20 && !(-1.1..1.1).contains(&p.y) {
-            ids.push(id_near(tr, p));
-        }
-        // The pillar is tracked, at rest, and never a mover.
-        if k > 20 {
-            let still = tr.tracks().iter().find(|x| (x.position - pillar.0).norm() < 0.2).expect("the pillar is tracked");
-            assert!(!still.mover && still.velocity.norm() < 0.1);
-        }
-    });
+    run(
+        &mut tracker,
+        160,
+        |t| vec![pillar, (mover(t), 0.5)],
+        |k, tr| {
+            let t = k as f64 * DT;
+            let p = mover(t);
+            if (-0.1..0.1).contains(&p.y) {
+                hidden_coasting |=
+                    tr.tracks().iter().any(|x| x.state == TrackState::Coasting && (x.position - p).norm() < 0.5);
+            } else if k > 20 && !(-1.1..1.1).contains(&p.y) {
+                ids.push(id_near(tr, p));
+            }
+            // The pillar is tracked, at rest, and never a mover.
+            if k > 20 {
+                let still =
+                    tr.tracks().iter().find(|x| (x.position - pillar.0).norm() < 0.2).expect("the pillar is tracked");
+                assert!(!still.mover && still.velocity.norm() < 0.1);
+            }
+        },
+    );
     assert!(hidden_coasting, "the hidden track coasts");
     let mut v: Vec<u64> = ids.iter().flatten().copied().collect();
     v.dedup();
@@ -197,7 +215,11 @@ fn clear_mot_counts_by_hand() {
 #[test]
 fn no_scan_allocates_once_warm() {
     let mut tracker = Tracker::new(TrackerConfig::default());
-    let world = |t: f64| (0..20).map(|k| (Vec2::new(2.5 + 1.2 * (k % 5) as f64, -6.0 + 3.0 * (k / 5) as f64 + 0.3 * t), 0.2)).collect::<Vec<_>>();
+    let world = |t: f64| {
+        (0..20)
+            .map(|k| (Vec2::new(2.5 + 1.2 * (k % 5) as f64, -6.0 + 3.0 * (k / 5) as f64 + 0.3 * t), 0.2))
+            .collect::<Vec<_>>()
+    };
     let (dirs, spacing) = beams(0.0);
     let mut rng = Rng(2);
     let mut ranges = Vec::with_capacity(720);

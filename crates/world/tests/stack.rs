@@ -3,8 +3,8 @@
 
 use world::sensing::{LidarSensing, PerceptionConfig, Representation, StackConfig};
 use world::{
-    Command, ObstacleSpec, ObstacleState, Observation, Outcome, Planner, Real, Scenario, Sensing, SimConfig,
-    Simulator, Trace, Vec2,
+    Command, Observation, ObstacleSpec, ObstacleState, Outcome, Planner, Real, Scenario, Sensing, SimConfig, Simulator,
+    Trace, Vec2,
 };
 
 /// Records what it is given each step and stands still.
@@ -37,7 +37,10 @@ fn scenario(obstacles: Vec<ObstacleSpec>, field_known: Option<bool>) -> Scenario
     s.robot.position = [0.0, 0.0];
     s.target.position = [8.0, 0.0];
     s.dt = 1.0 / 16.0;
-    let perception = PerceptionConfig { representation: Representation::Costmap(StackConfig::default()), ..PerceptionConfig::default() };
+    let perception = PerceptionConfig {
+        representation: Representation::Costmap(StackConfig::default()),
+        ..PerceptionConfig::default()
+    };
     s.sensing = Sensing::Lidar(LidarSensing { perception, field_known, ..LidarSensing::default() });
     s
 }

@@ -3,7 +3,7 @@
 //! each at a stated top speed. Conditions are data: the entrants file's `conditions` list.
 
 use serde::Deserialize;
-use world::sensing::{LidarSensing, PerceptionConfig, Representation};
+use world::sensing::{LidarSensing, PerceptionConfig, Representation, StackConfig};
 use world::{DiffDrive, Drive, Sensing};
 
 use super::entrants::Entrant;
@@ -35,6 +35,9 @@ pub enum SensingModel {
     Lidar,
     /// The scan's returns as point obstacles.
     LidarPoints,
+    /// What a robot's stack makes of the scan: a rolling costmap's occupied cells and the
+    /// tracked movers (`world::sensing::stack`); the arena's rectangle not given.
+    LidarCostmap,
 }
 
 impl std::str::FromStr for RobotModel {
@@ -55,7 +58,8 @@ impl std::str::FromStr for SensingModel {
             "exact" => Ok(SensingModel::Exact),
             "lidar" => Ok(SensingModel::Lidar),
             "lidar-points" | "lidar_points" => Ok(SensingModel::LidarPoints),
-            _ => Err(format!("no sensing is called {s:?} (exact, lidar, lidar-points)")),
+            "lidar-costmap" | "lidar_costmap" => Ok(SensingModel::LidarCostmap),
+            _ => Err(format!("no sensing is called {s:?} (exact, lidar, lidar-points, lidar-costmap)")),
         }
     }
 }
@@ -143,6 +147,7 @@ impl Condition {
             SensingModel::Exact => "exact obstacles",
             SensingModel::Lidar => "lidar, tracked circles",
             SensingModel::LidarPoints => "lidar, points",
+            SensingModel::LidarCostmap => "lidar, costmap and tracks",
         };
         let control = match self.control_period {
             Some(p) => format!(", planner at {:.3} Hz", 1.0 / p),
@@ -197,6 +202,7 @@ impl Condition {
                     SensingModel::Exact => None,
                     SensingModel::Lidar => Some(Representation::Circles),
                     SensingModel::LidarPoints => Some(Representation::Points),
+                    SensingModel::LidarCostmap => Some(Representation::Costmap(StackConfig::default())),
                 };
                 if let Some(representation) = representation {
                     let mut lidar = LidarSensing::default();

@@ -20,6 +20,7 @@ pub mod plan;
 pub mod protocol;
 mod run;
 pub mod tables;
+pub mod tracking;
 mod worlds;
 
 pub use conditions::{Condition, RobotModel, SensingModel};

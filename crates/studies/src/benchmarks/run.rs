@@ -11,10 +11,11 @@ use reports::table::{Csv, Exporter, Markdown, Table};
 use world::metrics::Metrics;
 use world::SimConfig;
 
-use super::conditions::Condition;
+use super::conditions::{Condition, SensingModel};
 use super::entrants::Entrant;
 use super::protocol::{ClockChoice, Parts, Protocol};
 use super::tables::{conditions_table, overall_table, paired_table, validation_table, world_table, Column};
+use super::tracking;
 use super::worlds::{score, score_2022, score_ceiling_on, World, TIME_LIMIT};
 
 /// One benchmark run.
@@ -240,6 +241,38 @@ fn write_runs(
     Ok(overall_md)
 }
 
+/// Under a costmap condition: `tracking.{md,csv}`, the tracker against the truth with each
+/// headline entrant driving (the first entrant when the condition names none).
+fn write_tracking(
+    title: &str,
+    c: &Condition,
+    worlds: &[World],
+    chosen: &[Entrant],
+    protocol: &Protocol,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let mut drivers: Vec<&Entrant> = chosen.iter().filter(|e| c.headline.contains(&e.label())).collect();
+    if drivers.is_empty() {
+        drivers.extend(chosen.first());
+    }
+    let mut rows = Vec::new();
+    for e in drivers {
+        rows.push((e.label(), tracking::evaluate_all(worlds, e, protocol)?));
+    }
+    let note = format!(
+        "trial 0 of {} worlds; movers within {} m and in the lidar's view; CLEAR MOT, matches within {} m",
+        worlds.len(),
+        tracking::RANGE,
+        tracking::THRESHOLD
+    );
+    write_table(
+        out,
+        "tracking",
+        &tracking::tracking_table(&format!("{title}: the tracker against the truth ({note})"), &rows),
+    )?;
+    Ok(())
+}
+
 /// Writes `table` as `out/STEM.md` and `out/STEM.csv`, each atomically; returns the Markdown.
 pub(crate) fn write_table(out: &Path, stem: &str, table: &Table) -> anyhow::Result<String> {
     let md = Markdown { heading: 1 }.render(table);
@@ -287,6 +320,9 @@ pub fn run_conditions(
         };
         let runs = run_all(&adapted, &chosen, protocol, split, &here_options)?;
         let md = write_runs(name, &title, &adapted, &chosen, &runs, protocol, split, &here)?;
+        if c.sensing == SensingModel::LidarCostmap {
+            write_tracking(&title, c, &adapted, &chosen, protocol, &here)?;
+        }
         if first {
             ideal = md;
         }

@@ -24,6 +24,7 @@ pub use tracker::{Tracker, TrackerConfig};
 /// How the planner perceives obstacles (a scenario's `sensing`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[allow(clippy::large_enum_variant)] // a config, copied once per episode; boxing it would cost `Copy` everywhere
 pub enum Sensing {
     /// The true obstacles.
     #[default]
@@ -82,6 +83,7 @@ pub struct Sensor {
     perception: Perception,
     scan: Scan,
     perceived: Vec<ObstacleState>,
+    scans: u64,
 }
 
 impl Sensor {
@@ -92,6 +94,7 @@ impl Sensor {
             perception: Perception::new(config.perception),
             scan: Scan::default(),
             perceived: Vec::new(),
+            scans: 0,
         }
     }
 
@@ -99,6 +102,7 @@ impl Sensor {
     pub fn reset(&mut self) {
         self.lidar.reset();
         self.perception.reset();
+        self.scans = 0;
     }
 
     /// Scans the true `obstacles` from the robot at `centre` facing `heading`, `dt` after the
@@ -106,6 +110,13 @@ impl Sensor {
     pub fn sense(&mut self, centre: Vec2, heading: Real, obstacles: &[ObstacleState], dt: Real) {
         self.lidar.scan(centre, heading, obstacles, &mut self.scan);
         self.perception.perceive(&self.scan, dt, &mut self.perceived);
+        self.scans += 1;
+    }
+
+    /// Scans taken so far in the episode (a caller stepping the simulator sees when one was).
+    #[must_use]
+    pub fn scans(&self) -> u64 {
+        self.scans
     }
 
     /// What the planner is given.

@@ -33,6 +33,7 @@ use crate::sensing::tracker::{Tracker, TrackerConfig};
 /// What the planner is given.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[allow(clippy::large_enum_variant)] // a config, copied once per episode; boxing it would cost `Copy` everywhere
 pub enum Representation {
     /// Round objects and wall pieces as circles, with tracked velocities.
     #[default]

@@ -30,6 +30,10 @@ pub struct StackConfig {
     pub cell_radius: Real,
     /// Standard deviations of position a mover's disc is grown by.
     pub mover_sigmas: Real,
+    /// Also compute, each scan, the distance field and Nav2's inflated costs (for a planner or
+    /// a viewer that reads them). The planners here take the occupied cells, so by default
+    /// only the layers that remember are updated: the field is most of an update's work.
+    pub derive: bool,
 }
 
 impl Default for StackConfig {
@@ -39,6 +43,7 @@ impl Default for StackConfig {
             tracker: TrackerConfig::default(),
             cell_radius: 0.069,
             mover_sigmas: 2.0,
+            derive: false,
         }
     }
 }
@@ -78,12 +83,20 @@ impl Stack {
         self.tracker.update(scan.origin, &scan.ranges, &scan.directions, scan.spacing, dt);
         let view = ScanView { origin: scan.origin, ranges: &scan.ranges, directions: &scan.directions };
         let tracker = &self.tracker;
-        self.costmap.update(scan.origin, view, |i| tracker.is_set_aside(i));
+        if self.config.derive {
+            self.costmap.update(scan.origin, view, |i| tracker.is_set_aside(i));
+        } else {
+            self.costmap.update_obstacles(scan.origin, view, |i| tracker.is_set_aside(i));
+        }
         out.clear();
         let (cells, returns) = (self.costmap.obstacle_layer().cells(), self.costmap.returns().cells());
         for &k in self.costmap.occupied() {
             debug_assert_eq!(cells[k as usize], cost::LETHAL_OBSTACLE);
-            out.push(ObstacleState { position: returns[k as usize], velocity: Vec2::zeros(), radius: self.config.cell_radius });
+            out.push(ObstacleState {
+                position: returns[k as usize],
+                velocity: Vec2::zeros(),
+                radius: self.config.cell_radius,
+            });
         }
         for t in self.tracker.movers() {
             out.push(ObstacleState {
