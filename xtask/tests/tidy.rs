@@ -23,8 +23,19 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 /// The crates that must stay pure: no files, no clock, no threads, no command line.
-const PURE: &[&str] =
-    &["world", "ghosts", "newton-mouton", "apf-wilschut", "khatib", "dwa", "orca", "guidance", "safety", "spacetime"];
+const PURE: &[&str] = &[
+    "perception",
+    "world",
+    "ghosts",
+    "newton-mouton",
+    "apf-wilschut",
+    "khatib",
+    "dwa",
+    "orca",
+    "guidance",
+    "safety",
+    "spacetime",
+];
 
 /// What a pure crate's library code may not name.
 const IMPURE: &[&str] = &[

@@ -316,6 +316,11 @@ fn condition_cases() -> Vec<Case> {
     entrants["conditions"][0]["entrants"] = serde_json::json!(["dwa", "nobody"]);
     let lidar = GOOD.replacen("\"dt\"", r#""sensing": {"lidar": {"sensor": {"beams": 1}}}, "dt""#, 1);
     let drive = GOOD.replacen("\"v_max\"", r#""drive": {"differential": {"omega_max": 0}}, "v_max""#, 1);
+    let costmap = GOOD.replacen(
+        "\"dt\"",
+        r#""sensing": {"lidar": {"perception": {"representation": {"costmap": {"costmap": {"resolution": -0.05}}}}}}, "dt""#,
+        1,
+    );
     vec![
         bench_case(
             "unknown robot",
@@ -423,6 +428,11 @@ fn condition_cases() -> Vec<Case> {
             &["obstacles[0]", "phase must lie in [0, period), got 12"],
         ),
         scenario_case("lidar with one beam", lidar, &["sensing.lidar.sensor.beams", "must lie in [2, 100000], got 1"]),
+        scenario_case(
+            "costmap with negative cells",
+            costmap,
+            &["sensing.lidar.perception.representation.costmap.costmap.resolution", "must be positive and finite, got -0.05"],
+        ),
         scenario_case(
             "unicycle that cannot turn",
             drive,
