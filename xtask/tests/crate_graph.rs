@@ -84,9 +84,18 @@ fn the_crate_graph_is_the_documented_one_and_has_no_cycles() {
     assert_eq!(normal, documented(), "ARCHITECTURE.md's crate graph is not cargo's");
     assert_eq!(cycle(&all), None, "a cycle among the crates (dev-dependencies included)");
     // The pure crates depend on nothing that does I/O or runs the studies.
-    for pure in
-        ["perception", "world", "ghosts", "newton-mouton", "apf-wilschut", "dwa", "orca", "khatib", "spacetime", "guidance"]
-    {
+    for pure in [
+        "perception",
+        "world",
+        "ghosts",
+        "newton-mouton",
+        "apf-wilschut",
+        "dwa",
+        "orca",
+        "khatib",
+        "spacetime",
+        "guidance",
+    ] {
         let deps = &normal[pure];
         assert!(
             deps.iter().all(|d| ["perception", "world", "ghosts"].contains(&d.as_str())),

@@ -307,6 +307,23 @@ fn edit_entrants(f: impl FnOnce(&mut serde_json::Value)) -> String {
     serde_json::to_string_pretty(&v).unwrap()
 }
 
+/// What a robot's stack makes of the scan (`world::sensing::stack`).
+fn perception_cases() -> Vec<Case> {
+    let costmap = GOOD.replacen(
+        "\"dt\"",
+        r#""sensing": {"lidar": {"perception": {"representation": {"costmap": {"costmap": {"resolution": -0.05}}}}}}, "dt""#,
+        1,
+    );
+    vec![scenario_case(
+        "costmap with negative cells",
+        costmap,
+        &[
+            "sensing.lidar.perception.representation.costmap.costmap.resolution",
+            "must be positive and finite, got -0.05",
+        ],
+    )]
+}
+
 /// The challenge's conditions: the robot, the lidar, the conditions of an entrants file.
 fn condition_cases() -> Vec<Case> {
     let mut entrants: serde_json::Value = serde_json::from_str(
@@ -316,11 +333,6 @@ fn condition_cases() -> Vec<Case> {
     entrants["conditions"][0]["entrants"] = serde_json::json!(["dwa", "nobody"]);
     let lidar = GOOD.replacen("\"dt\"", r#""sensing": {"lidar": {"sensor": {"beams": 1}}}, "dt""#, 1);
     let drive = GOOD.replacen("\"v_max\"", r#""drive": {"differential": {"omega_max": 0}}, "v_max""#, 1);
-    let costmap = GOOD.replacen(
-        "\"dt\"",
-        r#""sensing": {"lidar": {"perception": {"representation": {"costmap": {"costmap": {"resolution": -0.05}}}}}}, "dt""#,
-        1,
-    );
     vec![
         bench_case(
             "unknown robot",
@@ -428,11 +440,6 @@ fn condition_cases() -> Vec<Case> {
             &["obstacles[0]", "phase must lie in [0, period), got 12"],
         ),
         scenario_case("lidar with one beam", lidar, &["sensing.lidar.sensor.beams", "must lie in [2, 100000], got 1"]),
-        scenario_case(
-            "costmap with negative cells",
-            costmap,
-            &["sensing.lidar.perception.representation.costmap.costmap.resolution", "must be positive and finite, got -0.05"],
-        ),
         scenario_case(
             "unicycle that cannot turn",
             drive,
@@ -608,6 +615,7 @@ fn every_bad_input_gives_exit_code_2_a_clear_message_and_no_output() {
         .chain(settle_and_readings_cases())
         .chain(planner_setting_cases())
         .chain(condition_cases())
+        .chain(perception_cases())
         .chain(replay_cases())
         .chain(benchmark_file_cases())
         .collect();
