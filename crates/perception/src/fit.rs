@@ -10,12 +10,28 @@ pub struct Fit {
     pub rms: Real,
 }
 
+/// Kåsa's circle before any residual is computed: its centre and radius, and the points' mean.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Algebraic {
+    pub centre: Vec2,
+    pub radius: Real,
+    pub mean: Vec2,
+}
+
 /// Kåsa's algebraic fit (I. Kåsa, "A circle fitting procedure and its error analysis", IEEE
 /// Trans. Instrum. Meas. 25, 1976): minimises Σ(x² + y² + D·x + E·y + F)², in coordinates about
 /// the mean so the normal equations reduce to a 2 × 2 system. `None` for fewer than three
 /// points or collinear ones.
 #[must_use]
 pub fn kasa(points: &[Vec2]) -> Option<Fit> {
+    let a = kasa_circle(points)?;
+    Some(Fit { centre: a.centre, radius: a.radius, rms: rms(points, a.centre, a.radius) })
+}
+
+/// [`kasa`] without the residual, for a caller that rejects most clusters on cheaper tests
+/// first (`world`'s circles pipeline).
+#[must_use]
+pub fn kasa_circle(points: &[Vec2]) -> Option<Algebraic> {
     if points.len() < 3 {
         return None;
     }
@@ -45,9 +61,7 @@ pub fn kasa(points: &[Vec2]) -> Option<Fit> {
     if r2.is_nan() || r2 <= 0.0 {
         return None;
     }
-    let centre = mean + centre_rel;
-    let radius = r2.sqrt();
-    Some(Fit { centre, radius, rms: rms(points, centre, radius) })
+    Some(Algebraic { centre: mean + centre_rel, radius: r2.sqrt(), mean })
 }
 
 /// The centre of a circle of known `radius` through `points`: Gauss-Newton on
@@ -86,6 +100,8 @@ pub fn known_radius(points: &[Vec2], radius: Real, start: Vec2) -> Fit {
     Fit { centre: c, radius, rms: rms(points, c, radius) }
 }
 
-fn rms(points: &[Vec2], centre: Vec2, radius: Real) -> Real {
+/// The RMS distance of `points` from the circle.
+#[must_use]
+pub fn rms(points: &[Vec2], centre: Vec2, radius: Real) -> Real {
     (points.iter().map(|p| ((p - centre).norm() - radius).powi(2)).sum::<Real>() / points.len() as Real).sqrt()
 }

@@ -220,35 +220,7 @@ fn fit_round(points: &[Vec2], origin: Vec2, cfg: &PerceptionConfig) -> Option<Ci
     if points.len() < 5 {
         return None;
     }
-    let n = points.len() as Real;
-    let mean = points.iter().fold(Vec2::zeros(), |s, p| s + p) / n;
-    // Minimise Σ(x² + y² + D x + E y + F)² in coordinates about the mean.
-    let (mut sxx, mut sxy, mut syy, mut sxz, mut syz, mut sz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    for p in points {
-        let (x, y) = (p.x - mean.x, p.y - mean.y);
-        let z = x * x + y * y;
-        sxx += x * x;
-        sxy += x * y;
-        syy += y * y;
-        sxz += x * z;
-        syz += y * z;
-        sz += z;
-    }
-    // With Σx = Σy = 0 the normal equations give F = −Σz/n and a 2 × 2 system for D, E.
-    let det = sxx * syy - sxy * sxy;
-    if det.abs() <= 1e-18 {
-        return None;
-    }
-    let d = (-sxz * syy + syz * sxy) / det;
-    let e = (-syz * sxx + sxz * sxy) / det;
-    let f = -sz / n;
-    let centre_rel = Vec2::new(-0.5 * d, -0.5 * e);
-    let r2 = centre_rel.norm_squared() - f;
-    if r2.is_nan() || r2 <= 0.0 {
-        return None;
-    }
-    let r = r2.sqrt();
-    let centre = mean + centre_rel;
+    let perception::fit::Algebraic { centre, radius: r, mean } = perception::fit::kasa_circle(points)?;
     let beyond = (centre - origin).norm() > (mean - origin).norm();
     // A real cylinder shows an arc whose chord is nearly its diameter; a gently curved wall
     // fits a large circle with a short chord, which would reach far beside the returns.
@@ -257,8 +229,7 @@ fn fit_round(points: &[Vec2], origin: Vec2, cfg: &PerceptionConfig) -> Option<Ci
     if r > cfg.max_fit_radius || !beyond || chord < 1.5 * r {
         return None;
     }
-    let rms = (points.iter().map(|p| ((p - centre).norm() - r).powi(2)).sum::<Real>() / n).sqrt();
-    if rms > cfg.fit_tolerance {
+    if perception::fit::rms(points, centre, r) > cfg.fit_tolerance {
         return None;
     }
     // One square root for the farthest return (the root is monotone and correctly rounded, so
