@@ -16,7 +16,7 @@ use std::sync::Arc;
 use anyhow::Context;
 use rayon::prelude::*;
 use world::metrics::{Metrics, MetricsWorkspace};
-use world::{EpisodeResult, Scenario, SimConfig, Trace};
+use world::{EpisodeResult, Planner, Scenario, SimBuffers, SimConfig, Simulator, Trace};
 
 use crate::episode::{record_episode, run_episode, Recording};
 use crate::registry::Blueprint;
@@ -119,6 +119,69 @@ impl Monitor {
 #[error("interrupted")]
 pub struct Interrupted;
 
+/// What a worker thread keeps from one episode to the next, so that an episode after the
+/// first allocates nothing: the trace, the metrics workspace (FFT plans, buffers), the
+/// simulator's buffers, and the planners it built with their blueprints, which a later job of
+/// the same blueprint resets rather than builds again ([`Planner::reset`] starts an episode
+/// afresh; `tests/reuse.rs` checks that every registered planner gives the same episodes so).
+#[derive(Default)]
+pub struct Worker {
+    pub trace: Trace,
+    pub metrics: MetricsWorkspace,
+    sim: SimBuffers,
+    /// The planners most recently used first, at most [`Worker::PLANNERS`].
+    planners: Vec<KeptPlanner>,
+}
+
+/// A planner a worker keeps, with the blueprint it was built from.
+type KeptPlanner = (Blueprint, Box<dyn Planner + Send>);
+
+impl std::fmt::Debug for Worker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let planner: Vec<String> = self.planners.iter().map(|(b, _)| b.label().to_string()).collect();
+        f.debug_struct("Worker").field("planners", &planner).finish_non_exhaustive()
+    }
+}
+
+impl Worker {
+    /// How many planners a worker keeps: a sweep's planners, each with its settings, rarely
+    /// number more, and each may hold grids of its own.
+    pub const PLANNERS: usize = 16;
+
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A planner of `blueprint`, kept at the front: the one built for an earlier job of the
+    /// same blueprint, or a new one.
+    fn planner<'w>(planners: &'w mut Vec<KeptPlanner>, blueprint: &Blueprint) -> &'w mut Box<dyn Planner + Send> {
+        match planners.iter().position(|(b, _)| b.same(blueprint)) {
+            Some(k) => planners[..=k].rotate_right(1),
+            None => {
+                planners.truncate(Self::PLANNERS - 1);
+                planners.insert(0, (blueprint.clone(), blueprint.build()));
+            }
+        }
+        &mut planners[0].1
+    }
+
+    /// Runs one job.
+    pub fn run(&mut self, job: &Job<'_>, index: u64) -> Episode {
+        let sim = SimConfig { completion: job.planner.completion(), ..job.sim };
+        if job.record {
+            let mut planner = job.planner.build();
+            let rec = record_episode(&job.scenario, &mut planner, sim);
+            return Episode { index, result: rec.result, metrics: rec.metrics, recording: Some(rec) };
+        }
+        let Worker { trace, metrics: workspace, sim: buffers, planners } = self;
+        let planner = Self::planner(planners, &job.planner);
+        let result = Simulator::run_with(&job.scenario, planner, sim, trace, buffers);
+        let metrics = workspace.metrics(trace, &result, &job.scenario.robot.params());
+        Episode { index, result, metrics, recording: None }
+    }
+}
+
 /// Runs one job with a thread's reusable buffers.
 pub fn run_job(job: &Job<'_>, trace: &mut Trace, workspace: &mut MetricsWorkspace, index: u64) -> Episode {
     let mut planner = job.planner.build();
@@ -148,8 +211,7 @@ fn progress_bar(options: &Options, range: &Range<u64>) -> Option<indicatif::Prog
 type Batch = Vec<anyhow::Result<Episode>>;
 
 thread_local! {
-    static BUFFERS: std::cell::RefCell<(Trace, MetricsWorkspace)> =
-        std::cell::RefCell::new((Trace::new(), MetricsWorkspace::new()));
+    static WORKER: std::cell::RefCell<Worker> = std::cell::RefCell::new(Worker::new());
 }
 
 /// Runs the jobs of `range` into `sink`, in order, and checkpoints after every batch.
@@ -168,15 +230,12 @@ pub fn execute<J: Jobs + ?Sized>(
         (from..to)
             .into_par_iter()
             .map(|i| {
-                // One trace and one metrics workspace (FFT plans, buffers) per worker thread,
-                // kept across batches: rayon's `map_init` would make them anew for every split.
+                // One worker per thread, kept across batches and runs: rayon's `map_init`
+                // would make one anew for every split.
                 if options.monitor.as_ref().is_some_and(|m| m.stopped()) {
                     return Err(anyhow::Error::new(Interrupted));
                 }
-                let episode = BUFFERS.with(|b| {
-                    let (trace, ws) = &mut *b.borrow_mut();
-                    jobs.job(i).map(|job| run_job(&job, trace, ws, i))
-                });
+                let episode = WORKER.with(|w| jobs.job(i).map(|job| w.borrow_mut().run(&job, i)));
                 if let Some(m) = &options.monitor {
                     m.done.fetch_add(1, Ordering::Relaxed);
                 }

@@ -25,6 +25,14 @@ pub fn read_scenario(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
     Ok(scenario)
 }
 
+/// A scenario from the text of the file at `path` (named in errors), checked as
+/// [`read_scenario`] checks it: for a caller that keeps the text too.
+pub fn scenario_from_text(text: &str, path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {
+    let scenario = Scenario::from_json_with(text, limits).map_err(|e| input_in(path, e))?;
+    crate::registry::check_scenario_settings(&scenario, &path.display().to_string())?;
+    Ok(scenario)
+}
+
 /// [`read_scenario`] without the check that its `settings` name registered planners, for a
 /// caller that reports that check apart (Python raises a `SettingsError` for it).
 pub fn read_scenario_unchecked(path: &Path, limits: &Limits) -> anyhow::Result<Scenario> {

@@ -165,3 +165,60 @@ fn guided_steps_allocate_only_when_they_replan() {
         assert!(allocating_steps <= steps / 32 + 1, "{spec}: {allocating_steps} of {steps} steps allocated");
     }
 }
+
+/// A worker running a sweep's jobs allocates nothing for an episode once it has run one of
+/// each: the planner is kept and reset, the simulator's, the trace's and the metrics' memory
+/// kept, whatever the episode's length (every planner that allocates in no step, plain and
+/// behind the safety filter; a guided planner allocates when it plans, which every episode
+/// starts with).
+#[test]
+fn episodes_after_the_first_allocate_nothing_in_a_worker() {
+    use std::borrow::Cow;
+    let scenes = [
+        Scenario::report("one", vec![ObstacleSpec::fixed(1.5, 1.45, 0.5)]),
+        Scenario::report(
+            "pocket",
+            vec![
+                ObstacleSpec::fixed(1.5, 2.4, 0.5),
+                ObstacleSpec::fixed(2.4, 1.5, 0.5),
+                ObstacleSpec::fixed(2.3, 2.3, 0.5),
+            ],
+        ),
+        Scenario::report("crossing", vec![ObstacleSpec::moving(4.0, 0.5, -0.5, 0.5, 0.3)]),
+    ];
+    let plain = PlannerLabel::every().into_iter().filter(|l| !ALLOCATING.contains(&l.id.as_str()));
+    let blueprints: Vec<_> =
+        plain.flat_map(|l| [l, l.with(WrapperId::SAFE)]).map(|l| l.resolve(std::iter::empty()).unwrap()).collect();
+    let mut worker = harness::executor::Worker::new();
+    let jobs = || {
+        blueprints.iter().flat_map(|b| {
+            scenes.iter().map(move |s| harness::executor::Job {
+                scenario: Cow::Borrowed(s),
+                planner: Cow::Borrowed(b),
+                sim: SimConfig::default(),
+                record: false,
+            })
+        })
+    };
+    // One of each, and the planners' own buffers sized.
+    for job in jobs() {
+        worker.run(&job, 0);
+    }
+    let mut steps = 0;
+    for job in jobs() {
+        COUNTING.with(|c| c.set(true));
+        let before = ALLOCATIONS.with(Cell::get);
+        let e = worker.run(&job, 0);
+        let allocated = ALLOCATIONS.with(Cell::get) - before;
+        COUNTING.with(|c| c.set(false));
+        steps += e.result.steps;
+        assert_eq!(
+            allocated,
+            0,
+            "{} on {}: {allocated} allocations in an episode",
+            job.planner.label(),
+            job.scenario.name
+        );
+    }
+    assert!(steps > 1000, "{steps} steps in all");
+}

@@ -94,6 +94,15 @@ pub fn benches(scenarios: &Path) -> Vec<Bench> {
         large: 80,
         unit: "episode",
     });
+    // The same over short report-style episodes from scenario files, each listed many times:
+    // what a sweep costs per file and per episode beside the planner.
+    out.push(Bench {
+        name: "files/wilschut/as-printed".into(),
+        args: vec!["files".into(), "wilschut/as-printed".into()],
+        small: 200,
+        large: 1000,
+        unit: "episode",
+    });
     for p in planners {
         out.push(Bench {
             name: format!("fields/{p}"),

@@ -131,16 +131,51 @@ pub fn random_fields(count: u64) -> Vec<Scenario> {
 /// moving) with one planner on one thread, files written: the pipeline around the planner
 /// (trace, metrics, rows, summary) as a user runs it. The checksum is the total of the steps.
 pub fn sweep(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
-    use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
     let dir = std::env::temp_dir().join(format!("perf-workload-sweep-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let spec = dir.join("sweep.json");
     let text = crate::perfcount::pipeline_spec(count).replace("wilschut/as-printed", &label.to_string());
     std::fs::write(&spec, text)?;
-    let sweep = Sweep::load(&spec, &SweepLimits::default())?;
-    let out = dir.join("out");
+    let steps = sweep_file(&spec, &dir.join("out"))?;
+    std::fs::remove_dir_all(&dir)?;
+    Ok(steps)
+}
+
+/// How many scenario files the file workloads write ([`file_sweep`]).
+pub const FILE_SCENARIOS: u64 = 40;
+
+/// The report-style scenario files of the file workloads: [`FILE_SCENARIOS`] random fields on
+/// the report's set-up (1 to 6 obstacles, a quarter of them moving; episodes of about 100 steps),
+/// written into `dir` as the project's scenario files.
+#[must_use]
+pub fn file_scenarios() -> Vec<Scenario> {
+    let family =
+        RandomFields { count: FILE_SCENARIOS, seed: 40, obstacles: [1, 6], ..RandomFields::preset(FILE_SCENARIOS) };
+    (0..FILE_SCENARIOS).map(|i| family.generate(i)).collect()
+}
+
+/// Writes the [`file_scenarios`] into `dir`, and a sweep file of `count` cells for `label`
+/// that lists them in turn (file `i % 40` at position `i`, so each is listed many times, as a
+/// user's sweep over a folder of scenarios with repeats does). Returns the sweep file's path.
+pub fn file_sweep(dir: &std::path::Path, label: PlannerLabel, count: u64) -> anyhow::Result<std::path::PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    for (i, s) in file_scenarios().iter().enumerate() {
+        std::fs::write(dir.join(format!("s{i:02}.json")), s.to_json_pretty())?;
+    }
+    let listed: Vec<String> = (0..count).map(|i| format!(r#"{{"file": "s{:02}.json"}}"#, i % FILE_SCENARIOS)).collect();
+    let spec = format!(r#"{{"name": "files", "scenarios": [{}], "planners": ["{label}"]}}"#, listed.join(", "));
+    let path = dir.join(format!("files-{count}.json"));
+    std::fs::write(&path, spec)?;
+    Ok(path)
+}
+
+/// A whole `compare sweep` on one thread, files written; the checksum is the total of the
+/// steps in its `episodes.csv`.
+fn sweep_file(spec: &std::path::Path, out: &std::path::Path) -> anyhow::Result<f64> {
+    use studies::sweep::{RunOptions, Shard, Sweep, SweepLimits};
+    let sweep = Sweep::load(spec, &SweepLimits::default())?;
     let opts = RunOptions {
-        out: out.clone(),
+        out: out.to_path_buf(),
         shard: Shard::ALL,
         threads: Some(1),
         resume: false,
@@ -153,8 +188,18 @@ pub fn sweep(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
     let mut lines = episodes.lines();
     let column = lines.next().unwrap_or("").split(',').position(|h| h == "steps").unwrap_or(0);
     let steps: u64 = lines.filter_map(|l| l.split(',').nth(column)?.parse::<u64>().ok()).sum();
-    std::fs::remove_dir_all(&dir)?;
     Ok(steps as f64)
+}
+
+/// A whole `compare sweep` of `count` cells over the report-style scenario files of
+/// [`file_sweep`] with one planner on one thread: short episodes, each file listed many times,
+/// so that what a sweep costs per file and per episode shows beside the planner.
+pub fn sweep_files(label: PlannerLabel, count: u64) -> anyhow::Result<f64> {
+    let dir = std::env::temp_dir().join(format!("perf-workload-files-{}", std::process::id()));
+    let spec = file_sweep(&dir, label, count)?;
+    let steps = sweep_file(&spec, &dir.join("out"))?;
+    std::fs::remove_dir_all(&dir)?;
+    Ok(steps)
 }
 
 /// Every observation the planner of `blueprint` saw in an episode of `scenario`, recorded so

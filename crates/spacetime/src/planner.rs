@@ -341,7 +341,10 @@ impl VelocityPlanner for SpaceTime {
         let side = 2 * self.half + 1;
         let lattice = Lattice { origin: initial.robot.position, cell: c.cell, nx: side, ny: side };
         let reach = (initial.limits.v_max * c.layer_dt).min(MAX_MOVE_CELLS * c.cell);
-        self.search = Some(Search::new(lattice, reach));
+        self.search = Some(match self.search.take() {
+            Some(s) => s.renewed(lattice, reach),
+            None => Search::new(lattice, reach),
+        });
         self.last = VelocityCommand::default();
         self.home = initial.robot.position;
         self.evade_buffer.clear();

@@ -126,6 +126,8 @@ const UNREACHED: u32 = u32::MAX;
 #[derive(Debug)]
 pub struct Search {
     lattice: Lattice,
+    /// How far a move reaches, m: what `moves` were made for.
+    reach: Real,
     moves: Vec<(isize, isize)>,
     blocked: Vec<u32>,
     stamp: u32,
@@ -184,7 +186,28 @@ impl Search {
     pub fn new(lattice: Lattice, reach: Real) -> Self {
         let moves = moves(lattice.cell, reach);
         let n = lattice.nx * lattice.ny;
-        Search { lattice, moves, blocked: vec![0; n], stamp: 0, now: vec![UNREACHED; n], next: vec![UNREACHED; n] }
+        Search {
+            lattice,
+            reach,
+            moves,
+            blocked: vec![0; n],
+            stamp: 0,
+            now: vec![UNREACHED; n],
+            next: vec![UNREACHED; n],
+        }
+    }
+
+    /// A search on `lattice` whose moves reach `reach`, in this one's memory when it has the
+    /// same size, cell and reach (as a search is reused from one step to the next).
+    #[must_use]
+    pub fn renewed(mut self, lattice: Lattice, reach: Real) -> Self {
+        let same = (lattice.nx, lattice.ny, lattice.cell) == (self.lattice.nx, self.lattice.ny, self.lattice.cell)
+            && self.reach == reach;
+        if !same {
+            return Search::new(lattice, reach);
+        }
+        self.lattice = lattice;
+        self
     }
 
     /// The cell offsets `(di, dj)` one move reaches, the longest first.

@@ -230,3 +230,71 @@ fn merging_the_wrong_shards_names_the_folder_and_writes_nothing() {
     std::fs::write(&manifest, edited).unwrap();
     check(&[one.clone(), two.clone()], &["two", "version 0.0.1", "run every shard with one version"]);
 }
+
+/// The value of a top-level field of a manifest.
+fn manifest_field(out: &Path, key: &str) -> String {
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    m[key].to_string()
+}
+
+#[test]
+fn a_file_listed_again_or_matched_twice_is_read_once_and_runs_each_time() {
+    let dir = std::env::temp_dir().join(format!("sweep-listed-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("s")).unwrap();
+    let scenarios = root().join("bench-scenarios");
+    // One file with settings of its own (its blueprint is its own), one without.
+    std::fs::copy(scenarios.join("ch8_2_2_three_obstacles.json"), dir.join("s/a.json")).unwrap();
+    std::fs::copy(scenarios.join("ch8_1_one_obstacle.json"), dir.join("s/b.json")).unwrap();
+    let spec = |name: &str, listed: &str| {
+        let p = dir.join(format!("{name}.json"));
+        let body =
+            format!(r#"{{"name": "listed", "scenarios": [{listed}], "planners": ["mouton", "wilschut/as-printed"]}}"#);
+        std::fs::write(&p, body).unwrap();
+        Sweep::load(&p, &SweepLimits::default()).unwrap()
+    };
+    let again = spec(
+        "again",
+        r#"{"file": "s/a.json"}, {"file": "s/../s/a.json"}, {"glob": "s/*.json"}, {"glob": "s/a*.json"}"#,
+    );
+    assert_eq!(again.cells(), 2 * 5);
+    run_into(&again, &dir.join("out-again"), 2, Shard::ALL, 3);
+    // The same listings, each a copy of its own under another name: read five times.
+    for (k, from) in ["a", "a", "a", "b", "a"].iter().enumerate() {
+        std::fs::copy(dir.join(format!("s/{from}.json")), dir.join(format!("c{k}.json"))).unwrap();
+    }
+    let copies = spec(
+        "copies",
+        r#"{"file": "c0.json"}, {"file": "c1.json"}, {"file": "c2.json"}, {"file": "c3.json"}, {"file": "c4.json"}"#,
+    );
+    run_into(&copies, &dir.join("out-copies"), 1, Shard::ALL, 4);
+    let rows = |out: &str| std::fs::read_to_string(dir.join(out).join("episodes.csv")).unwrap();
+    assert_eq!(rows("out-again"), rows("out-copies"));
+    let names: Vec<String> =
+        rows("out-again").lines().skip(1).map(|l| l.split(',').nth(1).unwrap().to_string()).collect();
+    let expected = [
+        "ch8_2_2_three_obstacles",
+        "ch8_2_2_three_obstacles",
+        "ch8_2_2_three_obstacles",
+        "ch8_1_one_obstacle",
+        "ch8_2_2_three_obstacles",
+    ];
+    assert_eq!(names.iter().step_by(2).map(String::as_str).collect::<Vec<_>>(), expected);
+    // The digest is over the files' bytes, wherever they are: the copies' sweep has the same
+    // one; a file laid out anew, or with a value changed, does not.
+    let digest = manifest_field(&dir.join("out-again"), "digest");
+    assert_eq!(manifest_field(&dir.join("out-copies"), "digest"), digest);
+    let text = std::fs::read_to_string(dir.join("c0.json")).unwrap();
+    let listed =
+        r#"{"file": "c0.json"}, {"file": "c1.json"}, {"file": "c2.json"}, {"file": "c3.json"}, {"file": "c4.json"}"#;
+    for (k, changed) in
+        [text.replace("\"max_steps\": 1000", "\"max_steps\": 999"), text.replace("  ", "\t")].iter().enumerate()
+    {
+        assert_ne!(changed, &text);
+        std::fs::write(dir.join("c0.json"), changed).unwrap();
+        let out = dir.join(format!("out-changed-{k}"));
+        run_into(&spec("copies", listed), &out, 1, Shard::ALL, 4);
+        assert_ne!(manifest_field(&out, "digest"), digest, "change {k}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

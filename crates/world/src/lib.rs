@@ -62,5 +62,5 @@ pub use planner::{
 pub use robot::{DiffDrive, Drive, RobotParams, RobotSpec, RobotState};
 pub use scenario::{Limits, Scenario, ScenarioError};
 pub use sensing::Sensing;
-pub use sim::{Clock, EpisodeResult, Outcome, SimConfig, Simulator, StepRecord, Trace};
+pub use sim::{Clock, EpisodeResult, Outcome, SimBuffers, SimConfig, Simulator, StepRecord, Trace};
 pub use velocity::{VelocityCommand, VelocityControl, VelocityPlanner};

@@ -12,7 +12,7 @@ use crate::collision::RelativeMotion;
 use crate::drive::{self, Twist};
 use crate::field::Field;
 use crate::math::{clamp_norm, is_finite, scaled_norm, Mat2, Real, Vec2};
-use crate::obstacle::{ObstacleState, TargetState};
+use crate::obstacle::{ObstacleSpec, ObstacleState, TargetState};
 use crate::planner::{Command, CommandFlags, CompletionRule, Observation, Planner};
 use crate::robot::{DiffDrive, Drive, RobotParams, RobotState};
 use crate::scenario::Scenario;
@@ -195,7 +195,7 @@ pub struct EpisodeResult {
 }
 
 /// An upper bound of how far an obstacle moves in one step (continuous motion).
-fn step_sweep_bound(o: &crate::obstacle::ObstacleSpec, dt: Real) -> Real {
+fn step_sweep_bound(o: &ObstacleSpec, dt: Real) -> Real {
     match &o.motion {
         crate::obstacle::Motion::ConstantVelocity { velocity } => Vec2::from(*velocity).norm() * dt * (1.0 + 1e-9),
         // The hodograph of a Hermite segment with finite-difference tangents stays within five
@@ -209,6 +209,14 @@ fn step_sweep_bound(o: &crate::obstacle::ObstacleSpec, dt: Real) -> Real {
             5.0 * speed * dt + 1e-12
         }
     }
+}
+
+/// A simulator's memory kept from one episode to the next, so that a worker running many
+/// episodes allocates for the simulator only while its scenes grow ([`Simulator::run_with`]).
+#[derive(Debug, Clone, Default)]
+pub struct SimBuffers {
+    obstacles: Vec<ObstacleState>,
+    obstacle_sweep: Vec<Real>,
 }
 
 /// A running episode.
@@ -261,6 +269,22 @@ impl<'s> Simulator<'s> {
     ///
     /// The scenario is assumed valid ([`Scenario::validate`]).
     pub fn new<P: Planner + ?Sized>(scenario: &'s Scenario, planner: &mut P, config: SimConfig) -> Self {
+        Simulator::new_in(scenario, planner, config, SimBuffers::default())
+    }
+
+    /// [`Simulator::new`] in the memory of an earlier episode's simulator
+    /// ([`Simulator::into_buffers`]).
+    pub fn new_in<P: Planner + ?Sized>(
+        scenario: &'s Scenario,
+        planner: &mut P,
+        config: SimConfig,
+        buffers: SimBuffers,
+    ) -> Self {
+        let SimBuffers { mut obstacles, mut obstacle_sweep } = buffers;
+        obstacles.clear();
+        obstacles.extend(scenario.obstacles.iter().map(ObstacleSpec::initial_state));
+        obstacle_sweep.clear();
+        obstacle_sweep.extend(scenario.obstacles.iter().map(|o| step_sweep_bound(o, scenario.dt)));
         let params = scenario.robot.params();
         let inverse_inertia = params.inertia.try_inverse().unwrap_or_else(Mat2::identity);
         let limit = config.max_steps.unwrap_or_else(|| scenario.step_limit());
@@ -279,8 +303,8 @@ impl<'s> Simulator<'s> {
             limit,
             robot: scenario.robot.start_state_towards(Vec2::from(scenario.target.position)),
             target: scenario.target.initial_state(),
-            obstacles: scenario.obstacles.iter().map(|o| o.initial_state()).collect(),
-            obstacle_sweep: scenario.obstacles.iter().map(|o| step_sweep_bound(o, scenario.dt)).collect(),
+            obstacles,
+            obstacle_sweep,
             step: 0,
             finished: None,
             reached: false,
@@ -721,8 +745,27 @@ impl<'s> Simulator<'s> {
         config: SimConfig,
         trace: &mut Trace,
     ) -> EpisodeResult {
+        Simulator::run_with(scenario, planner, config, trace, &mut SimBuffers::default())
+    }
+
+    /// [`Simulator::run`] in `buffers`, which keep the simulator's memory for the next episode.
+    pub fn run_with<P: Planner + ?Sized>(
+        scenario: &Scenario,
+        planner: &mut P,
+        config: SimConfig,
+        trace: &mut Trace,
+        buffers: &mut SimBuffers,
+    ) -> EpisodeResult {
         trace.clear();
-        let mut sim = Simulator::new(scenario, planner, config);
-        sim.run_to_end(planner, trace)
+        let mut sim = Simulator::new_in(scenario, planner, config, std::mem::take(buffers));
+        let result = sim.run_to_end(planner, trace);
+        *buffers = sim.into_buffers();
+        result
+    }
+
+    /// The simulator's memory, for the next episode's ([`Simulator::new_in`]).
+    #[must_use]
+    pub fn into_buffers(self) -> SimBuffers {
+        SimBuffers { obstacles: self.obstacles, obstacle_sweep: self.obstacle_sweep }
     }
 }

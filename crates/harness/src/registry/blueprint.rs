@@ -46,6 +46,15 @@ impl Blueprint {
         self.wrappers.iter().fold(self.resolved.build(), |inner, (_, w)| w.wrap(inner))
     }
 
+    /// Whether `other` is this blueprint or a clone of it (the same shared configurations):
+    /// a planner built from one serves the other after a [`Planner::reset`].
+    #[must_use]
+    pub fn same(&self, other: &Blueprint) -> bool {
+        self.label == other.label
+            && Arc::ptr_eq(&self.resolved, &other.resolved)
+            && Arc::ptr_eq(&self.wrappers, &other.wrappers)
+    }
+
     #[must_use]
     pub fn completion(&self) -> CompletionRule {
         self.resolved.completion()

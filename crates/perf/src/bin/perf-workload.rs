@@ -6,6 +6,7 @@
 //! perf-workload simulate PLANNER SCENARIO.json REPEATS    (planner and simulator only)
 //! perf-workload fields PLANNER COUNT
 //! perf-workload sweep PLANNER COUNT                       (the whole sweep pipeline, 1 thread)
+//! perf-workload files PLANNER COUNT                       (the same over 40 scenario files listed in turn)
 //! perf-workload pipeline-times - COUNT                    (perf::pipeline, timed; prints JSON)
 //! ```
 //!
@@ -53,6 +54,7 @@ fn run(args: &[String]) -> anyhow::Result<f64> {
             Ok(fields.iter().map(|s| workload::episode(s, &blueprint, &mut trace, &mut ws)).sum())
         }
         "sweep" => workload::sweep(spec, arg(2)?.parse()?),
+        "files" => workload::sweep_files(spec, arg(2)?.parse()?),
         "pipeline-times" => {
             // Timed here, in a release build, next to the `compare` binary it runs.
             let exe = std::env::current_exe()?;
@@ -76,7 +78,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}\nusage: perf-workload step|episode|simulate|fields|sweep PLANNER ARG COUNT");
+            eprintln!("error: {e:#}\nusage: perf-workload step|episode|simulate|fields|sweep|files PLANNER ARG COUNT");
             ExitCode::from(2)
         }
     }

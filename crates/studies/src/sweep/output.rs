@@ -170,14 +170,14 @@ impl Sweep {
 
     /// The summary group of cell `c`: its planner and axis values, numbered.
     fn group_ordinal(&self, c: &super::plan::Cell) -> u64 {
-        let axes = self.axes.iter().zip(&c.digits);
+        let axes = self.axes.iter().zip(c.digits.iter());
         axes.fold(c.planner as u64, |n, (a, d)| n * a.values.len() as u64 + *d as u64)
     }
 
     fn group_key(&self, c: &super::plan::Cell) -> Vec<String> {
         let label = self.planners[c.planner];
         let mut key = vec![label.planner_name().into_owned(), label.profile_name().to_string()];
-        key.extend(self.axes.iter().zip(&c.digits).map(|(a, d)| a.values[*d].text.clone()));
+        key.extend(self.axes.iter().zip(c.digits.iter()).map(|(a, d)| a.values[*d].text.clone()));
         key
     }
 
@@ -200,7 +200,7 @@ impl Sweep {
         out.write_field(buffer.as_str())?;
         out.write_field(label.planner_name().as_ref())?;
         out.write_field(label.profile_name())?;
-        for (a, d) in self.axes.iter().zip(&c.digits) {
+        for (a, d) in self.axes.iter().zip(c.digits.iter()) {
             out.write_field(&a.values[*d].text)?;
         }
         let mut result = Ok(());

@@ -55,12 +55,62 @@ pub(crate) struct Axis {
     pub(crate) values: Vec<AxisValue>,
 }
 
-/// A run of scenarios of a sweep: files read up front, or random fields generated from their
-/// seed when a cell needs them, so that memory does not grow with the number of fields.
+/// A run of scenarios of a sweep: files read up front (each listing an index into the sweep's
+/// distinct files), or random fields generated from their seed when a cell needs them, so
+/// that memory does not grow with the number of fields.
 #[derive(Debug, Clone)]
 enum Block {
-    Files(Vec<Scenario>),
+    Files(Vec<u32>),
     Random(RandomFields),
+}
+
+/// The distinct scenario files of a sweep, each read, validated and digested once however
+/// often it is listed or matched.
+#[derive(Debug, Clone, Default)]
+struct Files {
+    scenarios: Vec<Scenario>,
+    /// The digest of each scenario file's bytes ([`bytes_digest`]).
+    digests: Vec<u64>,
+    /// Where each was read from, as listed and as resolved, to find a file named again.
+    known: std::collections::HashMap<std::path::PathBuf, u32>,
+}
+
+impl Files {
+    /// The index of the file at `path`, read on first sight.
+    fn read(&mut self, path: &Path, limits: &Limits) -> anyhow::Result<u32> {
+        if let Some(&k) = self.known.get(path) {
+            return Ok(k);
+        }
+        // The same file under another name (`a/../s.json`, a link) is the same scenario.
+        let canonical = std::fs::canonicalize(path).ok();
+        if let Some(&k) = canonical.as_ref().and_then(|c| self.known.get(c)) {
+            self.known.insert(path.to_path_buf(), k);
+            return Ok(k);
+        }
+        let text = io::read_text(path)?;
+        let scenario = io::scenario_from_text(&text, path, limits)?;
+        let k = u32::try_from(self.scenarios.len()).map_err(|_| input("more than 2^32 distinct scenario files"))?;
+        self.digests.push(bytes_digest(text.as_bytes()));
+        self.scenarios.push(scenario);
+        self.known.insert(path.to_path_buf(), k);
+        if let Some(c) = canonical {
+            self.known.insert(c, k);
+        }
+        Ok(k)
+    }
+}
+
+/// A digest of a scenario file's bytes: FNV-1a's multiply-xor over little-endian words, eight
+/// bytes a step (a file listed or matched again is digested once, when first read).
+fn bytes_digest(bytes: &[u8]) -> u64 {
+    let mut h = FNV_OFFSET ^ bytes.len() as u64;
+    let mut words = bytes.chunks_exact(8);
+    for w in &mut words {
+        h ^= u64::from_le_bytes(w.try_into().expect("eight bytes"));
+        h = h.wrapping_mul(FNV_PRIME);
+    }
+    fnv(&mut h, words.remainder());
+    h
 }
 
 impl Block {
@@ -77,13 +127,53 @@ impl Block {
 pub(crate) struct Cell {
     pub(crate) scenario: u64,
     pub(crate) planner: usize,
-    pub(crate) digits: Vec<usize>,
+    pub(crate) digits: Digits,
+}
+
+/// The value index on each axis of a cell: held inline for the few axes sweeps have, so that
+/// decoding a cell allocates nothing.
+#[derive(Debug, Clone)]
+pub(crate) enum Digits {
+    Inline { len: usize, digits: [usize; Digits::INLINE] },
+    Many(Vec<usize>),
+}
+
+impl Digits {
+    const INLINE: usize = 8;
+
+    fn zeros(len: usize) -> Digits {
+        if len <= Digits::INLINE {
+            Digits::Inline { len, digits: [0; Digits::INLINE] }
+        } else {
+            Digits::Many(vec![0; len])
+        }
+    }
+}
+
+impl std::ops::Deref for Digits {
+    type Target = [usize];
+    fn deref(&self) -> &[usize] {
+        match self {
+            Digits::Inline { len, digits } => &digits[..*len],
+            Digits::Many(v) => v,
+        }
+    }
+}
+
+impl std::ops::DerefMut for Digits {
+    fn deref_mut(&mut self) -> &mut [usize] {
+        match self {
+            Digits::Inline { len, digits } => &mut digits[..*len],
+            Digits::Many(v) => v,
+        }
+    }
 }
 
 /// A sweep ready to run.
 #[derive(Debug, Clone)]
 pub struct Sweep {
     pub name: String,
+    files: Files,
     blocks: Vec<Block>,
     scenario_count: u64,
     max_steps: Option<u64>,
@@ -93,15 +183,18 @@ pub struct Sweep {
     sim: SimConfig,
     pub(crate) digest: u64,
     /// `table[slot][planner][combination]`: slot 0 for generated scenarios, slot `1 + k` for
-    /// the `k`-th file scenario (with its own settings). Empty beyond the limit.
+    /// the `k`-th distinct scenario file (with its own settings). Empty beyond the limit.
     blueprints: Vec<Vec<Vec<Blueprint>>>,
 }
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0100_0000_01b3;
 
 /// FNV-1a, for the sweep's digest.
 fn fnv(hash: &mut u64, bytes: &[u8]) {
     for b in bytes {
         *hash ^= u64::from(*b);
-        *hash = hash.wrapping_mul(0x0100_0000_01b3);
+        *hash = hash.wrapping_mul(FNV_PRIME);
     }
 }
 
@@ -175,15 +268,16 @@ impl AxisSpec {
     }
 }
 
-fn read_blocks(spec: &SweepSpec, base: &Path, limits: &SweepLimits) -> anyhow::Result<Vec<Block>> {
-    let mut blocks = Vec::new();
+fn read_blocks(spec: &SweepSpec, base: &Path, limits: &SweepLimits) -> anyhow::Result<(Files, Vec<Block>)> {
+    let mut files = Files::default();
+    let mut blocks: Vec<Block> = Vec::new();
     for (i, src) in spec.scenarios.iter().enumerate() {
         let at = format!("scenarios[{i}]");
-        blocks.push(match src {
-            ScenarioSource::File(p) => Block::Files(vec![io::read_scenario(&base.join(p), &limits.scenario)?]),
+        let listed = match src {
+            ScenarioSource::File(p) => vec![files.read(&base.join(p), &limits.scenario)?],
             ScenarioSource::Glob(g) => {
                 let paths = io::expand_glob(base, g).map_err(|e| input(format!("{at}: {e:#}")))?;
-                Block::Files(paths.iter().map(|p| io::read_scenario(p, &limits.scenario)).collect::<Result<_, _>>()?)
+                paths.iter().map(|p| files.read(p, &limits.scenario)).collect::<Result<_, _>>()?
             }
             ScenarioSource::Random(r) => {
                 r.check(&format!("{at}.random")).map_err(input)?;
@@ -192,11 +286,18 @@ fn read_blocks(spec: &SweepSpec, base: &Path, limits: &SweepLimits) -> anyhow::R
                     let why = format!("{} fields exceed the cell limit of {}", r.count, limits.max_cells);
                     return Err(input(format!("{at}.random.count: {why}")));
                 }
-                Block::Random(r.clone())
+                blocks.push(Block::Random(r.clone()));
+                continue;
             }
-        });
+        };
+        // Consecutive file listings make one block, so that finding a cell's scenario does
+        // not walk a block per listing.
+        match blocks.last_mut() {
+            Some(Block::Files(v)) => v.extend(listed),
+            _ => blocks.push(Block::Files(listed)),
+        }
     }
-    Ok(blocks)
+    Ok((files, blocks))
 }
 
 impl Sweep {
@@ -225,7 +326,10 @@ impl Sweep {
         if spec.name.trim().is_empty() {
             return Err(input("field `name`: must not be empty"));
         }
-        let blocks = read_blocks(spec, base, limits)?;
+        let (mut files, blocks) = read_blocks(spec, base, limits)?;
+        if let Some(m) = spec.max_steps {
+            files.scenarios.iter_mut().for_each(|s| s.max_steps = m);
+        }
         let scenario_count: u64 = blocks.iter().map(Block::len).sum();
         if scenario_count == 0 {
             return Err(input("field `scenarios`: the sweep names no scenario"));
@@ -248,6 +352,7 @@ impl Sweep {
         let fixed = Settings::from_json(&spec.settings).map_err(|e| input(format!("field `settings`: {e}")))?;
         let mut sweep = Sweep {
             name: spec.name.clone(),
+            files,
             blocks,
             scenario_count,
             max_steps: spec.max_steps,
@@ -299,21 +404,20 @@ impl Sweep {
                 }
             }
         }
-        let slots = 1 + self.file_scenarios().count();
+        let slots = 1 + self.files.scenarios.len();
         let combos: usize = planner_axes.iter().map(|&i| self.axes[i].values.len()).product();
         if slots * combos * self.planners.len() > BLUEPRINT_TABLE_LIMIT {
             return Ok(());
         }
         let mut table = vec![self.blueprint_row(None, combos)?];
-        for s in self.file_scenarios() {
-            table.push(self.blueprint_row(Some(s), combos)?);
+        for s in &self.files.scenarios {
+            // A file without settings of its own shares the generated scenarios' blueprints,
+            // so that a worker's planners serve its cells too.
+            let row = if s.settings.is_empty() { table[0].clone() } else { self.blueprint_row(Some(s), combos)? };
+            table.push(row);
         }
         self.blueprints = table;
         Ok(())
-    }
-
-    fn file_scenarios(&self) -> impl Iterator<Item = &Scenario> {
-        self.blocks.iter().filter_map(|b| if let Block::Files(v) = b { Some(v) } else { None }).flatten()
     }
 
     fn blueprint_row(&self, scenario: Option<&Scenario>, combos: usize) -> anyhow::Result<Vec<Vec<Blueprint>>> {
@@ -332,8 +436,8 @@ impl Sweep {
     }
 
     /// The axis digits of planner-axis combination `c` (scenario axes at 0).
-    fn combination_digits(&self, mut c: usize) -> Vec<usize> {
-        let mut digits = vec![0; self.axes.len()];
+    fn combination_digits(&self, mut c: usize) -> Digits {
+        let mut digits = Digits::zeros(self.axes.len());
         for (d, a) in digits.iter_mut().zip(&self.axes).rev() {
             if matches!(a.target, Target::Planner) {
                 *d = c % a.values.len();
@@ -365,18 +469,12 @@ impl Sweep {
         layers.with(settings, "").resolve_together(label).map_err(input)
     }
 
-    /// Every scenario, and every variant the scenario axes make of it, must be valid.
+    /// Every scenario, and every variant the scenario axes make of it, must be valid: each
+    /// distinct file once, and the generated fields when scenario axes change them.
     fn check_scenarios(&self, limits: &SweepLimits) -> anyhow::Result<()> {
         let scenario_axes: Vec<&Axis> = self.axes.iter().filter(|a| matches!(a.target, Target::Scenario(_))).collect();
         let variants: u64 = scenario_axes.iter().map(|a| a.values.len() as u64).product();
-        for index in 0..self.scenario_count {
-            // A generated field is valid by construction (`RandomFields::check_limits`); only
-            // what the scenario axes make of it needs checking.
-            let generated = matches!(self.blocks_at(index).0, Block::Random(_));
-            if generated && scenario_axes.is_empty() {
-                continue;
-            }
-            let s = self.scenario(index);
+        let check = |s: &Scenario| -> anyhow::Result<()> {
             s.validate_with(&limits.scenario).map_err(|e| input(format!("scenario {}: {e}", s.name)))?;
             for k in 0..variants {
                 let mut v = s.clone();
@@ -389,37 +487,46 @@ impl Sweep {
                 v.validate_with(&limits.scenario)
                     .map_err(|e| input(format!("scenario {} with the sweep's scenario axes: {e}", s.name)))?;
             }
+            Ok(())
+        };
+        self.files.scenarios.iter().try_for_each(check)?;
+        // A generated field is valid by construction (`RandomFields::check_limits`); only
+        // what the scenario axes make of it needs checking.
+        if !scenario_axes.is_empty() {
+            for b in &self.blocks {
+                if let Block::Random(r) = b {
+                    (0..r.count).try_for_each(|k| check(&self.generated(r, k)))?;
+                }
+            }
         }
         Ok(())
     }
 
-    /// Scenario `index`, with the sweep's step limit applied.
-    fn scenario(&self, mut index: u64) -> Scenario {
-        for b in &self.blocks {
-            if index < b.len() {
-                let mut s = match b {
-                    Block::Files(v) => v[index as usize].clone(),
-                    Block::Random(r) => r.generate(index),
-                };
-                if let Some(m) = self.max_steps {
-                    s.max_steps = m;
-                }
-                return s;
-            }
-            index -= b.len();
+    /// Field `k` of a random block, with the sweep's step limit applied.
+    fn generated(&self, r: &RandomFields, k: u64) -> Scenario {
+        let mut s = r.generate(k);
+        if let Some(m) = self.max_steps {
+            s.max_steps = m;
         }
-        unreachable!("scenario index {index} beyond the sweep")
+        s
+    }
+
+    /// Scenario `index`, with the sweep's step limit applied: borrowed when it is a file's.
+    fn scenario(&self, index: u64) -> Cow<'_, Scenario> {
+        match self.blocks_at(index) {
+            (Block::Files(v), k) => Cow::Borrowed(&self.files.scenarios[v[k as usize] as usize]),
+            (Block::Random(r), k) => Cow::Owned(self.generated(r, k)),
+        }
     }
 
     /// The blueprint-table slot of scenario `index`: its file position plus one, or 0.
     fn slot(&self, mut index: u64) -> usize {
-        let mut files = 0;
         for b in &self.blocks {
-            match b {
-                Block::Files(v) if index < v.len() as u64 => return 1 + files + index as usize,
-                Block::Files(v) => files += v.len(),
-                Block::Random(_) if index < b.len() => return 0,
-                Block::Random(_) => {}
+            if index < b.len() {
+                return match b {
+                    Block::Files(v) => 1 + v[index as usize] as usize,
+                    Block::Random(_) => 0,
+                };
             }
             index -= b.len();
         }
@@ -427,11 +534,11 @@ impl Sweep {
     }
 
     fn compute_digest(&self) -> u64 {
-        let mut h = 0xcbf2_9ce4_8422_2325;
+        let mut h = FNV_OFFSET;
         fnv(&mut h, self.name.as_bytes());
         for b in &self.blocks {
             match b {
-                Block::Files(v) => v.iter().for_each(|s| fnv(&mut h, s.to_json_pretty().as_bytes())),
+                Block::Files(v) => v.iter().for_each(|&k| fnv(&mut h, &self.files.digests[k as usize].to_le_bytes())),
                 Block::Random(r) => fnv(&mut h, serde_json::to_string(r).unwrap_or_default().as_bytes()),
             }
         }
@@ -460,7 +567,7 @@ impl Sweep {
     /// The scenario, planner and axis-value indices of cell `i`.
     pub(crate) fn decode(&self, i: u64) -> Cell {
         let mut rest = i;
-        let mut digits = vec![0; self.axes.len()];
+        let mut digits = Digits::zeros(self.axes.len());
         for (d, a) in digits.iter_mut().zip(&self.axes).rev() {
             let n = a.values.len() as u64;
             *d = (rest % n) as usize;
@@ -474,7 +581,7 @@ impl Sweep {
     pub(crate) fn write_scenario_name(&self, out: &mut String, c: &Cell) {
         use std::fmt::Write as _;
         match self.blocks_at(c.scenario) {
-            (Block::Files(v), k) => out.push_str(&v[k as usize].name),
+            (Block::Files(v), k) => out.push_str(&self.files.scenarios[v[k as usize] as usize].name),
             (Block::Random(r), k) => {
                 let _ = write!(out, "{}", RandomFields::name(r.seed, k));
             }
@@ -502,18 +609,20 @@ impl Sweep {
         }
         let c = self.decode(i);
         let mut scenario = self.scenario(c.scenario);
-        for (a, d) in self.axes.iter().zip(&c.digits) {
-            apply_scenario_axis(&mut scenario, a, *d);
+        for (a, d) in self.axes.iter().zip(c.digits.iter()) {
+            if matches!(a.target, Target::Scenario(_)) {
+                apply_scenario_axis(scenario.to_mut(), a, *d);
+            }
         }
         let planner = if self.blueprints.is_empty() {
-            let own = Some(&scenario).filter(|s| !s.settings.is_empty());
+            let own = Some(&*scenario).filter(|s| !s.settings.is_empty());
             let b = self.resolve_blueprint(own, c.planner, &c.digits);
             Cow::Owned(b.with_context(|| format!("cell {i}: scenario {}", scenario.name))?)
         } else {
             let row = &self.blueprints[self.slot(c.scenario)];
             Cow::Borrowed(&row[c.planner][self.combination(&c.digits)])
         };
-        Ok(Job { scenario: Cow::Owned(scenario), planner, sim: self.sim, record: false })
+        Ok(Job { scenario, planner, sim: self.sim, record: false })
     }
 }
 
@@ -538,5 +647,26 @@ impl Jobs for ShardJobs<'_> {
 
     fn job(&self, index: u64) -> anyhow::Result<Job<'_>> {
         self.sweep.cell_job(self.shard.cell(index))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_named_three_ways_is_read_once() {
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenarios");
+        let text = r#"{"name": "x", "planners": ["mouton"], "scenarios": [
+            {"file": "ch8_1_one_obstacle.json"}, {"file": "./studies/../ch8_1_one_obstacle.json"},
+            {"glob": "ch8_1_one_obstacle*.json"}, {"file": "ch8_1_one_obstacle.json"}]}"#;
+        let sweep = Sweep::from_json(text, Path::new("x.json"), &base, &SweepLimits::default()).unwrap();
+        // The glob matches `_alt` too: two files, five listings.
+        assert_eq!(sweep.files.scenarios.len(), 2);
+        assert_eq!(sweep.cells(), 5);
+        assert_eq!(sweep.blocks.len(), 1, "consecutive listings make one block");
+        let names: Vec<String> = (0..5).map(|i| sweep.scenario(i).name.clone()).collect();
+        assert_eq!(names[4], names[0]);
+        assert_ne!(names[3], names[0]);
     }
 }

@@ -186,6 +186,13 @@ impl Scenario {
         if text.trim().is_empty() {
             return Err(ScenarioError::Empty);
         }
+        // The project's format read straight into the typed scenario, as nearly every file is:
+        // one pass, no map of the keys, no path tracking. Anything else (the appendix format, or
+        // a file with a mistake) takes the slow path below, which names the offending field.
+        if let Ok(scenario) = serde_json::from_str::<Scenario>(text) {
+            scenario.validate_with(limits)?;
+            return Ok(scenario);
+        }
         let keys: serde_json::Map<String, serde_json::Value> = match serde_json::from_str(text) {
             Ok(map) => map,
             Err(e) if e.is_data() => {
