@@ -380,45 +380,72 @@ pub(crate) fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
     Ok(())
 }
 
-/// The sweep pipeline against the bare planner: time per step of each layer, and instructions.
+/// The sweep pipeline against the bare planner: time per step of each layer, and instructions,
+/// on random fields and on scenario files.
 pub(crate) fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
+    use perf::pipeline::Workload;
     use std::fmt::Write as _;
-    let compare = Path::new(&ctx.compare_bin);
-    // Timed in the release build of perf-workload: xtask itself is not optimised.
-    let out = Command::new(&ctx.workload_bin).args(["pipeline-times", "-", "20000"]).output()?;
-    if !out.status.success() {
-        bail!("perf-workload pipeline-times failed: {}", String::from_utf8_lossy(&out.stderr));
-    }
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let json = stdout.lines().find(|l| l.starts_with('{')).context("no timings from perf-workload")?;
-    let t: perf::pipeline::PipelineTimes = serde_json::from_str(json)?;
-    let ns = |x: f64| x * 1e9;
     writeln!(md, "\n## The sweep pipeline against the bare planner\n")?;
-    writeln!(md, "A `compare sweep` of the as-printed profile over 20,000 report-style random fields (the report's 5 m\nfield, 1 to 12 obstacles, a quarter of them moving; {} steps), one thread, the whole process, against\nthe planner alone replayed over the observations of the same episodes (`perf::pipeline`):\n", t.steps)?;
-    writeln!(md, "| layer | ns per step |\n|---|---:|")?;
-    writeln!(md, "| the planner's `command` alone | {:.0} |", ns(t.planner))?;
-    writeln!(md, "| + the simulator (dynamics, swept collisions, trace) | {:.0} |", ns(t.simulator - t.planner))?;
-    writeln!(
-        md,
-        "| + the metrics (SPARC's padded FFT, LDLJ, peaks, reversals) | {:.0} |",
-        ns(t.metrics - t.simulator)
-    )?;
-    writeln!(
-        md,
-        "| + the sweep (field generation, rows, summary, files, start-up) | {:.0} |",
-        ns(t.sweep - t.metrics)
-    )?;
-    writeln!(md, "| **the whole sweep** | **{:.0}** |\n", ns(t.sweep))?;
-    writeln!(
-        md,
-        "The whole sweep costs {:.2}× the bare planner step (target ≤ 2×: {}).",
-        t.ratio(),
-        verdict(t.ratio() <= 2.0)
-    )?;
-    match perf::perfcount::pipeline(compare, &ctx.tmp, 100, 400) {
-        Ok(c) => writeln!(md, "In instructions (callgrind, start-up cancelled by two sweeps of 100 and 400 fields): {:.0} per step for\nthe whole process against {:.0} inside the planner's `command`, {:.2}×; callgrind counts the 16 KB zero fill of\nSPARC's padded FFT input (`rep stosb`) as 16,000 instructions, about 200 per step, which take a few nanoseconds.", c.per_step, c.planner_per_step, c.ratio())?,
-        Err(e) => writeln!(md, "In instructions: not measured ({e:#}).")?,
+    writeln!(md, "A `compare sweep` of the as-printed profile, one thread, the whole process, against the planner alone\nreplayed over the observations of the same episodes (`perf::pipeline`), on two workloads: report-style\nrandom fields the sweep generates (the report's 5 m field, 1 to 12 obstacles, a quarter of them moving),\nand 40 report-style scenario files (1 to 6 obstacles, a quarter moving; episodes of about 90 steps)\nlisted in turn, each many times.\n")?;
+    let runs = [
+        (Workload::RandomFields, "random fields", 20_000u64, (100u64, 400u64)),
+        (Workload::Files, "scenario files", 20_000, (400, 2000)),
+    ];
+    let mut timed = Vec::new();
+    for (workload, _, count, _) in runs {
+        // Timed in the release build of perf-workload: xtask itself is not optimised.
+        let arg = if workload == Workload::Files { "files" } else { "fields" };
+        let out = Command::new(&ctx.workload_bin).args(["pipeline-times", arg, &count.to_string()]).output()?;
+        if !out.status.success() {
+            bail!("perf-workload pipeline-times failed: {}", String::from_utf8_lossy(&out.stderr));
+        }
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let json = stdout.lines().find(|l| l.starts_with('{')).context("no timings from perf-workload")?;
+        timed.push(serde_json::from_str::<perf::pipeline::PipelineTimes>(json)?);
     }
+    let ns = |x: f64| format!("{:.0}", x * 1e9);
+    let [f, g] = [&timed[0], &timed[1]];
+    // Per episode: the steps of an episode times the cost per step of each layer.
+    let per_episode =
+        |t: &perf::pipeline::PipelineTimes, x: f64, n: u64| format!("{:.1}", x * t.steps as f64 / n as f64 * 1e6);
+    writeln!(
+        md,
+        "| layer | random fields, ns per step | files, ns per step | files, µs per episode |\n|---|---:|---:|---:|"
+    )?;
+    let rows: [(&str, fn(&perf::pipeline::PipelineTimes) -> f64); 4] = [
+        ("the planner's `command` alone", |t| t.planner),
+        ("+ the simulator (dynamics, swept collisions, trace)", |t| t.simulator - t.planner),
+        ("+ the metrics (SPARC's padded FFT, LDLJ, peaks, reversals)", |t| t.metrics - t.simulator),
+        ("+ the sweep (reading, jobs, rows, summary, files, start-up)", |t| t.sweep - t.metrics),
+    ];
+    for (name, x) in rows {
+        writeln!(md, "| {name} | {} | {} | {} |", ns(x(f)), ns(x(g)), per_episode(g, x(g), runs[1].2))?;
+    }
+    writeln!(
+        md,
+        "| **the whole sweep** | **{}** | **{}** | **{}** |\n",
+        ns(f.sweep),
+        ns(g.sweep),
+        per_episode(g, g.sweep, runs[1].2)
+    )?;
+    writeln!(md, "Random fields ({} steps): the whole sweep costs {:.2}× the bare planner step (target ≤ 2×: {}). Scenario files\n({} steps, {:.1} per episode): {:.2}× (target ≤ 1.5×: {}).", f.steps, f.ratio(), verdict(f.ratio() <= 2.0), g.steps, g.steps as f64 / runs[1].2 as f64, g.ratio(), verdict(g.ratio() <= 1.5))?;
+    writeln!(md, "\nIn instructions (callgrind; start-up, and each file's first reading, cancelled by two sweeps of\ndifferent sizes), the whole process per step against the planner's `command` per step:\n")?;
+    writeln!(md, "| workload | cells | whole process | planner | ratio |\n|---|---|---:|---:|---:|")?;
+    for (workload, name, _, (small, large)) in runs {
+        let dir = ctx.tmp.join(format!("instructions-{name}").replace(' ', "-"));
+        std::fs::create_dir_all(&dir)?;
+        match perf::perfcount::pipeline(Path::new(&ctx.compare_bin), &dir, workload, small, large) {
+            Ok(c) => writeln!(
+                md,
+                "| {name} | {small} and {large} | {:.0} | {:.0} | {:.2}× |",
+                c.per_step,
+                c.planner_per_step,
+                c.ratio()
+            )?,
+            Err(e) => writeln!(md, "| {name} | {small} and {large} | not measured ({e:#}) | | |")?,
+        }
+    }
+    writeln!(md, "\nWhat the rest is: the simulator's step (the swept collision test against every obstacle, the trace\nrecord) costs about 0.7 of an as-printed step on these small scenes, and SPARC's FFT of the speed profile\nzero-padded to 2^(⌈log₂ n⌉+4) points (2,048 for 90 steps) about as much again per episode; both compute\nthe published numbers, which must not change by a bit (a pruned FFT rounds differently), so they stay.\ncallgrind counts the FFT input's zero fill (`rep stosb`) one instruction a byte, 16,000 for 2,048 points,\nwhich take a few nanoseconds. Reading a scenario file costs about 43,000 instructions the first time it\nis listed (serde_json's typed parse, about 32,000 of them) and a hash-map lookup after.")?;
     Ok(())
 }
 
@@ -441,6 +468,7 @@ pub(crate) fn bench_octave(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
         let text = String::from_utf8_lossy(&out.stdout).to_string();
         writeln!(md, "The same golden scenarios (printed `MaxSteps` = 150), the report's code in Octave against the as-printed\nprofile here (many repetitions), time per step. \"Here\" is the planner and the simulator\n(`perf-workload simulate`), like Octave's loop; \"with metrics\" adds this project's per-episode metrics\n(SPARC's FFT among them), which the report's code does not compute.\n\n| scenario | steps | Octave | here | ratio | here, with metrics | ratio |\n|---|---:|---:|---:|---:|---:|---:|")?;
         let mut ratios = Vec::new();
+        let mut octave_runs = Vec::new();
         for line in text.lines() {
             let parts: Vec<&str> = line.split_whitespace().collect();
             let [name, steps, secs] = parts[..] else { continue };
@@ -455,6 +483,7 @@ pub(crate) fn bench_octave(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
             };
             let (ours, with_metrics) = (per_step("simulate")?, per_step("episode")?);
             ratios.push(octave / ours);
+            octave_runs.push((name.to_string(), steps, octave));
             writeln!(
                 md,
                 "| {name} | {steps} | {:.0} µs | {:.0} ns | {:.0}× | {:.0} ns | {:.0}× |",
@@ -464,6 +493,9 @@ pub(crate) fn bench_octave(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
                 with_metrics * 1e9,
                 octave / with_metrics
             )?;
+        }
+        if !octave_runs.is_empty() {
+            whole_process_against_octave(md, ctx, &octave_runs)?;
         }
         if !ratios.is_empty() {
             let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
@@ -475,6 +507,58 @@ pub(crate) fn bench_octave(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
     } else {
         writeln!(md, "`octave-cli` is not installed (`apt-get install octave`): not measured.")?;
     }
+    Ok(())
+}
+
+/// The whole `compare sweep` process, one thread, over the golden scenario files Octave ran
+/// (each listed many times), per step, against Octave's time per step on the same files.
+fn whole_process_against_octave(
+    md: &mut String,
+    ctx: &BenchContext,
+    octave: &[(String, f64, f64)],
+) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let listings = 500;
+    let dir = ctx.tmp.join("octave-sweep");
+    std::fs::create_dir_all(&dir)?;
+    let files: Vec<String> = (0..listings)
+        .flat_map(|_| {
+            octave
+                .iter()
+                .map(|(n, _, _)| format!(r#"{{"file": "{}/reference/golden/scenarios/{n}.json"}}"#, root().display()))
+        })
+        .collect();
+    let spec = dir.join("golden.json");
+    std::fs::write(
+        &spec,
+        format!(r#"{{"name": "golden", "scenarios": [{}], "planners": ["wilschut/as-printed"]}}"#, files.join(", ")),
+    )?;
+    let compare = ctx.compare_bin.as_str();
+    let runs: Vec<f64> = (0..3)
+        .map(|k| {
+            let out = dir.join(format!("out-{k}"));
+            timed(&[
+                compare,
+                "sweep",
+                &spec.to_string_lossy(),
+                "--threads",
+                "1",
+                "--quiet",
+                "--out",
+                &out.to_string_lossy(),
+            ])
+            .map(|x| x.0)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let rows = std::fs::read_to_string(dir.join("out-0/episodes.csv"))?;
+    let mut lines = rows.lines();
+    let column = lines.next().unwrap_or("").split(',').position(|h| h == "steps").context("no steps column")?;
+    let steps: u64 = lines.filter_map(|l| l.split(',').nth(column)?.parse::<u64>().ok()).sum();
+    let ours = median(runs) / steps as f64;
+    // Octave's time per step over the same mix of files: its total time over its total steps.
+    let (octave_time, octave_steps) = octave.iter().fold((0.0, 0.0), |(t, n), (_, s, per)| (t + s * per, n + s));
+    let theirs = octave_time / octave_steps;
+    writeln!(md, "\nThe whole `compare sweep` process (one thread: reading, the episodes with their metrics, rows, summary,\nfiles, start-up) over the same {} files, each listed {listings} times ({steps} steps): {:.0} ns per step, against\nOctave's {:.0} µs per step over the same files: **{:.0}×** (target ≥ 5,000×: {}).", octave.len(), ours * 1e9, theirs * 1e6, theirs / ours, verdict(theirs / ours >= 5000.0))?;
     Ok(())
 }
 

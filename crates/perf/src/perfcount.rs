@@ -200,11 +200,15 @@ pub fn pipeline_spec(count: u64) -> String {
     )
 }
 
-/// One `compare sweep` of `count` fields on one thread under callgrind: total instructions,
-/// instructions inside the planner's `command`, simulated steps.
-fn pipeline_run(compare: &Path, dir: &Path, count: u64) -> anyhow::Result<(u64, u64, u64)> {
-    let spec = dir.join(format!("pipeline-{count}.json"));
-    std::fs::write(&spec, pipeline_spec(count))?;
+/// One `compare sweep` of `count` cells of `workload` on one thread under callgrind: total
+/// instructions, instructions inside the planner's `command`, simulated steps.
+fn pipeline_run(
+    compare: &Path,
+    dir: &Path,
+    workload: crate::pipeline::Workload,
+    count: u64,
+) -> anyhow::Result<(u64, u64, u64)> {
+    let spec = workload.sweep_file(dir, count)?;
     let out = dir.join(format!("pipeline-{count}"));
     let profile = dir.join(format!("callgrind-{count}.out"));
     let run = Command::new("valgrind")
@@ -243,10 +247,17 @@ fn pipeline_run(compare: &Path, dir: &Path, count: u64) -> anyhow::Result<(u64, 
 }
 
 /// The sweep pipeline's cost per step against the bare planner's, from two sweeps of `small`
-/// and `large` fields (the first fields of both are the same, so start-up cancels out).
-pub fn pipeline(compare: &Path, dir: &Path, small: u64, large: u64) -> anyhow::Result<PipelineCost> {
-    let (t0, p0, s0) = pipeline_run(compare, dir, small)?;
-    let (t1, p1, s1) = pipeline_run(compare, dir, large)?;
+/// and `large` cells of `workload` (the first cells of both are the same, so start-up, and
+/// for files the first reading of each, cancel out).
+pub fn pipeline(
+    compare: &Path,
+    dir: &Path,
+    workload: crate::pipeline::Workload,
+    small: u64,
+    large: u64,
+) -> anyhow::Result<PipelineCost> {
+    let (t0, p0, s0) = pipeline_run(compare, dir, workload, small)?;
+    let (t1, p1, s1) = pipeline_run(compare, dir, workload, large)?;
     let steps = s1 - s0;
     Ok(PipelineCost {
         steps,

@@ -7,7 +7,7 @@
 //! perf-workload fields PLANNER COUNT
 //! perf-workload sweep PLANNER COUNT                       (the whole sweep pipeline, 1 thread)
 //! perf-workload files PLANNER COUNT                       (the same over 40 scenario files listed in turn)
-//! perf-workload pipeline-times - COUNT                    (perf::pipeline, timed; prints JSON)
+//! perf-workload pipeline-times fields|files COUNT         (perf::pipeline, timed; prints JSON)
 //! ```
 //!
 //! Each prints a checksum of what it computed, so that a workload that stops doing its work
@@ -61,7 +61,8 @@ fn run(args: &[String]) -> anyhow::Result<f64> {
             let compare = exe.with_file_name("compare");
             let dir = std::env::temp_dir().join(format!("perf-pipeline-times-{}", std::process::id()));
             std::fs::create_dir_all(&dir)?;
-            let t = perf::pipeline::times(&compare, &dir, arg(2)?.parse()?)?;
+            let workload = perf::pipeline::Workload::parse(arg(1)?)?;
+            let t = perf::pipeline::times(&compare, &dir, workload, arg(2)?.parse()?)?;
             std::fs::remove_dir_all(&dir)?;
             println!("{}", serde_json::to_string(&t)?);
             Ok(t.steps as f64)
