@@ -134,16 +134,20 @@ struct BenchmarkOptions {
     /// and wheels) or disc (the 0.27 m disc the planners plan with).
     #[arg(long, value_name = "BODY")]
     body: Option<String>,
-    /// Run only this world (its number), for `--replay`.
+    /// Run only this world (its number), for `--replay` or `--mcap`.
     #[arg(long, value_name = "N")]
     world: Option<u32>,
-    /// With `--replay`: the trial to record (default 0, the world as it is).
+    /// With `--replay` or `--mcap`: the trial to record (default 0, the world as it is).
     #[arg(long, value_name = "K", default_value_t = 0)]
     trial: u32,
     /// Write an interactive replay of every chosen entrant on `--world N` (under the first
     /// chosen condition) instead of the tables.
     #[arg(long, value_name = "FILE.html")]
     replay: Option<PathBuf>,
+    /// Write every chosen entrant's episode on `--world N` (under the first chosen condition)
+    /// as an MCAP file for Foxglove instead of the tables (with `--replay`, both).
+    #[arg(long, value_name = "FILE.mcap")]
+    mcap: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -173,12 +177,18 @@ struct DynabarnArgs {
 
 /// The entrants and conditions of a benchmark run, checked before any world is read.
 fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan> {
-    match (options.world, &options.replay) {
-        (Some(_), None) => return Err(input("--world: only with --replay FILE.html")),
-        (_, None) if options.trial > 0 => return Err(input("--trial: only with --replay FILE.html")),
-        (None, Some(_)) => return Err(input("--replay: name the world with --world N")),
-        (_, Some(path)) => io::check_output_file(path)?,
-        (None, None) => {}
+    let recorded = options.replay.is_some() || options.mcap.is_some();
+    match (options.world, recorded) {
+        (Some(_), false) => return Err(input("--world: only with --replay FILE.html or --mcap FILE.mcap")),
+        (_, false) if options.trial > 0 => {
+            return Err(input("--trial: only with --replay FILE.html or --mcap FILE.mcap"))
+        }
+        (None, true) if options.replay.is_some() => return Err(input("--replay: name the world with --world N")),
+        (None, true) => return Err(input("--mcap: name the world with --world N")),
+        _ => {}
+    }
+    for path in options.replay.iter().chain(&options.mcap) {
+        io::check_output_file(path)?;
     }
     let settings = Settings::from_assignments(&options.settings).map_err(|e| input(format!("--set {e}")))?;
     Request {
@@ -198,16 +208,16 @@ fn plan_benchmark(name: &str, options: &BenchmarkOptions) -> anyhow::Result<Plan
     .plan()
 }
 
-/// `--world N --replay FILE`: every chosen entrant of the first chosen condition on world N,
-/// recorded into one replay.
+/// `--world N --replay FILE` or `--mcap FILE`: every chosen entrant of the first chosen
+/// condition on world N, recorded into one replay or one MCAP file (or both).
 fn benchmark_replay(
     name: &str,
     worlds: &[benchmarks::World],
     plan: &Plan,
     world: u32,
-    trial: u32,
-    path: &std::path::Path,
+    options: &BenchmarkOptions,
 ) -> anyhow::Result<()> {
+    let trial = options.trial;
     let w = worlds.iter().find(|w| w.id == world).ok_or_else(|| {
         let (lo, hi) = (worlds.first().map_or(0, |w| w.id), worlds.last().map_or(0, |w| w.id));
         input(format!("--world: {name} has no world {world} (worlds {lo} to {hi})"))
@@ -217,7 +227,6 @@ fn benchmark_replay(
     if entrants.is_empty() {
         return Err(input(format!("--planner: no chosen entrant runs under the condition {}", c.name)));
     }
-    io::check_output_file(path)?;
     let adapted = c.apply(std::slice::from_ref(w)).remove(0);
     let runs = entrants
         .iter()
@@ -232,12 +241,18 @@ fn benchmark_replay(
     } else {
         format!("{name} world {world} trial {trial}, {}", c.name)
     };
-    write_replay(path, &scenario, &runs, &title)
+    if let Some(path) = &options.mcap {
+        write_mcap(path, &scenario, &runs)?;
+    }
+    match &options.replay {
+        Some(path) => write_replay(path, &scenario, &runs, &title),
+        None => Ok(()),
+    }
 }
 
 fn benchmark(name: &str, worlds: &[benchmarks::World], options: &BenchmarkOptions, plan: Plan) -> anyhow::Result<()> {
-    if let (Some(world), Some(path)) = (options.world, &options.replay) {
-        return benchmark_replay(name, worlds, &plan, world, options.trial, path);
+    if let Some(world) = options.world {
+        return benchmark_replay(name, worlds, &plan, world, options);
     }
     let Plan { entrants: chosen, conditions, protocol } = plan;
     let out = options.out.clone().unwrap_or_else(|| PathBuf::from("results/benchmarks").join(name));
@@ -421,6 +436,10 @@ struct RunArgs {
     /// Also write the episode as an interactive replay (one HTML file).
     #[arg(long, value_name = "FILE.html")]
     replay: Option<PathBuf>,
+    /// Also write the episode as an MCAP file for Foxglove (the scene, the pose, the lidar and
+    /// what the planner perceived, the commands, the flags and the metrics).
+    #[arg(long, value_name = "FILE.mcap")]
+    mcap: Option<PathBuf>,
     /// Run on for this many seconds past the arrival, judging contacts in the window (the
     /// report watches its chapter 7 runs past arrival); time, path and smoothness stay those
     /// of the task, up to the arrival.
@@ -477,7 +496,7 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.plot {
         io::prepare_output_dir(dir)?;
     }
-    if let Some(path) = &args.replay {
+    for path in args.replay.iter().chain(&args.mcap) {
         io::check_output_file(path)?;
     }
     let config = SimConfig {
@@ -504,10 +523,27 @@ fn run(args: &RunArgs) -> anyhow::Result<()> {
         let file = dir.join(format!("{}__{}.svg", scenario.name, name.replace('/', "_")));
         io::write_atomic(&file, svg.as_bytes()).with_context(|| "writing the figure")?;
     }
-    if let Some(path) = &args.replay {
-        let name = label.to_string();
-        write_replay(path, &scenario, &[(name, rec)], &format!("{} — {label}", scenario.name))?;
+    let runs = [(label.to_string(), rec)];
+    if let Some(path) = &args.mcap {
+        write_mcap(path, &scenario, &runs)?;
     }
+    if let Some(path) = &args.replay {
+        write_replay(path, &scenario, &runs, &format!("{} — {label}", scenario.name))?;
+    }
+    Ok(())
+}
+
+/// Writes the MCAP file of `runs` (label, recording) on `scenario` to `path`, atomically.
+fn write_mcap(
+    path: &std::path::Path,
+    scenario: &world::Scenario,
+    runs: &[(String, harness::episode::Recording)],
+) -> anyhow::Result<()> {
+    let runs: Vec<reports::mcap::McapRun<'_>> =
+        runs.iter().map(|(l, r)| reports::mcap::McapRun { label: l, recording: r }).collect();
+    let bytes = reports::mcap::episodes_mcap(scenario, &runs)?;
+    io::write_atomic(path, &bytes)?;
+    eprintln!("wrote the MCAP file {} ({} KB)", path.display(), bytes.len().div_ceil(1024));
     Ok(())
 }
 

@@ -277,6 +277,12 @@ fn replay_cases() -> Vec<Case> {
             expect: &["--world", "only with --replay"],
         },
         Case {
+            title: "an MCAP file of a benchmark without a world",
+            file: None,
+            args: args(&["barn", "--mcap", "{dir}/out"]),
+            expect: &["--mcap", "name the world with --world N"],
+        },
+        Case {
             title: "a benchmark world that does not exist",
             file: None,
             args: args(&[

@@ -91,3 +91,38 @@ fn straight_line_runs_from_the_cli_a_sweep_and_the_benchmarks() {
     let ledger = std::fs::read_to_string(bench.join(".written-by-barn")).unwrap();
     assert!(ledger.lines().any(|l| l == "overall.md") && !ledger.contains("mouton"), "{ledger}");
 }
+
+#[test]
+fn a_benchmark_world_is_written_as_one_mcap_file_of_every_chosen_entrant() {
+    let tmp = tempfile::tempdir().unwrap();
+    let circles = tmp.path().join("circles.csv");
+    let paths = tmp.path().join("paths.csv");
+    std::fs::write(&circles, "world,x,y,r\n1,-2.25,8,0.075\n2,-1,8,0.075\n").unwrap();
+    std::fs::write(&paths, "world,path_length_m,optimal_time_s\n1,10,5\n2,10,5\n").unwrap();
+    let file = tmp.path().join("world2.mcap");
+    let page = tmp.path().join("world2.html");
+    let args = ["barn", "--worlds", circles.to_str().unwrap(), "--paths", paths.to_str().unwrap(), "--world", "2"];
+    let chosen = ["--planner", "mouton", "--planner", "dwa", "--condition", "challenge"];
+    let outputs = ["--mcap", file.to_str().unwrap(), "--replay", page.to_str().unwrap()];
+    ok(&compare(&[&args[..], &chosen, &outputs].concat()));
+    assert!(page.is_file(), "--replay and --mcap together write both");
+    let bytes = std::fs::read(&file).unwrap();
+    let mut counts: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        *counts.entry(m.unwrap().channel.topic.clone()).or_default() += 1;
+    }
+    // The runs are the chosen entrants the condition enters, by their labels.
+    let runs: Vec<&str> =
+        counts.keys().filter_map(|t| t.strip_suffix("/pose")).map(|t| t.trim_start_matches('/')).collect();
+    assert!(runs.len() >= 2 && runs.iter().any(|r| r.starts_with("mouton")), "{runs:?}");
+    for run in runs {
+        let steps = counts[&format!("/{run}/pose")];
+        assert!(steps > 10, "{run}: {steps} poses");
+        // Under the challenge's condition the lidar runs at 16 Hz: a scan every other step.
+        let scans = counts[&format!("/{run}/lidar")];
+        assert!(scans * 2 >= steps - 1 && scans * 2 <= steps + 2, "{run}: {scans} scans in {steps} steps");
+        assert_eq!(counts[&format!("/{run}/perceived")], steps);
+        assert_eq!(counts[&format!("/{run}/metrics")], 1);
+    }
+    assert_eq!(counts["/world"], 1);
+}

@@ -31,6 +31,8 @@ pub struct Recording {
     /// What the planner was given at every recorded step, as `(centre, radius)`, when it sensed
     /// by lidar: the perceived circles or points, not the true obstacles. Empty otherwise.
     pub perceived: Vec<Vec<(Vec2, Real)>>,
+    /// Every lidar scan the planner's perception was handed, in order, when it sensed by lidar.
+    pub scans: Vec<RecordedScan>,
     /// Every distinct ghost or virtual obstacle the planner placed, in order of appearance.
     pub markers: Vec<Marker>,
     /// When each marker was held: `(marker, first step, last step)`, in order of appearance;
@@ -40,6 +42,22 @@ pub struct Recording {
     pub ranges: Ranges,
     /// The names of the flags the planner sets, for traces and the measures built on them.
     pub flag_names: &'static [world::FlagName],
+}
+
+/// A lidar scan as it was taken, for exports (MCAP's `foxglove.LaserScan`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedScan {
+    /// The record (of the trace) whose state the scan was taken in.
+    pub step: u64,
+    /// Where the sensor was and where the robot faced, m and rad.
+    pub origin: Vec2,
+    pub heading: Real,
+    /// The first beam's angle from the heading, and the spacing, rad.
+    pub first: Real,
+    pub spacing: Real,
+    /// Each beam's range, m (`INFINITY`: no return); single precision, as a lidar's driver
+    /// reports them, to keep a long episode's recording small.
+    pub ranges: Vec<f32>,
 }
 
 impl Recording {
@@ -58,9 +76,25 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
     let mut target = vec![sim.target().position];
     let mut headings = vec![sim.robot().heading];
     let mut perceived = Vec::new();
+    let mut scans: Vec<RecordedScan> = Vec::new();
+    let mut scans_seen = 0;
     let mut perceive = |sim: &Simulator<'_>| {
         if let Some(sensor) = sim.sensor() {
             perceived.push(sensor.perceived().iter().map(|o| (o.position, o.radius)).collect());
+            // A scan is taken at each planner step: the ones between hold the last.
+            if sensor.scans() != scans_seen {
+                scans_seen = sensor.scans();
+                let scan = sensor.scan();
+                scans.push(RecordedScan {
+                    step: sim.steps(),
+                    origin: scan.origin,
+                    heading: scan.heading,
+                    first: scan.first,
+                    spacing: scan.spacing,
+                    #[allow(clippy::cast_possible_truncation)] // single precision on purpose (see the field)
+                    ranges: scan.ranges.iter().map(|r| *r as f32).collect(),
+                });
+            }
         }
     };
     perceive(&sim);
@@ -106,6 +140,7 @@ pub fn record_episode<P: Planner + ?Sized>(scenario: &Scenario, planner: &mut P,
         target,
         headings,
         perceived,
+        scans,
         markers,
         marker_spans: spans,
         ranges: planner.ranges(),

@@ -307,6 +307,27 @@ pub fn replay(
     Ok(html.len())
 }
 
+/// Writes the MCAP file of `episodes` (of one scenario) to `path`, as `compare run --mcap`
+/// does; returns its size in bytes.
+#[pyfunction]
+pub fn mcap(path: std::path::PathBuf, episodes: Vec<PyRef<'_, PyEpisodeData>>) -> PyResult<usize> {
+    let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
+    let Some(first) = episodes.first() else {
+        return Err(bad("to_mcap: give at least one episode".into()));
+    };
+    if let Some(other) = episodes.iter().find(|e| *e.world != *first.world) {
+        return Err(bad(format!(
+            "to_mcap: the episodes ran different scenarios ({:?} and {:?}): an MCAP file holds one",
+            first.scenario, other.scenario
+        )));
+    }
+    let runs: Vec<reports::mcap::McapRun<'_>> =
+        episodes.iter().map(|e| reports::mcap::McapRun { label: &e.label, recording: &e.recording }).collect();
+    let bytes = reports::mcap::episodes_mcap(&first.world, &runs).map_err(|e| to_py(&e, Kind::Input))?;
+    harness::io::write_atomic(&path, &bytes).map_err(|e| to_py(&e, Kind::Input))?;
+    Ok(bytes.len())
+}
+
 /// The trace's columns, in order: what `Episode.COLUMNS` lists.
 #[pyfunction]
 pub fn trace_columns() -> Vec<&'static str> {

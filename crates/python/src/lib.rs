@@ -92,6 +92,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(episode::trace_columns, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planner_config, m)?)?;
     m.add_function(wrap_pyfunction!(episode::replay, m)?)?;
+    m.add_function(wrap_pyfunction!(episode::mcap, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(batch::benchmark, m)?)?;
     m.add_function(wrap_pyfunction!(batch::benchmark_file, m)?)?;

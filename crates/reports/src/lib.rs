@@ -1,7 +1,8 @@
 //! What the studies write: tables behind one [`table::Exporter`] trait (one small type per
 //! format: [`table::Markdown`], [`table::Csv`]), the metric columns every results table
-//! carries ([`columns`]), SVG figures of recorded episodes ([`plot`]), and interactive replays
-//! of them, one self-contained HTML file each ([`replay`]).
+//! carries ([`columns`]), SVG figures of recorded episodes ([`plot`]), interactive replays
+//! of them, one self-contained HTML file each ([`replay`]), and MCAP files of them for
+//! Foxglove ([`mcap`]).
 //!
 //! ```
 //! use reports::table::{Cell, Csv, Exporter, Markdown, Table};
@@ -13,6 +14,7 @@
 //! ```
 
 pub mod columns;
+pub mod mcap;
 pub mod plot;
 pub mod replay;
 pub mod table;

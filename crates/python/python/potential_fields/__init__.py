@@ -247,6 +247,14 @@ class Episode:
         writes it. Returns the path."""
         return replay(path, self, *others, title=title)
 
+    def to_mcap(self, path: PathLike, *others: "Episode") -> Path:
+        """Writes this episode (and ``others``, episodes of the same scenario) to ``path`` as an
+        MCAP file for Foxglove, as ``compare run --mcap`` writes it: Foxglove's schemas in JSON
+        encoding (the scene, the pose, the lidar and what the planner perceived), the commands,
+        the flags and the metrics, log times from the simulated clock. Returns the path."""
+        _core.mcap(os.fspath(path), [self._data, *(e._data for e in others)])
+        return Path(path)
+
     def to_pandas(self):
         """The trace as a pandas DataFrame, one row per step."""
         pd = _pandas("Episode.to_pandas()")

@@ -25,6 +25,7 @@ __all__ = [
     "trace_columns",
     "planner_config",
     "replay",
+    "mcap",
     "sweep",
     "benchmark",
     "benchmark_file",
@@ -205,6 +206,7 @@ def run(
 def planners() -> list[tuple[str, list[str]]]: ...
 def trace_columns() -> list[str]: ...
 def replay(path: _Path, episodes: Sequence[EpisodeData], *, title: Optional[str] = None) -> int: ...
+def mcap(path: _Path, episodes: Sequence[EpisodeData]) -> int: ...
 def planner_config(
     planner: str,
     *,
