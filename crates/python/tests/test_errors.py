@@ -13,7 +13,8 @@ from conftest import ROOT
 
 CATALOGUE = json.loads((ROOT / "docs/errors.json").read_text())
 
-# Cases with no Python form: the package has no trace file, no merge, no reproduce and no replay.
+# Cases with no Python form: the package has no trace file, no merge, no reproduce, and no
+# replay or MCAP file of a benchmark world (an episode's are `Episode.replay` and `to_mcap`).
 NO_PYTHON_FORM = {
     "unwritable trace file",
     "merge of an unfinished shard",
@@ -26,6 +27,7 @@ NO_PYTHON_FORM = {
     "a benchmark world without a replay",
     "a benchmark world that does not exist",
     "a trial without a replay",
+    "an MCAP file of a benchmark without a world",
 }
 
 # How the binary's flags read in Python's messages.

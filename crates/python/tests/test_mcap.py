@@ -88,13 +88,15 @@ def test_a_lidar_episode_carries_its_scans_and_what_the_planner_perceived(tmp_pa
     topics = read(episode.to_mcap(tmp_path / "lidar.mcap"))
     check_schemas(topics)
     n = len(episode.trace["x"])
-    scans = topics["/wilschut/lidar"]
+    (run,) = [t[1:-len("/pose")] for t in topics if t.endswith("/pose")]
+    assert run.startswith("wilschut")
+    scans = topics[f"/{run}/lidar"]
     assert len(scans) == n  # one scan a step: the planner runs every step here
     first = scans[0][3]
     assert len(first["ranges"]) == 720
     assert all(r == 0 or 0.1 <= r <= 30 for r in first["ranges"])
     assert first["end_angle"] > first["start_angle"]
-    assert len(topics["/wilschut/perceived"]) == n
+    assert len(topics[f"/{run}/perceived"]) == n
 
 
 def test_the_command_line_writes_the_same_file(tmp_path, compare):
