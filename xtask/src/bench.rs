@@ -380,6 +380,9 @@ pub(crate) fn bench_sweeps(md: &mut String, ctx: &BenchContext) -> anyhow::Resul
     Ok(())
 }
 
+/// A layer of the pipeline table: its name, and its time per step from the timings.
+type Layer = (&'static str, fn(&perf::pipeline::PipelineTimes) -> f64);
+
 /// The sweep pipeline against the bare planner: time per step of each layer, and instructions,
 /// on random fields and on scenario files.
 pub(crate) fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Result<()> {
@@ -412,7 +415,7 @@ pub(crate) fn bench_pipeline(md: &mut String, ctx: &BenchContext) -> anyhow::Res
         md,
         "| layer | random fields, ns per step | files, ns per step | files, µs per episode |\n|---|---:|---:|---:|"
     )?;
-    let rows: [(&str, fn(&perf::pipeline::PipelineTimes) -> f64); 4] = [
+    let rows: [Layer; 4] = [
         ("the planner's `command` alone", |t| t.planner),
         ("+ the simulator (dynamics, swept collisions, trace)", |t| t.simulator - t.planner),
         ("+ the metrics (SPARC's padded FFT, LDLJ, peaks, reversals)", |t| t.metrics - t.simulator),

@@ -288,16 +288,7 @@ pub fn replay(
     episodes: Vec<PyRef<'_, PyEpisodeData>>,
     title: Option<&str>,
 ) -> PyResult<usize> {
-    let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
-    let Some(first) = episodes.first() else {
-        return Err(bad("replay: give at least one episode".into()));
-    };
-    if let Some(other) = episodes.iter().find(|e| *e.world != *first.world) {
-        return Err(bad(format!(
-            "replay: the episodes ran different scenarios ({:?} and {:?}): a replay plays one",
-            first.scenario, other.scenario
-        )));
-    }
+    let first = one_scenario(&episodes, "replay", "a replay plays one")?;
     let runs: Vec<reports::replay::ReplayRun<'_>> =
         episodes.iter().map(|e| reports::replay::ReplayRun { label: &e.label, recording: &e.recording }).collect();
     let names: Vec<&str> = episodes.iter().map(|e| e.label.as_str()).collect();
@@ -307,20 +298,27 @@ pub fn replay(
     Ok(html.len())
 }
 
+/// The first of `episodes`, all of one scenario: an input error for `what` otherwise (`holds`
+/// says why one is needed).
+fn one_scenario<'a>(episodes: &'a [PyRef<'_, PyEpisodeData>], what: &str, holds: &str) -> PyResult<&'a PyEpisodeData> {
+    let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
+    let Some(first) = episodes.first() else {
+        return Err(bad(format!("{what}: give at least one episode")));
+    };
+    if let Some(other) = episodes.iter().find(|e| *e.world != *first.world) {
+        return Err(bad(format!(
+            "{what}: the episodes ran different scenarios ({:?} and {:?}): {holds}",
+            first.scenario, other.scenario
+        )));
+    }
+    Ok(first)
+}
+
 /// Writes the MCAP file of `episodes` (of one scenario) to `path`, as `compare run --mcap`
 /// does; returns its size in bytes.
 #[pyfunction]
 pub fn mcap(path: std::path::PathBuf, episodes: Vec<PyRef<'_, PyEpisodeData>>) -> PyResult<usize> {
-    let bad = |m: String| to_py(&harness::error::input(m), Kind::Input);
-    let Some(first) = episodes.first() else {
-        return Err(bad("to_mcap: give at least one episode".into()));
-    };
-    if let Some(other) = episodes.iter().find(|e| *e.world != *first.world) {
-        return Err(bad(format!(
-            "to_mcap: the episodes ran different scenarios ({:?} and {:?}): an MCAP file holds one",
-            first.scenario, other.scenario
-        )));
-    }
+    let first = one_scenario(&episodes, "to_mcap", "an MCAP file holds one")?;
     let runs: Vec<reports::mcap::McapRun<'_>> =
         episodes.iter().map(|e| reports::mcap::McapRun { label: &e.label, recording: &e.recording }).collect();
     let bytes = reports::mcap::episodes_mcap(&first.world, &runs).map_err(|e| to_py(&e, Kind::Input))?;
