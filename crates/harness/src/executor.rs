@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use world::metrics::{Metrics, MetricsWorkspace};
 use world::{EpisodeResult, Planner, Scenario, SimBuffers, SimConfig, Simulator, Trace};
 
-use crate::episode::{record_episode, run_episode, Recording};
+use crate::episode::{record_episode, Recording};
 use crate::registry::Blueprint;
 
 /// One episode to run: the scenario, the planner's checked configuration, the simulator's
@@ -182,17 +182,12 @@ impl Worker {
     }
 }
 
-/// Runs one job with a thread's reusable buffers.
+/// Runs one job with a thread's reusable buffers (a new planner: [`Worker`] keeps them).
 pub fn run_job(job: &Job<'_>, trace: &mut Trace, workspace: &mut MetricsWorkspace, index: u64) -> Episode {
-    let mut planner = job.planner.build();
-    let sim = SimConfig { completion: job.planner.completion(), ..job.sim };
-    if job.record {
-        let rec = record_episode(&job.scenario, &mut planner, sim);
-        Episode { index, result: rec.result, metrics: rec.metrics, recording: Some(rec) }
-    } else {
-        let (result, metrics) = run_episode(&job.scenario, &mut planner, sim, trace, workspace);
-        Episode { index, result, metrics, recording: None }
-    }
+    let mut worker = Worker { trace: std::mem::take(trace), metrics: std::mem::take(workspace), ..Worker::default() };
+    let episode = worker.run(job, index);
+    (*trace, *workspace) = (worker.trace, worker.metrics);
+    episode
 }
 
 fn progress_bar(options: &Options, range: &Range<u64>) -> Option<indicatif::ProgressBar> {
@@ -230,7 +225,7 @@ pub fn execute<J: Jobs + ?Sized>(
         (from..to)
             .into_par_iter()
             .map(|i| {
-                // One worker per thread, kept across batches and runs: rayon's `map_init`
+                // One worker per thread of the pool, kept across batches: rayon's `map_init`
                 // would make one anew for every split.
                 if options.monitor.as_ref().is_some_and(|m| m.stopped()) {
                     return Err(anyhow::Error::new(Interrupted));
