@@ -22,6 +22,7 @@
 pub mod benchmarks;
 pub mod bundled;
 pub mod chapter8;
+pub mod gym;
 mod spec;
 pub mod sweep;
 

@@ -407,6 +407,13 @@ impl<'s> Simulator<'s> {
     fn controls_now(&self) -> bool {
         self.step == self.next_control
     }
+
+    /// Whether the next [`Simulator::step`] asks the planner for a command: a loop that
+    /// commands from outside (a learning environment) steps until this holds again.
+    #[must_use]
+    pub fn awaits_command(&self) -> bool {
+        self.controls_now()
+    }
     #[must_use]
     pub fn params(&self) -> &RobotParams {
         &self.params

@@ -125,6 +125,12 @@ impl Sensor {
         &self.perceived
     }
 
+    /// The lidar, with its constants.
+    #[must_use]
+    pub fn lidar(&self) -> &Lidar {
+        &self.lidar
+    }
+
     #[must_use]
     pub fn scan(&self) -> &Scan {
         &self.scan
