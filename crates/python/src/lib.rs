@@ -9,6 +9,8 @@
 //! - `scenario`: `Scenario`, read and written in the project's JSON or the appendix style;
 //! - `episode`: `run`, one recorded episode as numpy columns;
 //! - `stepping`: `Planner`, `Observation` and `Command`, for a loop of the caller's own;
+//! - `gym`: `Env` and `VecEnv`, the learning environments of `studies::gym` (a vector's
+//!   step on every core with the GIL released);
 //! - `batch`: `sweep` and `benchmark`, run on every core with the GIL released, their
 //!   progress polled from the calling thread.
 //!
@@ -20,6 +22,7 @@
 
 mod batch;
 mod episode;
+mod gym;
 mod scenario;
 mod stepping;
 
@@ -87,6 +90,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<stepping::PyPlanner>()?;
     m.add_class::<stepping::PyObservation>()?;
     m.add_class::<stepping::PyCommand>()?;
+    m.add_class::<gym::PyEnv>()?;
+    m.add_class::<gym::PyVecEnv>()?;
     m.add_function(wrap_pyfunction!(episode::run, m)?)?;
     m.add_function(wrap_pyfunction!(episode::planners, m)?)?;
     m.add_function(wrap_pyfunction!(episode::trace_columns, m)?)?;

@@ -32,7 +32,8 @@ pub struct PyObservation {
     limits: RobotParams,
     target: TargetState,
     obstacles: Vec<ObstacleState>,
-    field: Field,
+    /// The arena, when the robot is told it (not under a costmap condition).
+    field: Option<Field>,
 }
 
 impl PyObservation {
@@ -45,7 +46,7 @@ impl PyObservation {
             limits: &self.limits,
             target: self.target,
             obstacles: &self.obstacles,
-            field: Some(&self.field),
+            field: self.field.as_ref(),
             path: &[],
         }
     }
@@ -59,7 +60,22 @@ impl PyObservation {
             limits: s.robot.params(),
             target: s.target.initial_state(),
             obstacles: s.obstacles.iter().map(world::ObstacleSpec::initial_state).collect(),
-            field: s.field,
+            field: s.sensing.field_known().then_some(s.field),
+        }
+    }
+
+    /// A copy of what a simulator gives its planner (a learning environment's, for a planner
+    /// driving it from Python).
+    pub(crate) fn from_view(o: &Observation<'_>) -> Self {
+        PyObservation {
+            step: o.step,
+            time: Some(o.time),
+            dt: o.dt,
+            robot: o.robot,
+            limits: o.limits.clone(),
+            target: o.target,
+            obstacles: o.obstacles.to_vec(),
+            field: o.field.copied(),
         }
     }
 

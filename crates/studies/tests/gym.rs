@@ -16,13 +16,18 @@ fn root() -> PathBuf {
 
 fn barn() -> Vec<benchmarks::World> {
     let dir = root().join("reference/benchmarks/barn");
-    benchmarks::load_barn(&dir.join("barn_circles.csv"), &dir.join("barn_optimal_paths.csv"), &BenchmarkRobot::default())
-        .unwrap()
+    benchmarks::load_barn(
+        &dir.join("barn_circles.csv"),
+        &dir.join("barn_optimal_paths.csv"),
+        &BenchmarkRobot::default(),
+    )
+    .unwrap()
 }
 
 /// The BARN entrants file's condition called `name` and its protocol.
 fn condition(name: &str) -> (Condition, Protocol) {
-    let (_, conditions, protocol) = entrants::load_with_conditions(&root().join(entrants::default_file("barn"))).unwrap();
+    let (_, conditions, protocol) =
+        entrants::load_with_conditions(&root().join(entrants::default_file("barn"))).unwrap();
     (conditions.into_iter().find(|c| c.name == name).unwrap(), protocol)
 }
 

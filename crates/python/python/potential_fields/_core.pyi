@@ -20,6 +20,8 @@ __all__ = [
     "Planner",
     "Observation",
     "Command",
+    "Env",
+    "VecEnv",
     "run",
     "planners",
     "trace_columns",
@@ -100,6 +102,91 @@ class EpisodeData:
     def scenario(self) -> str: ...
     @property
     def dt(self) -> float: ...
+
+_Parts = list[tuple[str, list[int]]]
+_Describe = tuple[_Parts, tuple[float, float], tuple[float, float], float]
+
+@final
+class Env:
+    """One learning environment (`studies::gym`); `potential_fields.gym` wraps it."""
+
+    def __new__(
+        cls,
+        benchmark: str,
+        *,
+        root: _Path,
+        worlds: Union[str, Sequence[int], None] = None,
+        worlds_file: Optional[_Path] = None,
+        paths_file: Optional[_Path] = None,
+        entrants: Optional[_Path] = None,
+        condition: Optional[str] = None,
+        robot: Optional[str] = None,
+        sensing: Optional[str] = None,
+        v_max: Optional[float] = None,
+        control_period: Optional[float] = None,
+        clock: Optional[str] = None,
+        body: Optional[str] = None,
+        vary: bool = False,
+        reward: Optional[Mapping[str, float]] = None,
+        action: Optional[str] = None,
+        nearest: int = 16,
+        fields: Optional[Mapping[str, Any]] = None,
+    ) -> Env: ...
+    def describe(self) -> _Describe: ...
+    @property
+    def world_ids(self) -> Optional[list[int]]: ...
+    def reset(
+        self, seed: Optional[int] = None, world: Optional[int] = None, trial: Optional[int] = None
+    ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]: ...
+    def step(
+        self, action: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]: ...
+    def observation(self) -> Optional[Observation]: ...
+    def state(self) -> Optional[tuple[tuple[float, float], float, int]]: ...
+
+@final
+class VecEnv:
+    """`num_envs` learning environments stepped together on rayon's threads."""
+
+    def __new__(
+        cls,
+        benchmark: str,
+        *,
+        root: _Path,
+        num_envs: int,
+        threads: Optional[int] = None,
+        worlds: Union[str, Sequence[int], None] = None,
+        worlds_file: Optional[_Path] = None,
+        paths_file: Optional[_Path] = None,
+        entrants: Optional[_Path] = None,
+        condition: Optional[str] = None,
+        robot: Optional[str] = None,
+        sensing: Optional[str] = None,
+        v_max: Optional[float] = None,
+        control_period: Optional[float] = None,
+        clock: Optional[str] = None,
+        body: Optional[str] = None,
+        vary: bool = False,
+        reward: Optional[Mapping[str, float]] = None,
+        action: Optional[str] = None,
+        nearest: int = 16,
+        fields: Optional[Mapping[str, Any]] = None,
+    ) -> VecEnv: ...
+    def describe(self) -> _Describe: ...
+    @property
+    def world_ids(self) -> Optional[list[int]]: ...
+    @property
+    def num_envs(self) -> int: ...
+    def reset(self, seed: Optional[int] = None) -> tuple[npt.NDArray[np.float32], dict[str, Any]]: ...
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        dict[str, Any],
+    ]: ...
 
 @final
 class Observation:

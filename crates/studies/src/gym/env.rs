@@ -3,7 +3,9 @@
 use std::sync::Arc;
 
 use world::rng::SplitMix64;
-use world::{Command, CommandFlags, Observation, Outcome, Planner, PlannerInfo, Scenario, SimConfig, Simulator, Twist, Vec2};
+use world::{
+    Command, CommandFlags, Observation, Outcome, Planner, PlannerInfo, Scenario, SimConfig, Simulator, Twist, Vec2,
+};
 
 use super::observe::{self, Frame, Layout};
 use super::{random_world, ActionKind, EnvSpec, Worlds};

@@ -35,6 +35,7 @@
 
 mod env;
 mod observe;
+mod options;
 mod vector;
 
 use std::sync::Arc;
@@ -47,6 +48,7 @@ use crate::benchmarks::{Condition, RobotModel, SensingModel, TrialVariation, Wor
 
 pub use env::{Choice, Env, Status, Step};
 pub use observe::Layout;
+pub use options::{Benchmark, Options, WorldChoice};
 pub use vector::VecEnv;
 
 /// Where an environment's worlds come from.
@@ -164,12 +166,7 @@ impl EnvSpec {
         }
         let applied = condition.apply(&chosen);
         let action = if condition.robot == RobotModel::Jackal { ActionKind::Twist } else { ActionKind::Force };
-        Ok(EnvSpec {
-            condition: condition.clone(),
-            clock,
-            action,
-            ..EnvSpec::new(Worlds::Set(applied.into()))
-        })
+        Ok(EnvSpec { condition: condition.clone(), clock, action, ..EnvSpec::new(Worlds::Set(applied.into())) })
     }
 
     /// What the observation holds.
@@ -205,13 +202,16 @@ impl EnvSpec {
         if self.action == ActionKind::Twist && self.condition.robot != RobotModel::Jackal {
             return Err("action: a twist needs the jackal robot (the holonomic robot takes a force)".into());
         }
-        if let Worlds::Random(r) = &self.worlds {
-            r.check("fields")?;
-        }
         self.variation.validate()?;
-        self.condition.validate()?;
-        if let Worlds::Random(_) = &self.worlds {
-            self.sample_scenario().validate().map_err(|e| format!("fields: {e}"))?;
+        match &self.worlds {
+            // A random field's control period is checked against its own step, by the scenario.
+            Worlds::Random(r) => {
+                r.check("fields")?;
+                r.check_limits("fields", &world::Limits::default())?;
+                Condition { control_period: None, ..self.condition.clone() }.validate()?;
+                self.sample_scenario().validate().map_err(|e| format!("fields: {e}"))?;
+            }
+            Worlds::Set(_) => self.condition.validate()?,
         }
         Ok(())
     }
