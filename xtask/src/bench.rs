@@ -93,6 +93,7 @@ pub(crate) fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     bench_sweeps(&mut md, &ctx)?;
     bench_pipeline(&mut md, &ctx)?;
     bench_python(&mut md)?;
+    bench_gym(&mut md)?;
     bench_octave(&mut md, &ctx)?;
     std::fs::write(root().join("results/performance.md"), &md)?;
     let _ = std::fs::remove_dir_all(&ctx.tmp);
@@ -622,5 +623,47 @@ pub(crate) fn bench_python(md: &mut String) -> anyhow::Result<()> {
         (py / cli - 1.0) * 100.0,
         if w["identical"].as_bool() == Some(true) { "byte-identical" } else { "**different**" }
     )?;
+    Ok(())
+}
+
+/// The Gymnasium environments' steps per second from Python: `crates/python/bench/gym_throughput.py`.
+pub(crate) fn bench_gym(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    writeln!(md, "\n## Gymnasium\n")?;
+    let measured = python_env().and_then(|py| {
+        let out = Command::new(py).current_dir(root()).arg("crates/python/bench/gym_throughput.py").output()?;
+        anyhow::ensure!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        Ok(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
+    });
+    let v = match measured {
+        Ok(v) => v,
+        Err(e) => {
+            writeln!(md, "Not measured: the package did not build or run here ({e:#}).")?;
+            return Ok(());
+        }
+    };
+    writeln!(
+        md,
+        "`crates/python/bench/gym_throughput.py` (Python {}, Gymnasium {}, {} threads): \
+         `gymnasium.make_vec(\"potential_fields/BARN-v0\", num_envs=N)` stepped from Python for 3 s with a \
+         numpy policy of the observation, resets included; a step is one control period (1/32 s exact, \
+         1/16 s under the challenge's condition: two simulator steps and a 720-beam scan). Targets: \
+         ≥ 200,000 steps/s exact, ≥ 20,000 with the lidar, on 2 cores.\n",
+        v["python"].as_str().unwrap_or("?"),
+        v["gymnasium"].as_str().unwrap_or("?"),
+        v["threads"]
+    )?;
+    writeln!(md, "| condition | environments | steps per second | target |")?;
+    writeln!(md, "|---|---:|---:|---|")?;
+    for r in v["rows"].as_array().into_iter().flatten() {
+        let rate = r["steps_per_s"].as_f64().unwrap_or(f64::NAN);
+        let (condition, n) = (r["condition"].as_str().unwrap_or("?"), r["num_envs"].as_u64().unwrap_or(0));
+        let target = match (condition, n) {
+            (_, 1) => "(one environment, `gymnasium.make`)".to_string(),
+            ("ideal", _) => verdict(rate >= 200_000.0).to_string(),
+            _ => verdict(rate >= 20_000.0).to_string(),
+        };
+        writeln!(md, "| {condition} | {n} | {rate:.0} | {target} |")?;
+    }
     Ok(())
 }
