@@ -72,8 +72,11 @@ fn options(
     o.spec().map_err(|e| to_py(&e, Kind::Input))
 }
 
-/// What every environment class tells Python about its spaces.
-fn describe(spec: &EnvSpec) -> (Vec<(&'static str, Vec<usize>)>, [f64; 2], [f64; 2], f64) {
+/// What an environment tells Python about its spaces: the observation's `(name, shape)`
+/// parts in row order, the action's low and high bounds, and the lidar's longest range.
+type Description = (Vec<(&'static str, Vec<usize>)>, [f64; 2], [f64; 2], f64);
+
+fn describe(spec: &EnvSpec) -> Description {
     let (low, high) = spec.action_bounds();
     (spec.layout().parts(), low, high, world::sensing::LidarSensing::default().sensor.range_max)
 }
@@ -170,8 +173,7 @@ impl PyEnv {
 
     /// `(parts, action_low, action_high, range_max)`: the observation's `(name, shape)`
     /// parts in row order, the action's bounds, and the lidar's longest range.
-    #[allow(clippy::type_complexity)] // one tuple for Python
-    fn describe(&self) -> (Vec<(&'static str, Vec<usize>)>, [f64; 2], [f64; 2], f64) {
+    fn describe(&self) -> Description {
         describe(self.env().spec())
     }
 
@@ -330,8 +332,7 @@ impl PyVecEnv {
         Ok(PyVecEnv { inner: Mutex::new(VecState { vec, steps, actions: vec![[0.0; 2]; num_envs] }) })
     }
 
-    #[allow(clippy::type_complexity)] // one tuple for Python
-    fn describe(&self) -> (Vec<(&'static str, Vec<usize>)>, [f64; 2], [f64; 2], f64) {
+    fn describe(&self) -> Description {
         describe(self.state().vec.envs()[0].spec())
     }
 

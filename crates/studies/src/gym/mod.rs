@@ -47,7 +47,7 @@ use world::sensing::LidarSensing;
 use crate::benchmarks::{Condition, RobotModel, SensingModel, TrialVariation, World};
 
 pub use env::{Choice, Env, Status, Step};
-pub use observe::Layout;
+pub use observe::{Layout, HEAD, OBSTACLE};
 pub use options::{Benchmark, Options, WorldChoice};
 pub use vector::VecEnv;
 
