@@ -566,22 +566,29 @@ fn whole_process_against_octave(
     Ok(())
 }
 
+/// The JSON a Python benchmark script prints, run in the package's environment; `None`, with
+/// a line saying why in `md`, when the package did not build or run here.
+fn python_measure(md: &mut String, script: &str) -> anyhow::Result<Option<serde_json::Value>> {
+    use std::fmt::Write as _;
+    let measured = python_env().and_then(|py| {
+        let out = Command::new(py).current_dir(root()).arg(script).output()?;
+        anyhow::ensure!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        Ok(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
+    });
+    match measured {
+        Ok(v) => Ok(Some(v)),
+        Err(e) => {
+            writeln!(md, "Not measured: the package did not build or run here ({e:#}).")?;
+            Ok(None)
+        }
+    }
+}
+
 /// What calling the core from Python costs: `crates/python/bench/overhead.py`.
 pub(crate) fn bench_python(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     writeln!(md, "\n## Python\n")?;
-    let measured = python_env().and_then(|py| {
-        let out = Command::new(py).current_dir(root()).arg("crates/python/bench/overhead.py").output()?;
-        anyhow::ensure!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        Ok(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
-    });
-    let v = match measured {
-        Ok(v) => v,
-        Err(e) => {
-            writeln!(md, "Not measured: the package did not build or run here ({e:#}).")?;
-            return Ok(());
-        }
-    };
+    let Some(v) = python_measure(md, "crates/python/bench/overhead.py")? else { return Ok(()) };
     let f = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
     writeln!(
         md,
@@ -630,18 +637,7 @@ pub(crate) fn bench_python(md: &mut String) -> anyhow::Result<()> {
 pub(crate) fn bench_gym(md: &mut String) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     writeln!(md, "\n## Gymnasium\n")?;
-    let measured = python_env().and_then(|py| {
-        let out = Command::new(py).current_dir(root()).arg("crates/python/bench/gym_throughput.py").output()?;
-        anyhow::ensure!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        Ok(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
-    });
-    let v = match measured {
-        Ok(v) => v,
-        Err(e) => {
-            writeln!(md, "Not measured: the package did not build or run here ({e:#}).")?;
-            return Ok(());
-        }
-    };
+    let Some(v) = python_measure(md, "crates/python/bench/gym_throughput.py")? else { return Ok(()) };
     writeln!(
         md,
         "`crates/python/bench/gym_throughput.py` (Python {}, Gymnasium {}, {} threads): \

@@ -19,56 +19,76 @@ fn bad(message: String) -> PyErr {
     to_py(&harness::error::input(message), Kind::Input)
 }
 
-/// The keywords of an environment as [`Options`].
-#[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
-fn options(
-    benchmark: &str,
-    root: PathBuf,
-    worlds: Option<&Bound<'_, PyAny>>,
-    worlds_file: Option<PathBuf>,
-    paths_file: Option<PathBuf>,
-    entrants: Option<PathBuf>,
-    condition: Option<String>,
-    robot: Option<String>,
-    sensing: Option<String>,
-    v_max: Option<f64>,
-    control_period: Option<f64>,
-    clock: Option<String>,
-    body: Option<String>,
-    vary: bool,
-    reward: Option<&Bound<'_, PyDict>>,
-    action: Option<String>,
-    nearest: usize,
-    fields: Option<&Bound<'_, PyDict>>,
-) -> PyResult<EnvSpec> {
+/// The keywords an environment takes besides its benchmark and root.
+const KEYWORDS: &[&str] = &[
+    "worlds",
+    "worlds_file",
+    "paths_file",
+    "entrants",
+    "condition",
+    "robot",
+    "sensing",
+    "v_max",
+    "control_period",
+    "clock",
+    "body",
+    "vary",
+    "reward",
+    "action",
+    "nearest",
+    "fields",
+];
+
+/// One keyword's value, or a message naming it and what it takes.
+fn value<'py, T: FromPyObjectOwned<'py>>(key: &str, v: &Bound<'py, PyAny>, what: &str) -> PyResult<T> {
+    v.extract::<T>().map_err(|_| {
+        bad(format!("{key}: must be {what}, got {}", v.repr().map_or_else(|_| "?".into(), |r| r.to_string())))
+    })
+}
+
+/// The keywords of an environment as [`Options`], then its spec; a keyword given as `None`
+/// is not given.
+fn options(benchmark: &str, root: PathBuf, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<EnvSpec> {
     let benchmark: Benchmark = benchmark.parse().map_err(bad)?;
     let mut o = Options::new(benchmark, root);
-    if let Some(w) = worlds {
-        o.worlds = match w.extract::<String>() {
-            Ok(s) => s.parse().map_err(bad)?,
-            Err(_) => WorldChoice::Ids(w.extract::<Vec<u32>>().map_err(|_| {
-                bad("worlds: must be \"tuning\", \"validation\", \"all\" or a list of world numbers".into())
-            })?),
-        };
+    for (k, v) in kwargs.into_iter().flat_map(|d| d.iter()) {
+        let key: String = k.extract()?;
+        if v.is_none() && KEYWORDS.contains(&key.as_str()) {
+            continue;
+        }
+        let text = "a string";
+        match key.as_str() {
+            "worlds" => {
+                o.worlds = match v.extract::<String>() {
+                    Ok(s) => s.parse().map_err(bad)?,
+                    Err(_) => WorldChoice::Ids(value(
+                        &key,
+                        &v,
+                        "\"tuning\", \"validation\", \"all\" or a list of world numbers",
+                    )?),
+                }
+            }
+            "worlds_file" => o.worlds_file = Some(value(&key, &v, "a path")?),
+            "paths_file" => o.paths_file = Some(value(&key, &v, "a path")?),
+            "entrants" => o.entrants = Some(value(&key, &v, "a path")?),
+            "condition" => o.condition = Some(value(&key, &v, text)?),
+            "robot" => o.robot = Some(value(&key, &v, text)?),
+            "sensing" => o.sensing = Some(value(&key, &v, text)?),
+            "v_max" => o.v_max = Some(value(&key, &v, "a number")?),
+            "control_period" => o.control_period = Some(value(&key, &v, "a number")?),
+            "clock" => o.clock = Some(value(&key, &v, text)?),
+            "body" => o.body = Some(value(&key, &v, text)?),
+            "vary" => o.vary = value(&key, &v, "True or False")?,
+            "action" => o.action = Some(value(&key, &v, text)?),
+            "nearest" => o.nearest = value(&key, &v, "a whole number")?,
+            "reward" => {
+                let json = to_json(&v, "reward")?;
+                o.reward = serde_json::from_value::<Reward>(json).map_err(|e| bad(format!("reward: {e}")))?;
+            }
+            "fields" => o.fields = Some(to_json(&v, "fields")?),
+            _ => return Err(bad(format!("{key}: not a keyword of the environments ({})", KEYWORDS.join(", ")))),
+        }
     }
-    o.worlds_file = worlds_file;
-    o.paths_file = paths_file;
-    o.entrants = entrants;
-    o.condition = condition;
-    o.robot = robot;
-    o.sensing = sensing;
-    o.v_max = v_max;
-    o.control_period = control_period;
-    o.clock = clock;
-    o.body = body;
-    o.vary = vary;
-    o.action = action;
-    o.nearest = nearest;
-    if let Some(r) = reward {
-        let value = to_json(r.as_any(), "reward")?;
-        o.reward = serde_json::from_value::<Reward>(value).map_err(|e| bad(format!("reward: {e}")))?;
-    }
-    o.fields = fields.map(|f| to_json(f.as_any(), "fields")).transpose()?;
     o.spec().map_err(|e| to_py(&e, Kind::Input))
 }
 
@@ -122,52 +142,12 @@ impl PyEnv {
 
 #[pymethods]
 impl PyEnv {
+    /// `benchmark` (`barn`, `dynabarn`, `random_fields`) in the checkout at `root`, with the
+    /// keywords of `potential_fields.gym`.
     #[new]
-    #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
-    #[pyo3(signature = (benchmark, *, root, worlds = None, worlds_file = None, paths_file = None,
-                        entrants = None, condition = None, robot = None, sensing = None, v_max = None,
-                        control_period = None, clock = None, body = None, vary = false, reward = None,
-                        action = None, nearest = 16, fields = None))]
-    fn new(
-        benchmark: &str,
-        root: PathBuf,
-        worlds: Option<&Bound<'_, PyAny>>,
-        worlds_file: Option<PathBuf>,
-        paths_file: Option<PathBuf>,
-        entrants: Option<PathBuf>,
-        condition: Option<String>,
-        robot: Option<String>,
-        sensing: Option<String>,
-        v_max: Option<f64>,
-        control_period: Option<f64>,
-        clock: Option<String>,
-        body: Option<String>,
-        vary: bool,
-        reward: Option<&Bound<'_, PyDict>>,
-        action: Option<String>,
-        nearest: usize,
-        fields: Option<&Bound<'_, PyDict>>,
-    ) -> PyResult<Self> {
-        let spec = options(
-            benchmark,
-            root,
-            worlds,
-            worlds_file,
-            paths_file,
-            entrants,
-            condition,
-            robot,
-            sensing,
-            v_max,
-            control_period,
-            clock,
-            body,
-            vary,
-            reward,
-            action,
-            nearest,
-            fields,
-        )?;
+    #[pyo3(signature = (benchmark, *, root, **kwargs))]
+    fn new(benchmark: &str, root: PathBuf, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let spec = options(benchmark, root, kwargs)?;
         Ok(PyEnv { inner: Mutex::new(gym::Env::new(std::sync::Arc::new(spec))) })
     }
 
@@ -279,54 +259,17 @@ type VecStep<'py> = (
 
 #[pymethods]
 impl PyVecEnv {
+    /// `num_envs` environments of `benchmark` on `threads` threads (default every core).
     #[new]
-    #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one each
-    #[pyo3(signature = (benchmark, *, root, num_envs, threads = None, worlds = None, worlds_file = None,
-                        paths_file = None, entrants = None, condition = None, robot = None, sensing = None,
-                        v_max = None, control_period = None, clock = None, body = None, vary = false,
-                        reward = None, action = None, nearest = 16, fields = None))]
+    #[pyo3(signature = (benchmark, *, root, num_envs, threads = None, **kwargs))]
     fn new(
         benchmark: &str,
         root: PathBuf,
         num_envs: usize,
         threads: Option<usize>,
-        worlds: Option<&Bound<'_, PyAny>>,
-        worlds_file: Option<PathBuf>,
-        paths_file: Option<PathBuf>,
-        entrants: Option<PathBuf>,
-        condition: Option<String>,
-        robot: Option<String>,
-        sensing: Option<String>,
-        v_max: Option<f64>,
-        control_period: Option<f64>,
-        clock: Option<String>,
-        body: Option<String>,
-        vary: bool,
-        reward: Option<&Bound<'_, PyDict>>,
-        action: Option<String>,
-        nearest: usize,
-        fields: Option<&Bound<'_, PyDict>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let spec = options(
-            benchmark,
-            root,
-            worlds,
-            worlds_file,
-            paths_file,
-            entrants,
-            condition,
-            robot,
-            sensing,
-            v_max,
-            control_period,
-            clock,
-            body,
-            vary,
-            reward,
-            action,
-            nearest,
-            fields,
-        )?;
+        let spec = options(benchmark, root, kwargs)?;
         let vec = gym::VecEnv::new(spec, num_envs, threads).map_err(|e| to_py(&e, Kind::Input))?;
         let steps = vec![Step::default(); num_envs];
         Ok(PyVecEnv { inner: Mutex::new(VecState { vec, steps, actions: vec![[0.0; 2]; num_envs] }) })

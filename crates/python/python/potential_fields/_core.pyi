@@ -8,6 +8,7 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import TypedDict, Unpack
 
 __version__: str
 __all__ = [
@@ -103,6 +104,26 @@ class EpisodeData:
     @property
     def dt(self) -> float: ...
 
+class _EnvKeywords(TypedDict, total=False):
+    """The keywords of `potential_fields.gym`'s environments (None: not given)."""
+
+    worlds: Union[str, Sequence[int], None]
+    worlds_file: Optional[_Path]
+    paths_file: Optional[_Path]
+    entrants: Optional[_Path]
+    condition: Optional[str]
+    robot: Optional[str]
+    sensing: Optional[str]
+    v_max: Optional[float]
+    control_period: Optional[float]
+    clock: Optional[str]
+    body: Optional[str]
+    vary: bool
+    reward: Optional[Mapping[str, float]]
+    action: Optional[str]
+    nearest: int
+    fields: Optional[Mapping[str, Any]]
+
 _Parts = list[tuple[str, list[int]]]
 _Describe = tuple[_Parts, tuple[float, float], tuple[float, float], float]
 
@@ -115,22 +136,7 @@ class Env:
         benchmark: str,
         *,
         root: _Path,
-        worlds: Union[str, Sequence[int], None] = None,
-        worlds_file: Optional[_Path] = None,
-        paths_file: Optional[_Path] = None,
-        entrants: Optional[_Path] = None,
-        condition: Optional[str] = None,
-        robot: Optional[str] = None,
-        sensing: Optional[str] = None,
-        v_max: Optional[float] = None,
-        control_period: Optional[float] = None,
-        clock: Optional[str] = None,
-        body: Optional[str] = None,
-        vary: bool = False,
-        reward: Optional[Mapping[str, float]] = None,
-        action: Optional[str] = None,
-        nearest: int = 16,
-        fields: Optional[Mapping[str, Any]] = None,
+        **kwargs: Unpack[_EnvKeywords],
     ) -> Env: ...
     def describe(self) -> _Describe: ...
     @property
@@ -155,22 +161,7 @@ class VecEnv:
         root: _Path,
         num_envs: int,
         threads: Optional[int] = None,
-        worlds: Union[str, Sequence[int], None] = None,
-        worlds_file: Optional[_Path] = None,
-        paths_file: Optional[_Path] = None,
-        entrants: Optional[_Path] = None,
-        condition: Optional[str] = None,
-        robot: Optional[str] = None,
-        sensing: Optional[str] = None,
-        v_max: Optional[float] = None,
-        control_period: Optional[float] = None,
-        clock: Optional[str] = None,
-        body: Optional[str] = None,
-        vary: bool = False,
-        reward: Optional[Mapping[str, float]] = None,
-        action: Optional[str] = None,
-        nearest: int = 16,
-        fields: Optional[Mapping[str, Any]] = None,
+        **kwargs: Unpack[_EnvKeywords],
     ) -> VecEnv: ...
     def describe(self) -> _Describe: ...
     @property
