@@ -80,6 +80,7 @@ fn options(benchmark: &str, root: PathBuf, kwargs: Option<&Bound<'_, PyDict>>) -
             "body" => o.body = Some(value(&key, &v, text)?),
             "vary" => o.vary = value(&key, &v, "True or False")?,
             "action" => o.action = Some(value(&key, &v, text)?),
+            "frame" => o.frame = Some(value(&key, &v, text)?),
             "nearest" => o.nearest = value(&key, &v, "a whole number")?,
             "reward" => {
                 let json = to_json(&v, "reward")?;

@@ -45,6 +45,10 @@ def test_the_registered_ids_make_the_benchmarks_worlds():
     obs, info = barn.reset(seed=3)
     assert info["world"] in ids and info["trial"] == 0 and info["distance"] == 10.0
     assert barn.observation_space.contains(obs)
+    # The robot's frame: it faces the goal at the start, 10 m ahead; the world's: 10 m north.
+    np.testing.assert_allclose(obs["goal"], [10.0, 0.0], atol=1e-6)
+    world_axes, _ = gym.make("potential_fields/BARN-v0", frame="world").reset(seed=3)
+    np.testing.assert_array_equal(world_axes["goal"], [0.0, 10.0])
     assert barn.action_space.shape == (2,) and barn.action_space.dtype == np.float64
 
 
@@ -87,7 +91,9 @@ def drive_with_dwa(env, world):
 @pytest.mark.parametrize("condition", ["ideal", "challenge"])
 def test_driving_barn_with_dwas_actions_is_compare_barn_planner_dwa(compare, tmp_path, condition):
     expected = run_compare(compare, tmp_path, condition)
-    env = gym.make("potential_fields/BARN-v0", worlds="all", condition=condition)
+    # The world's axes: DWA's force as it is (in the robot's frame the turn there and back may
+    # round it a bit away from the benchmark's).
+    env = gym.make("potential_fields/BARN-v0", worlds="all", condition=condition, frame="world")
     got = {w: drive_with_dwa(env, w) for w in WORLDS}
     assert got == expected
     assert sum(1 for s, _ in got.values() if s == "reached") >= 2, got
@@ -177,6 +183,9 @@ def test_a_varied_reset_draws_a_trial_that_a_named_reset_repeats():
         ({"action": "twist"}, "action: a twist needs the jackal robot"),
         ({"control_period": 0.05}, "control_period: must be a whole number of 1/32 s steps"),
         ({"nearest": 0}, "nearest: must lie in 1..=4096"),
+        ({"frame": "map"}, "frame: no frame is called \"map\""),
+        ({"speed": 1.0}, "speed: not a keyword of the environments"),
+        ({"vary": "often"}, "vary: must be True or False"),
     ],
 )
 def test_bad_keywords_say_which(kwargs, message):

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use harness::random_fields::RandomFields;
 use studies::benchmarks::{self, entrants, BenchmarkRobot, Condition, Entrant, Protocol};
-use studies::gym::{Choice, Env, EnvSpec, Layout, Status, Step, VecEnv, Worlds};
+use studies::gym::{Axes, Choice, Env, EnvSpec, Layout, Status, Step, VecEnv, Worlds};
 use world::{Planner, Vec2};
 
 fn root() -> PathBuf {
@@ -38,11 +38,17 @@ fn drive(env: &mut Env, world: u32, planner: &mut dyn Planner, twist: bool) -> (
     env.reset(None, Choice { world: Some(world), trial: Some(0) }, &mut row).unwrap();
     planner.reset(&env.observation().unwrap());
     let mut positions = vec![env.simulator().unwrap().robot().position];
+    let axes = env.spec().axes;
     loop {
         let c = planner.command(&env.observation().unwrap());
         let action = if twist {
             let t = c.twist.expect("the Jackal's DWA commands a twist");
             [t.v, t.omega]
+        } else if axes == Axes::Robot {
+            // The world's force in the robot's frame.
+            let h = env.simulator().unwrap().robot().heading;
+            let (s, k) = h.sin_cos();
+            [k * c.tau.x + s * c.tau.y, -s * c.tau.x + k * c.tau.y]
         } else {
             [c.tau.x, c.tau.y]
         };
@@ -54,11 +60,13 @@ fn drive(env: &mut Env, world: u32, planner: &mut dyn Planner, twist: bool) -> (
     }
 }
 
-/// The environment against the benchmark's own run of `dwa` under `name`, on `ids`.
+/// The environment against the benchmark's own run of `dwa` under `name`, on `ids`, its force
+/// actions in the world's axes (in the robot's, the turn there and back may round a bit away).
 fn same_as_the_benchmark(name: &str, ids: &[u32]) {
     let worlds = barn();
     let (c, protocol) = condition(name);
-    let spec = EnvSpec::benchmark(&worlds, Some(ids), &c, protocol.clock.clock()).unwrap();
+    let mut spec = EnvSpec::benchmark(&worlds, Some(ids), &c, protocol.clock.clock()).unwrap();
+    spec.axes = Axes::World;
     let twist = spec.action == studies::gym::ActionKind::Twist;
     let mut env = Env::new(Arc::new(spec));
     let entrant = Entrant::plain(harness::registry::PlannerLabel::parse("dwa").unwrap());
@@ -85,6 +93,24 @@ fn same_as_the_benchmark(name: &str, ids: &[u32]) {
 #[test]
 fn driving_the_ideal_environment_with_dwa_is_the_benchmarks_dwa_run() {
     same_as_the_benchmark("ideal", &[1, 2, 3]);
+}
+
+#[test]
+fn in_the_robots_frame_dwa_reaches_where_and_when_it_does_in_the_benchmark() {
+    let worlds = barn();
+    let ids = [2, 3, 4];
+    let spec = EnvSpec::benchmark(&worlds, Some(&ids), &Condition::ideal(), world::Clock::CHALLENGE).unwrap();
+    assert_eq!(spec.axes, Axes::Robot);
+    let mut env = Env::new(Arc::new(spec));
+    let entrant = Entrant::plain(harness::registry::PlannerLabel::parse("dwa").unwrap());
+    let protocol = Protocol::default();
+    for id in ids {
+        let bench = benchmarks::record(worlds.iter().find(|w| w.id == id).unwrap(), &entrant, &protocol, 0).unwrap();
+        let (step, positions) = drive(&mut env, id, &mut entrant.blueprint().unwrap().build(), false);
+        assert_eq!((step.status.as_str(), step.time), (bench.metrics.outcome.as_str(), bench.metrics.completion_time));
+        let end = bench.trace.records.last().unwrap().position;
+        assert!((positions.last().unwrap() - end).norm() < 1e-6, "world {id}");
+    }
 }
 
 #[test]
@@ -188,10 +214,15 @@ fn an_exact_observation_is_the_goal_and_the_nearest_obstacles_in_order() {
     let mut env = Env::new(Arc::new(spec));
     let mut row = vec![0.0; env.layout().len()];
     env.reset(Some(0), Choice::default(), &mut row).unwrap();
+    // The robot faces the goal at the start: it lies 10 m straight ahead.
+    assert!((row[0] - 10.0).abs() < 1e-6 && row[1].abs() < 1e-6, "{:?}", &row[..2]);
+    let mut spec = env.spec().clone();
+    spec.axes = Axes::World;
+    let mut env = Env::new(Arc::new(spec));
+    env.reset(Some(0), Choice::default(), &mut row).unwrap();
+    assert_eq!(&row[..2], &[0.0, 10.0], "in the world's axes, the goal 10 m north");
     let sim = env.simulator().unwrap();
     let p = sim.robot().position;
-    // The holonomic robot: the world's axes.
-    assert_eq!(&row[..2], &[0.0, 10.0], "the goal 10 m north");
     let mut d: Vec<f64> = sim.obstacles().iter().map(|o| (o.position - p).norm() - o.radius).collect();
     d.sort_by(f64::total_cmp);
     for (j, want) in d.iter().take(k).enumerate() {

@@ -121,6 +121,7 @@ class _EnvKeywords(TypedDict, total=False):
     vary: bool
     reward: Optional[Mapping[str, float]]
     action: Optional[str]
+    frame: Optional[str]
     nearest: int
     fields: Optional[Mapping[str, Any]]
 

@@ -26,7 +26,8 @@ Keywords (all optional):
   phase, start delay varied as the benchmark's trials are); off, trial 0 (the world as it is);
 - ``reward``: the weights of :data:`REWARD` to change (``{"time": -0.5}``);
 - ``action``: ``"force"`` (the holonomic robot's; the Jackal's through the world's adapter) or
-  ``"twist"`` (the Jackal's default);
+  ``"twist"`` (the Jackal's default); ``frame``: ``"robot"`` (default) or ``"world"``, the axes
+  of the observation's vectors and of a force;
 - ``nearest``: obstacles in an exact observation (default 16); ``fields``: the random family's
   fields (``{"obstacles": [5, 20]}``); ``root``: the checkout whose files are the defaults
   (default: the current folder); ``worlds_file``, ``paths_file``, ``entrants``: other files.
@@ -35,10 +36,11 @@ The observation is a dict: ``goal`` (the goal's offset, m), ``velocity`` (m/s, a
 rad/s), ``heading`` (its cosine and sine), and ``obstacles`` (exact sensing: the ``nearest``
 obstacles by surface distance, nearest first, rows ``x, y, radius, vx, vy``; a row of radius 0
 is no obstacle) or ``scan`` (a lidar condition: the ranges, m, first beam first; no return
-reads the longest range). Vectors are in the robot's frame for the Jackal (x ahead, y to its
-left) and in the world's axes for the holonomic robot, which has no front.
+reads the longest range). Vectors are in the robot's frame (x ahead, y to its left; the
+holonomic robot faces where it faced the goal at the start, or under a lidar where it moves),
+or with ``frame="world"`` in the world's axes.
 
-The action is a force ``(tau_x, tau_y)``, N, limited as the world limits a planner's
+The action is a force ``(tau_x, tau_y)``, N, in the observation's axes, limited as the world limits a planner's
 (``|tau| <= tau0``), or a twist ``(v, omega)``, m/s and rad/s, within the drive's limits and
 rates. The reward of a step is ``progress * (metres nearer the goal) + time * (seconds) +
 arrival (on arrival) + collision (on contact)``; ``info`` carries each term (``progress``,

@@ -8,8 +8,8 @@ use world::{
 };
 
 use super::observe::{self, Frame, Layout};
-use super::{random_world, ActionKind, EnvSpec, Worlds};
-use crate::benchmarks::{RobotModel, World};
+use super::{random_world, ActionKind, Axes, EnvSpec, Worlds};
+use crate::benchmarks::World;
 
 /// The planner the simulator asks: the command the caller set.
 #[derive(Debug, Clone, Copy, Default)]
@@ -174,7 +174,7 @@ impl Env {
     pub fn new(spec: Arc<EnvSpec>) -> Env {
         Env {
             layout: spec.layout(),
-            turn: spec.condition.robot == RobotModel::Jackal,
+            turn: spec.axes == Axes::Robot,
             spec,
             rng: SplitMix64(0),
             planner: External::default(),

@@ -17,9 +17,8 @@
 //!
 //! The observation ([`Layout`]) is one `f32` row: the goal's offset, the velocity and yaw
 //! rate, the heading's cosine and sine, then the `nearest` obstacles (exact sensing) or the
-//! lidar's ranges. Vectors are in the robot's frame for the Jackal (x ahead, y to its left)
-//! and in the world's axes for the holonomic robot, which has no front: its force is given in
-//! the world's axes too.
+//! lidar's ranges. Vectors, and a force action, are in the robot's frame (x ahead, y to its
+//! left), or in the world's axes ([`Axes`]).
 //!
 //! ```
 //! use studies::gym::{Env, EnvSpec, Worlds};
@@ -104,6 +103,28 @@ pub enum ActionKind {
     Twist,
 }
 
+/// The axes an observation's vectors and a force action are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Axes {
+    /// The robot's: x along its heading, y to its left (the holonomic robot's heading is
+    /// where it faced the goal at the start, or under a lidar where it moves).
+    #[default]
+    Robot,
+    /// The world's, centred on the robot.
+    World,
+}
+
+impl std::str::FromStr for Axes {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "robot" => Ok(Axes::Robot),
+            "world" => Ok(Axes::World),
+            _ => Err(format!("frame: no frame is called {s:?} (robot, world)")),
+        }
+    }
+}
+
 /// An environment: its worlds, the condition and clock they run under, and what it gives
 /// and takes.
 #[derive(Debug, Clone)]
@@ -120,6 +141,7 @@ pub struct EnvSpec {
     pub vary: bool,
     pub reward: Reward,
     pub action: ActionKind,
+    pub axes: Axes,
     /// Obstacles in an exact observation, nearest first.
     pub nearest: usize,
 }
@@ -136,6 +158,7 @@ impl EnvSpec {
             vary: false,
             reward: Reward::default(),
             action: ActionKind::Force,
+            axes: Axes::Robot,
             nearest: 16,
         }
     }

@@ -79,6 +79,8 @@ pub struct Options {
     pub vary: bool,
     pub reward: Reward,
     pub action: Option<String>,
+    /// `robot` (the default) or `world`.
+    pub frame: Option<String>,
     pub nearest: usize,
     /// The random family's fields over the sweeps' preset (JSON object).
     pub fields: Option<serde_json::Value>,
@@ -105,6 +107,7 @@ impl Options {
             vary: false,
             reward: Reward::default(),
             action: None,
+            frame: None,
             nearest: 16,
             fields: None,
         }
@@ -125,6 +128,9 @@ impl Options {
                 "twist" => ActionKind::Twist,
                 _ => return Err(input(format!("action: no action is called {a:?} (force, twist)"))),
             };
+        }
+        if let Some(f) = &self.frame {
+            spec.axes = f.parse().map_err(input)?;
         }
         spec.validate().map_err(input)?;
         Ok(spec)
