@@ -91,6 +91,7 @@ fn the_crate_graph_is_the_documented_one_and_has_no_cycles() {
         "newton-mouton",
         "apf-wilschut",
         "dwa",
+        "mppi",
         "orca",
         "khatib",
         "spacetime",

@@ -31,6 +31,7 @@ const PURE: &[&str] = &[
     "apf-wilschut",
     "khatib",
     "dwa",
+    "mppi",
     "orca",
     "guidance",
     "safety",

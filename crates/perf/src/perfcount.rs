@@ -41,6 +41,7 @@ pub const STEP_OBSTACLES: [usize; 4] = [1, 10, 100, 300];
 pub const STEP_EXEMPT: &[(&str, &str)] = &[
     ("straight-line", "it computes one direction and avoids nothing"),
     ("spacetime", "a search over the cells round the robot: its step costs O(cells), not O(obstacles); criterion's spacetime group measures it"),
+    ("mppi", "a cycle rolls out 2,000 sequences of 56 points (about 10⁸ instructions, too many to count 550 times under callgrind in CI); its cost is O(batch × horizon), O(obstacles) only in its costmap's stamping; criterion's mppi group measures it against both"),
 ];
 
 /// Every registered planner and profile whose step the gate counts: the registry's, less

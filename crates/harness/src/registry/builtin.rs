@@ -6,6 +6,7 @@ use apf_wilschut::WilschutConfig;
 use dwa::DwaConfig;
 use guidance::GuidanceConfig;
 use khatib::KhatibConfig;
+use mppi::MppiConfig;
 use newton_mouton::MoutonConfig;
 use orca::OrcaConfig;
 use safety::SafetyConfig;
@@ -73,6 +74,8 @@ planners! {
     KHATIB => "khatib", KhatibConfig;
     /// A receding-horizon search over space and time among predicted obstacles (`spacetime`).
     SPACETIME => "spacetime", SpaceTimeConfig;
+    /// Nav2's model-predictive path-integral controller (`mppi`).
+    MPPI => "mppi", MppiConfig;
 }
 
 wrappers! {

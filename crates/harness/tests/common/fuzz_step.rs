@@ -97,6 +97,7 @@ pub fn check_planner_step(data: &[u8]) {
         ("dwa", Box::new(world::VelocityControl::new(dwa::Dwa::new(dwa::DwaConfig::default())))),
         ("orca", Box::new(world::VelocityControl::new(orca::Orca::new(orca::OrcaConfig::default())))),
         ("khatib", Box::new(khatib::Khatib::new(khatib::KhatibConfig::default()))),
+        ("mppi", Box::new(world::VelocityControl::new(mppi::Mppi::new(mppi::MppiConfig { batch_size: 64, ..mppi::MppiConfig::default() })))),
         ("spacetime", Box::new(world::VelocityControl::new(spacetime::SpaceTime::new(spacetime::SpaceTimeConfig::default())))),
         ("khatib+guided", Box::new(guidance::Guided::new(khatib::Khatib::new(khatib::KhatibConfig::default()), guidance::GuidanceConfig { max_expansions: 2_000, ..guidance::GuidanceConfig::default() }))),
         ("khatib+safe", Box::new(safety::Safe::new(khatib::Khatib::new(khatib::KhatibConfig::default()), safety::SafetyConfig::default()))),

@@ -1,0 +1,179 @@
+//! What the obstacle critics read in place of Nav2's costmap: on a grid round the robot, each
+//! cell's distance from its centre to the nearest obstacle's surface, stamped from the discs
+//! the planner is given, out to the reach of the inflation. A trajectory point reads its
+//! cell, as Nav2's critics read the costmap's.
+
+use world::{ObstacleState, Real, Vec2};
+
+/// Nav2's costs (`nav2_costmap_2d/cost_values.hpp`).
+pub const LETHAL: Real = 254.0;
+pub const INSCRIBED: Real = 253.0;
+
+/// Nav2's inflation cost (`InflationLayer::computeCost`) of a point `distance` from an
+/// obstacle's surface for a robot of radius `inscribed`: lethal on the obstacle, inscribed
+/// within the robot's radius, `⌊252·exp(−k·(d − r))⌋` out to `radius`, then free.
+#[must_use]
+pub fn inflation_cost(distance: Real, inscribed: Real, radius: Real, scaling: Real) -> Real {
+    if distance <= 0.0 {
+        LETHAL
+    } else if distance <= inscribed {
+        INSCRIBED
+    } else if distance > radius {
+        0.0
+    } else {
+        ((INSCRIBED - 1.0) * (-scaling * (distance - inscribed)).exp()).floor()
+    }
+}
+
+/// [`inflation_cost`] tabulated every half millimetre out to the inflation radius, built once
+/// an episode: a lookup in place of an exponential for each point of each sample. A distance
+/// reads the value at the start of its bin (within 0.4 of a cost unit at the inflation's
+/// steepest).
+#[derive(Debug, Clone, Default)]
+pub struct CostTable {
+    inscribed: Real,
+    radius: Real,
+    values: Vec<Real>,
+}
+
+impl CostTable {
+    const STEP: Real = 0.0005;
+
+    pub fn build(&mut self, inscribed: Real, radius: Real, scaling: Real) {
+        self.inscribed = inscribed;
+        self.radius = radius;
+        // At most 10 m of inflation past the robot's radius (an absurd radius asks for less).
+        let n = ((radius - inscribed).clamp(0.0, 10.0) / Self::STEP).ceil() as usize + 1;
+        self.values.clear();
+        // Past the inscribed radius: the exponential's branch of `inflation_cost`.
+        self.values.extend((0..n).map(|k| ((INSCRIBED - 1.0) * (-scaling * k as Real * Self::STEP).exp()).floor()));
+    }
+
+    /// The cost at `distance` from the nearest surface.
+    #[inline]
+    #[must_use]
+    pub fn cost(&self, distance: Real) -> Real {
+        if distance <= 0.0 {
+            LETHAL
+        } else if distance <= self.inscribed {
+            INSCRIBED
+        } else if distance > self.radius {
+            0.0
+        } else {
+            let k = ((distance - self.inscribed) / Self::STEP) as usize;
+            self.values[k.min(self.values.len() - 1)]
+        }
+    }
+}
+
+/// The grid, sized once for the episode.
+#[derive(Debug, Clone, Default)]
+pub struct Clearance {
+    origin: Vec2,
+    resolution: Real,
+    /// `1/resolution`: a lookup multiplies.
+    inverse: Real,
+    side: usize,
+    /// Distance to the nearest surface, m; `INFINITY` beyond the stamped reach.
+    cells: Vec<f32>,
+}
+
+impl Clearance {
+    /// A grid `2·half` wide at `resolution`, its memory reserved now.
+    pub fn reserve(&mut self, half: Real, resolution: Real) {
+        self.resolution = resolution;
+        self.inverse = 1.0 / resolution;
+        self.side = (2.0 * half / resolution).ceil() as usize + 1;
+        self.cells.clear();
+        self.cells.resize(self.side * self.side, f32::INFINITY);
+    }
+
+    /// Stamps the obstacles round `centre` that `keep` keeps, each out to `reach` beyond its
+    /// surface. O(obstacles × cells within reach of one).
+    pub fn stamp(&mut self, centre: Vec2, obstacles: &[ObstacleState], reach: Real, keep: impl Fn(&ObstacleState) -> bool) {
+        let half = (self.side - 1) as Real * self.resolution / 2.0;
+        self.origin = centre - Vec2::new(half, half);
+        self.cells.fill(f32::INFINITY);
+        let res = self.resolution;
+        let last = self.side as i64 - 1;
+        for o in obstacles.iter().filter(|o| keep(o)) {
+            let extent = o.radius + reach;
+            let lo = (o.position - self.origin).map(|c| ((c - extent) / res).floor() as i64);
+            let hi = (o.position - self.origin).map(|c| ((c + extent) / res).ceil() as i64);
+            if hi.x < 0 || hi.y < 0 || lo.x > last || lo.y > last {
+                continue;
+            }
+            for j in lo.y.max(0)..=hi.y.min(last) {
+                let y = self.origin.y + j as Real * res - o.position.y;
+                let row = j as usize * self.side;
+                for i in lo.x.max(0)..=hi.x.min(last) {
+                    let x = self.origin.x + i as Real * res - o.position.x;
+                    let d = ((x * x + y * y).sqrt() - o.radius) as f32;
+                    let cell = &mut self.cells[row + i as usize];
+                    if d < *cell {
+                        *cell = d;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The distance at the cell of `(x, y)`; `INFINITY` off the grid.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, x: Real, y: Real) -> Real {
+        let i = (x - self.origin.x) * self.inverse + 0.5;
+        let j = (y - self.origin.y) * self.inverse + 0.5;
+        let side = self.side as Real;
+        // In range, truncation is the floor (and `floor` is a call here).
+        if !(i >= 0.0 && j >= 0.0 && i < side && j < side) {
+            return Real::INFINITY;
+        }
+        Real::from(self.cells[j as usize * self.side + i as usize])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cell_reads_its_distance_to_the_nearest_surface() {
+        let mut c = Clearance::default();
+        c.reserve(2.0, 0.05);
+        let discs = [
+            ObstacleState { position: Vec2::new(0.5, 0.0), velocity: Vec2::zeros(), radius: 0.2 },
+            ObstacleState { position: Vec2::new(-0.6, 0.3), velocity: Vec2::zeros(), radius: 0.1 },
+        ];
+        c.stamp(Vec2::zeros(), &discs, 0.8, |_| true);
+        for (x, y) in [(0.0, 0.0), (0.1, 0.05), (-0.3, 0.2), (0.45, -0.5), (1.0, 1.0)] {
+            let exact = discs.iter().map(|o| (o.position - Vec2::new(x, y)).norm() - o.radius).fold(Real::INFINITY, Real::min);
+            let got = c.at(x, y);
+            if exact < 0.8 {
+                // Within half a cell's diagonal of the point's own distance.
+                assert!((got - exact).abs() <= 0.05 * 0.75, "({x}, {y}): {got} against {exact}");
+            } else {
+                assert!(got > 0.75 || got.is_infinite(), "({x}, {y}): {got}");
+            }
+        }
+        assert!(c.at(5.0, 0.0).is_infinite(), "off the grid");
+        c.stamp(Vec2::zeros(), &discs, 0.8, |o| o.radius > 0.15);
+        assert!(c.at(-0.6, 0.3) > 0.5, "a disc left out is not stamped");
+    }
+
+    #[test]
+    fn the_inflation_cost_is_nav2s() {
+        assert_eq!(inflation_cost(0.0, 0.27, 0.7, 3.0), LETHAL);
+        assert_eq!(inflation_cost(0.2, 0.27, 0.7, 3.0), INSCRIBED);
+        // 252·e^{−3·0.1} = 186.7
+        assert_eq!(inflation_cost(0.37, 0.27, 0.7, 3.0), 186.0);
+        assert_eq!(inflation_cost(0.71, 0.27, 0.7, 3.0), 0.0);
+        let mut t = CostTable::default();
+        t.build(0.27, 0.7, 3.0);
+        for k in 0..2000 {
+            let d = k as Real * 0.0004;
+            let exact = inflation_cost(d, 0.27, 0.7, 3.0);
+            assert!((t.cost(d) - exact).abs() <= 1.0, "{d}: {} against {exact}", t.cost(d));
+        }
+    }
+}

@@ -1,0 +1,475 @@
+//! Nav2's optimizer (`nav2_mppi_controller/src/optimizer.cpp`): noised control sequences,
+//! rolled out through the motion model, scored, softmax-weighted, smoothed and constrained.
+
+use world::rng::SplitMix64;
+use world::{Real, Vec2};
+
+use crate::config::MppiConfig;
+
+/// Velocity limits of the motion model (Nav2's `ControlConstraints`), in the model's axes: for
+/// the unicycle `vx` along the heading and `wz`; for the holonomic robot `vx`, `vy` in the
+/// world's axes (its heading plays no part).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Limits {
+    pub vx_min: Real,
+    pub vx_max: Real,
+    pub vy_max: Real,
+    pub wz_max: Real,
+    pub ax_max: Real,
+    pub ax_min: Real,
+    pub az_max: Real,
+}
+
+/// Where the robot is and how fast it goes, in the model's axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State {
+    pub position: Vec2,
+    pub yaw: Real,
+    pub speed: [Real; 3],
+}
+
+/// The batch: one row of `time_steps` per sample, row-major.
+#[derive(Debug, Clone, Default)]
+pub struct Batch {
+    pub rows: usize,
+    pub cols: usize,
+    /// The noised controls (Nav2's `cvx`, `cvy`, `cwz`).
+    pub cv: [Vec<Real>; 3],
+    /// The velocities the model reaches from them (Nav2's `state.vx`, ...).
+    pub v: [Vec<Real>; 3],
+    pub x: Vec<Real>,
+    pub y: Vec<Real>,
+    pub yaw: Vec<Real>,
+    /// Each sample's arc length from its first point to its last, m.
+    pub length: Vec<Real>,
+    pub costs: Vec<Real>,
+}
+
+/// The optimizer's memory: the control sequence, its history, the noise and the batch.
+#[derive(Debug, Clone)]
+pub struct Optimizer {
+    pub holonomic: bool,
+    pub limits: Limits,
+    /// The control sequence `(vx, vy, wz)`, `time_steps` long.
+    pub sequence: [Vec<Real>; 3],
+    /// The last four commands, for the smoothing filter.
+    history: [[Real; 3]; 4],
+    noise: [Vec<Real>; 3],
+    pub batch: Batch,
+    weights: Vec<Real>,
+    rng: SplitMix64,
+    /// The axes sampled: `[vx, wz]` for the unicycle, `[vx, vy]` for the holonomic robot.
+    axes: [usize; 2],
+}
+
+impl Default for Optimizer {
+    fn default() -> Self {
+        Optimizer {
+            holonomic: false,
+            limits: Limits::default(),
+            sequence: Default::default(),
+            history: [[0.0; 3]; 4],
+            noise: Default::default(),
+            batch: Batch::default(),
+            weights: Vec::new(),
+            rng: SplitMix64(0),
+            axes: [0, 2],
+        }
+    }
+}
+
+impl Optimizer {
+    /// Sizes every buffer for `config` and draws the first noise.
+    pub fn reset(&mut self, config: &MppiConfig, holonomic: bool, limits: Limits) {
+        let (b, t) = (config.batch_size, config.time_steps);
+        self.holonomic = holonomic;
+        self.limits = limits;
+        self.axes = if holonomic { [0, 1] } else { [0, 2] };
+        for s in &mut self.sequence {
+            s.clear();
+            s.resize(t, 0.0);
+        }
+        self.history = [[0.0; 3]; 4];
+        let batch = &mut self.batch;
+        batch.rows = b;
+        batch.cols = t;
+        for a in batch.cv.iter_mut().chain(batch.v.iter_mut()).chain([&mut batch.x, &mut batch.y, &mut batch.yaw]) {
+            a.clear();
+            a.resize(b * t, 0.0);
+        }
+        batch.costs.clear();
+        batch.costs.resize(b, 0.0);
+        batch.length.clear();
+        batch.length.resize(b, 0.0);
+        self.weights.clear();
+        self.weights.resize(b, 0.0);
+        for n in &mut self.noise {
+            n.clear();
+            n.resize(b * t, 0.0);
+        }
+        self.rng = SplitMix64(config.seed);
+        self.draw_noise(config);
+    }
+
+    /// Zero control sequence and history (Nav2's `reset` after a failed cycle); the noise stays.
+    pub fn clear_sequence(&mut self) {
+        for s in &mut self.sequence {
+            s.fill(0.0);
+        }
+        self.history = [[0.0; 3]; 4];
+    }
+
+    /// Gaussian noise on the sampled axes (`NoiseGenerator::generateNoisedControls`).
+    pub fn draw_noise(&mut self, config: &MppiConfig) {
+        let std = [config.vx_std, config.vy_std, config.wz_std];
+        for axis in self.axes {
+            let s = std[axis];
+            for n in &mut self.noise[axis] {
+                *n = s * self.rng.normal();
+            }
+        }
+    }
+
+    /// The noised controls, their velocities through the motion model, and the trajectories
+    /// from `state` (`generateNoisedTrajectories`). `first_dt`: the controller's period.
+    pub fn roll_out(&mut self, config: &MppiConfig, state: &State, first_dt: Real, shift: bool) {
+        self.pin_first(state, first_dt, shift);
+        let (b, t) = (self.batch.rows, self.batch.cols);
+        let dt = config.model_dt;
+        let l = self.limits;
+        let (dvx_up, dvx_down, dwz) = (dt * l.ax_max, dt * l.ax_min, dt * l.az_max);
+        for axis in self.axes {
+            let (seq, noise) = (&self.sequence[axis], &self.noise[axis]);
+            let (cv, v) = (&mut self.batch.cv[axis], &mut self.batch.v[axis]);
+            let rows = Rows { seq, noise, cv, v, b, t, start: state.speed[axis] };
+            if axis == 2 {
+                predict_axis(rows, |last| (last - dwz, last + dwz));
+            } else {
+                predict_axis(rows, |last| accel_window(last, dvx_down, dvx_up));
+            }
+        }
+        self.integrate(state, dt);
+    }
+
+    /// The trajectories of the batch's velocities (`integrateStateVelocities`): the heading
+    /// turns first, each step moves along the heading the step started with. Rows go in
+    /// blocks of [`LANES`], each step of a block's rows side by side: their chains are
+    /// independent, so the processor overlaps them.
+    fn integrate(&mut self, state: &State, dt: Real) {
+        let (b, t) = (self.batch.rows, self.batch.cols);
+        let Batch { v, x, y, yaw, length, .. } = &mut self.batch;
+        let (s0, c0) = state.yaw.sin_cos();
+        let mut r0 = 0;
+        while r0 < b {
+            let n = (b - r0).min(LANES);
+            let mut px = [state.position.x; LANES];
+            let mut py = [state.position.y; LANES];
+            let mut heading = [state.yaw; LANES];
+            let mut sin = [s0; LANES];
+            let mut cos = [c0; LANES];
+            let mut walked = [0.0; LANES];
+            for k in 0..t {
+                for lane in 0..n {
+                    let i = (r0 + lane) * t + k;
+                    // A step's length: |v|·dt along the heading (the unicycle), or the
+                    // planar speed's (the holonomic robot); the first point's is not walked.
+                    let step = if self.holonomic {
+                        let (dx, dy) = (v[0][i] * dt, v[1][i] * dt);
+                        px[lane] += dx;
+                        py[lane] += dy;
+                        (dx * dx + dy * dy).sqrt()
+                    } else {
+                        let turn = v[2][i] * dt;
+                        heading[lane] += turn;
+                        let vx = v[0][i] * dt;
+                        px[lane] += vx * cos[lane];
+                        py[lane] += vx * sin[lane];
+                        (sin[lane], cos[lane]) = turned(sin[lane], cos[lane], turn, heading[lane]);
+                        vx.abs()
+                    };
+                    if k > 0 {
+                        walked[lane] += step;
+                    }
+                    x[i] = px[lane];
+                    y[i] = py[lane];
+                    yaw[i] = heading[lane];
+                }
+            }
+            length[r0..r0 + n].copy_from_slice(&walked[..n]);
+            r0 += n;
+        }
+    }
+
+    /// Makes the sequence's first control feasible from the current speed
+    /// (`applyControlSequenceInterIterationConstraints`).
+    fn pin_first(&mut self, state: &State, first_dt: Real, shift: bool) {
+        let l = self.limits;
+        for axis in self.axes {
+            let now = state.speed[axis];
+            self.sequence[axis][0] = if shift {
+                now
+            } else if axis == 2 {
+                self.sequence[axis][0].clamp(now - first_dt * l.az_max, now + first_dt * l.az_max)
+            } else {
+                let (lo, hi) = accel_window(now, first_dt * l.ax_min, first_dt * l.ax_max);
+                self.sequence[axis][0].clamp(lo, hi)
+            };
+        }
+    }
+
+    /// The softmax update (`updateControlSequence`): the control cost added to the critics',
+    /// weights `exp(−(c − min)/T)` normalised, the new sequence their mean of the noised
+    /// controls, smoothed and constrained.
+    pub fn update(&mut self, config: &MppiConfig, state: &State, first_dt: Real, shift: bool) {
+        let (b, t) = (self.batch.rows, self.batch.cols);
+        let std = [config.vx_std, config.vy_std, config.wz_std];
+        for axis in self.axes {
+            if std[axis] <= 0.0 {
+                continue;
+            }
+            let gamma = config.gamma / (std[axis] * std[axis]);
+            let (seq, cv) = (&self.sequence[axis], &self.batch.cv[axis]);
+            for (r, cost) in self.batch.costs.iter_mut().enumerate() {
+                let row = r * t;
+                let mut sum = 0.0;
+                for k in 0..t {
+                    sum += (cv[row + k] - seq[k]) * seq[k];
+                }
+                *cost += gamma * sum;
+            }
+        }
+        softmax(&self.batch.costs, config.temperature, &mut self.weights);
+        for axis in self.axes {
+            let (seq, cv) = (&mut self.sequence[axis], &self.batch.cv[axis]);
+            seq.fill(0.0);
+            for (r, w) in self.weights.iter().enumerate().take(b) {
+                if *w == 0.0 {
+                    continue;
+                }
+                let row = &cv[r * t..(r + 1) * t];
+                for (s, c) in seq.iter_mut().zip(row) {
+                    *s += w * c;
+                }
+            }
+        }
+        self.smooth(config.sgf_order, shift);
+        self.constrain(state, first_dt, config.model_dt, shift);
+    }
+
+    /// The Savitzky-Golay filter of Nav2's `utils::savitskyGolayFilter` (nine points, the
+    /// four last commands before the first), then the history moves on.
+    fn smooth(&mut self, order: u8, shift: bool) {
+        const QUADRATIC: [Real; 9] = [-21.0, 14.0, 39.0, 54.0, 59.0, 54.0, 39.0, 14.0, -21.0];
+        let t = self.batch.cols;
+        let n = t - 1;
+        if order > 0 && n >= 20 {
+            let filter: [Real; 9] = if order == 1 { [1.0 / 9.0; 9] } else { QUADRATIC.map(|c| c / 231.0) };
+            for axis in self.axes {
+                let seq = &mut self.sequence[axis];
+                let mut window = [
+                    self.history[0][axis],
+                    self.history[1][axis],
+                    self.history[2][axis],
+                    self.history[3][axis],
+                    seq[0],
+                    seq[1],
+                    seq[2],
+                    seq[3],
+                    seq[4],
+                ];
+                for idx in 0..n {
+                    let next = if idx + 5 < n { seq[idx + 5] } else { seq[n] };
+                    seq[idx] = window.iter().zip(&filter).map(|(a, c)| a * c).sum();
+                    window.copy_within(1.., 0);
+                    window[8] = next;
+                }
+            }
+        }
+        let offset = usize::from(shift);
+        self.history.copy_within(1.., 0);
+        self.history[3] = [self.sequence[0][offset], self.sequence[1][offset], self.sequence[2][offset]];
+    }
+
+    /// The sequence within the velocity limits and, from the current speed on, the
+    /// acceleration limits (`applyControlSequenceConstraints`).
+    fn constrain(&mut self, state: &State, first_dt: Real, dt: Real, shift: bool) {
+        let l = self.limits;
+        let t = self.batch.cols;
+        for axis in self.axes {
+            let (lo_v, hi_v) = match axis {
+                0 => (l.vx_min, l.vx_max),
+                1 => (-l.vy_max, l.vy_max),
+                _ => (-l.wz_max, l.wz_max),
+            };
+            let seq = &mut self.sequence[axis];
+            let mut last = state.speed[axis];
+            if shift {
+                seq[0] = last;
+            }
+            for (k, s) in seq.iter_mut().enumerate().take(t) {
+                let step = if k == 0 { first_dt } else { dt };
+                let v = s.clamp(lo_v, hi_v);
+                *s = if axis == 2 {
+                    v.clamp(last - step * l.az_max, last + step * l.az_max)
+                } else {
+                    let (lo, hi) = accel_window(last, step * l.ax_min, step * l.ax_max);
+                    v.clamp(lo, hi)
+                };
+                last = *s;
+            }
+        }
+    }
+
+    /// The command: the sequence's first control, or its second when the sequence shifts
+    /// (the first is "now").
+    #[must_use]
+    pub fn command(&self, shift: bool) -> [Real; 3] {
+        let k = usize::from(shift);
+        [self.sequence[0][k], self.sequence[1][k], self.sequence[2][k]]
+    }
+
+    /// Moves the sequence one place on, the last control repeated (`shiftControlSequence`).
+    pub fn shift(&mut self) {
+        for s in &mut self.sequence {
+            s.copy_within(1.., 0);
+            let n = s.len();
+            s[n - 1] = s[n - 2];
+        }
+    }
+
+    /// The softmax weights of the last update.
+    #[must_use]
+    pub fn weights(&self) -> &[Real] {
+        &self.weights
+    }
+}
+
+/// Rows stepped side by side in the rollout.
+const LANES: usize = 8;
+
+/// One axis of the batch: the sequence and its noise in, the noised controls and the model's
+/// velocities out.
+struct Rows<'a> {
+    seq: &'a [Real],
+    noise: &'a [Real],
+    cv: &'a mut [Real],
+    v: &'a mut [Real],
+    b: usize,
+    t: usize,
+    start: Real,
+}
+
+/// One axis's noised controls (the sequence plus the noise) and velocities through the motion
+/// model: the first the current speed, each next the noised control before it within `window`
+/// of the velocity before it. Rows in blocks of [`LANES`], as in `Optimizer::integrate`.
+fn predict_axis(rows: Rows<'_>, window: impl Fn(Real) -> (Real, Real)) {
+    let Rows { seq, noise, cv, v, b, t, start } = rows;
+    for r in 0..b {
+        let row = r * t;
+        for k in 0..t {
+            cv[row + k] = seq[k] + noise[row + k];
+        }
+    }
+    let mut r0 = 0;
+    while r0 < b {
+        let n = (b - r0).min(LANES);
+        let mut last = [start; LANES];
+        for lane in 0..n {
+            v[(r0 + lane) * t] = start;
+        }
+        for k in 1..t {
+            for lane in 0..n {
+                let i = (r0 + lane) * t + k;
+                let (lo, hi) = window(last[lane]);
+                let next = cv[i - 1].clamp(lo, hi);
+                v[i] = next;
+                last[lane] = next;
+            }
+        }
+        r0 += n;
+    }
+}
+
+/// `(sin, cos)` of `heading`, which is the heading of `(s, c)` turned by `turn`: for a small
+/// turn the rotation by its Taylor series (to `turn⁹` and `turn⁸`: an error below 10⁻¹³ a
+/// step for a turn under 0.2 rad, so that a rollout's 56 steps stay on the unit circle without
+/// renormalising), else `sin_cos` itself. A rollout's point costs a few multiplications
+/// instead of a sine and a cosine.
+#[inline]
+fn turned(s: Real, c: Real, turn: Real, heading: Real) -> (Real, Real) {
+    if turn.abs() >= 0.2 {
+        return heading.sin_cos();
+    }
+    // Multiplications by the reciprocals: a division each would cost more than the rest.
+    const S: [Real; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
+    const C: [Real; 4] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0];
+    let t2 = turn * turn;
+    let sin_t = turn * (1.0 - t2 * S[0] * (1.0 - t2 * S[1] * (1.0 - t2 * S[2] * (1.0 - t2 * S[3]))));
+    let cos_t = 1.0 - t2 * C[0] * (1.0 - t2 * C[1] * (1.0 - t2 * C[2] * (1.0 - t2 * C[3])));
+    (s * cos_t + c * sin_t, c * cos_t - s * sin_t)
+}
+
+/// The speeds reachable from `v` over one step: slowing by `down` (negative) towards zero
+/// and speeding up by `up` away from it, on either side of zero (Nav2's motion model).
+#[inline]
+fn accel_window(v: Real, down: Real, up: Real) -> (Real, Real) {
+    if v > 0.0 {
+        (v + down, v + up)
+    } else {
+        (v - up, v - down)
+    }
+}
+
+/// `exp(−(c − min)/temperature)`, normalised to sum to one.
+pub fn softmax(costs: &[Real], temperature: Real, out: &mut [Real]) {
+    let min = costs.iter().copied().fold(Real::INFINITY, Real::min);
+    let mut sum = 0.0;
+    for (w, c) in out.iter_mut().zip(costs) {
+        *w = (-(c - min) / temperature).exp();
+        sum += *w;
+    }
+    if sum > 0.0 && sum.is_finite() {
+        for w in out.iter_mut() {
+            *w /= sum;
+        }
+    } else {
+        // Costs that are not numbers: fall back to the plain mean.
+        let n = out.len() as Real;
+        out.fill(1.0 / n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_acceleration_window_slows_towards_zero_and_speeds_away_from_it() {
+        assert_eq!(accel_window(0.4, -0.1, 0.2), (0.30000000000000004, 0.6000000000000001));
+        assert_eq!(accel_window(-0.4, -0.1, 0.2), (-0.6000000000000001, -0.30000000000000004));
+        assert_eq!(accel_window(0.0, -0.1, 0.2), (-0.2, 0.1));
+    }
+
+    #[test]
+    fn a_turned_heading_is_the_sine_and_cosine_of_the_sum() {
+        let (mut s, mut c) = 0.3f64.sin_cos();
+        let mut h = 0.3;
+        for k in 0..400 {
+            let turn = 0.19 * ((k as Real) * 0.37).sin();
+            h += turn;
+            (s, c) = turned(s, c, turn, h);
+            assert!((s - h.sin()).abs() < 1e-10 && (c - h.cos()).abs() < 1e-10, "step {k}");
+        }
+        assert_eq!(turned(0.0, 1.0, 0.5, 0.5), 0.5f64.sin_cos());
+    }
+
+    #[test]
+    fn a_softmax_favours_the_cheapest() {
+        let mut w = [0.0; 3];
+        softmax(&[3.0, 1.0, 2.0], 0.3, &mut w);
+        assert!((w.iter().sum::<Real>() - 1.0).abs() < 1e-12);
+        assert!(w[1] > w[2] && w[2] > w[0]);
+        softmax(&[Real::NAN, 1.0, 2.0], 0.3, &mut w);
+        assert!((w.iter().sum::<Real>() - 1.0).abs() < 1e-12);
+    }
+}
