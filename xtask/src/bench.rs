@@ -72,6 +72,9 @@ pub(crate) fn bench(skip_criterion: bool) -> anyhow::Result<()> {
         let mut c = cargo();
         c.args(["bench", "-p", "perf", "--bench", "planners", "--bench", "baselines"]);
         run(c)?;
+        let mut c = cargo();
+        c.args(["bench", "-p", "mppi", "--bench", "cycle"]);
+        run(c)?;
     }
     let mut c = cargo();
     c.args(["build", "--quiet", "--release", "-p", "compare", "-p", "perf", "--bins"]);
@@ -88,6 +91,7 @@ pub(crate) fn bench(skip_criterion: bool) -> anyhow::Result<()> {
     bench_safety(&mut md)?;
     bench_lidar(&mut md)?;
     bench_spacetime(&mut md)?;
+    bench_mppi(&mut md)?;
     bench_baselines(&mut md)?;
     bench_episodes(&mut md)?;
     bench_sweeps(&mut md, &ctx)?;
@@ -236,6 +240,30 @@ pub(crate) fn bench_spacetime(md: &mut String) -> anyhow::Result<()> {
             md,
             "| {grid} | {} | no target set |",
             plan.map_or("-".into(), |ns| format!("{:.1} µs", ns / 1000.0))
+        )?;
+    }
+    Ok(())
+}
+
+/// One MPPI cycle at Nav2's defaults, against the obstacles and against the batch's size.
+pub(crate) fn bench_mppi(md: &mut String) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    writeln!(md, "\n## `mppi` (criterion median)\n\nOne cycle of Nav2's MPPI on the Jackal at 16 Hz among BARN-like cylinders (`crates/mppi/benches/cycle.rs`), one\nthread. Target: ≤ 2 ms at Nav2's default batch and horizon (2000 × 56) with 300 obstacles.\n")?;
+    writeln!(md, "| obstacles, 2000 × 56 | cycle | |\n|---|---:|---|")?;
+    for n in [0, 100, 300] {
+        let t = criterion_median(&format!("mppi_cycle/obstacles/{n}"));
+        let verdict_text = if n == 300 { t.map_or("-", |ns| verdict(ns <= 2e6)) } else { "" };
+        writeln!(md, "| {n} | {} | {verdict_text} |", t.map_or("-".into(), |ns| format!("{:.2} ms", ns / 1e6)))?;
+    }
+    writeln!(md, "\n| time steps × batch, 300 obstacles | cycle | per rollout point |\n|---|---:|---:|")?;
+    for (steps, batch) in [(28, 1000), (56, 1000), (56, 2000), (112, 2000)] {
+        let t = criterion_median(&format!("mppi_cycle/steps_x_batch/{steps}x{batch}"));
+        let per = t.map(|ns| ns / (steps * batch) as f64);
+        writeln!(
+            md,
+            "| {steps} × {batch} | {} | {} |",
+            t.map_or("-".into(), |ns| format!("{:.2} ms", ns / 1e6)),
+            per.map_or("-".into(), |ns| format!("{ns:.1} ns"))
         )?;
     }
     Ok(())
