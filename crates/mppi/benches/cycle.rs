@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mppi::{Mppi, MppiConfig};
-use world::{DiffDrive, Drive, ObstacleState, Observation, RobotState, TargetState, Vec2, VelocityPlanner};
+use world::{DiffDrive, Drive, Observation, ObstacleState, RobotState, TargetState, Vec2, VelocityPlanner};
 
 /// `n` cylinders of BARN's radius on a jittered grid ahead of the robot.
 fn cylinders(n: usize) -> Vec<ObstacleState> {
@@ -30,7 +30,15 @@ fn cycle(c: &mut Criterion) {
     for n in [0usize, 100, 300] {
         let obstacles = cylinders(n);
         let obs = Observation {
-            step: 0, time: 0.0, dt: 0.0625, robot, limits: &limits, target, obstacles: &obstacles, field: None, path: &[],
+            step: 0,
+            time: 0.0,
+            dt: 0.0625,
+            robot,
+            limits: &limits,
+            target,
+            obstacles: &obstacles,
+            field: None,
+            path: &[],
         };
         let mut planner = Mppi::new(MppiConfig::default());
         planner.reset(&obs);
@@ -39,7 +47,15 @@ fn cycle(c: &mut Criterion) {
     let obstacles = cylinders(300);
     for (steps, batch) in [(28, 1000), (56, 1000), (56, 2000), (112, 2000)] {
         let obs = Observation {
-            step: 0, time: 0.0, dt: 0.0625, robot, limits: &limits, target, obstacles: &obstacles, field: None, path: &[],
+            step: 0,
+            time: 0.0,
+            dt: 0.0625,
+            robot,
+            limits: &limits,
+            target,
+            obstacles: &obstacles,
+            field: None,
+            path: &[],
         };
         let mut planner = Mppi::new(MppiConfig { time_steps: steps, batch_size: batch, ..MppiConfig::default() });
         planner.reset(&obs);

@@ -90,7 +90,13 @@ impl Clearance {
 
     /// Stamps the obstacles round `centre` that `keep` keeps, each out to `reach` beyond its
     /// surface. O(obstacles × cells within reach of one).
-    pub fn stamp(&mut self, centre: Vec2, obstacles: &[ObstacleState], reach: Real, keep: impl Fn(&ObstacleState) -> bool) {
+    pub fn stamp(
+        &mut self,
+        centre: Vec2,
+        obstacles: &[ObstacleState],
+        reach: Real,
+        keep: impl Fn(&ObstacleState) -> bool,
+    ) {
         let half = (self.side - 1) as Real * self.resolution / 2.0;
         self.origin = centre - Vec2::new(half, half);
         self.cells.fill(f32::INFINITY);
@@ -147,7 +153,8 @@ mod tests {
         ];
         c.stamp(Vec2::zeros(), &discs, 0.8, |_| true);
         for (x, y) in [(0.0, 0.0), (0.1, 0.05), (-0.3, 0.2), (0.45, -0.5), (1.0, 1.0)] {
-            let exact = discs.iter().map(|o| (o.position - Vec2::new(x, y)).norm() - o.radius).fold(Real::INFINITY, Real::min);
+            let exact =
+                discs.iter().map(|o| (o.position - Vec2::new(x, y)).norm() - o.radius).fold(Real::INFINITY, Real::min);
             let got = c.at(x, y);
             if exact < 0.8 {
                 // Within half a cell's diagonal of the point's own distance.

@@ -260,7 +260,13 @@ pub struct PathFollow {
 
 impl Default for PathFollow {
     fn default() -> Self {
-        PathFollow { enabled: true, cost_weight: 5.0, cost_power: 1, offset_from_furthest: 5, threshold_to_consider: 1.4 }
+        PathFollow {
+            enabled: true,
+            cost_weight: 5.0,
+            cost_power: 1,
+            offset_from_furthest: 5,
+            threshold_to_consider: 1.4,
+        }
     }
 }
 

@@ -18,7 +18,9 @@ mod critics;
 mod optimizer;
 mod path;
 
-use world::{CommandFlags, Drive, FlagName, ObstacleState, Observation, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner};
+use world::{
+    CommandFlags, Drive, FlagName, Observation, ObstacleState, Ranges, Real, Vec2, VelocityCommand, VelocityPlanner,
+};
 
 pub use clearance::{inflation_cost, Clearance, CostTable};
 pub use config::{

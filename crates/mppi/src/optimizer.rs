@@ -158,45 +158,16 @@ impl Optimizer {
     fn integrate(&mut self, state: &State, dt: Real) {
         let (b, t) = (self.batch.rows, self.batch.cols);
         let Batch { v, x, y, yaw, length, .. } = &mut self.batch;
-        let (s0, c0) = state.yaw.sin_cos();
+        let mut out = Trajectories { v, x, y, yaw, length, t, state, dt };
         let mut r0 = 0;
+        // Whole blocks with the lanes known at compile time, then the rest one by one.
+        while r0 + LANES <= b {
+            out.block::<LANES>(r0, self.holonomic);
+            r0 += LANES;
+        }
         while r0 < b {
-            let n = (b - r0).min(LANES);
-            let mut px = [state.position.x; LANES];
-            let mut py = [state.position.y; LANES];
-            let mut heading = [state.yaw; LANES];
-            let mut sin = [s0; LANES];
-            let mut cos = [c0; LANES];
-            let mut walked = [0.0; LANES];
-            for k in 0..t {
-                for lane in 0..n {
-                    let i = (r0 + lane) * t + k;
-                    // A step's length: |v|·dt along the heading (the unicycle), or the
-                    // planar speed's (the holonomic robot); the first point's is not walked.
-                    let step = if self.holonomic {
-                        let (dx, dy) = (v[0][i] * dt, v[1][i] * dt);
-                        px[lane] += dx;
-                        py[lane] += dy;
-                        (dx * dx + dy * dy).sqrt()
-                    } else {
-                        let turn = v[2][i] * dt;
-                        heading[lane] += turn;
-                        let vx = v[0][i] * dt;
-                        px[lane] += vx * cos[lane];
-                        py[lane] += vx * sin[lane];
-                        (sin[lane], cos[lane]) = turned(sin[lane], cos[lane], turn, heading[lane]);
-                        vx.abs()
-                    };
-                    if k > 0 {
-                        walked[lane] += step;
-                    }
-                    x[i] = px[lane];
-                    y[i] = py[lane];
-                    yaw[i] = heading[lane];
-                }
-            }
-            length[r0..r0 + n].copy_from_slice(&walked[..n]);
-            r0 += n;
+            out.block::<1>(r0, self.holonomic);
+            r0 += 1;
         }
     }
 
@@ -347,6 +318,61 @@ impl Optimizer {
 /// Rows stepped side by side in the rollout.
 const LANES: usize = 8;
 
+/// Where [`Optimizer::integrate`] writes: the batch's velocities in, its points out.
+struct Trajectories<'a> {
+    v: &'a [Vec<Real>; 3],
+    x: &'a mut [Real],
+    y: &'a mut [Real],
+    yaw: &'a mut [Real],
+    length: &'a mut [Real],
+    t: usize,
+    state: &'a State,
+    dt: Real,
+}
+
+impl Trajectories<'_> {
+    /// Rows `r0..r0 + N`, each step of the `N` side by side: their chains are independent,
+    /// so the processor overlaps them. A step's length is `|v|·dt` along the heading (the
+    /// unicycle) or the planar speed's (the holonomic robot); the first point's is not walked.
+    #[inline]
+    fn block<const N: usize>(&mut self, r0: usize, holonomic: bool) {
+        let (t, dt, st) = (self.t, self.dt, self.state);
+        let (s0, c0) = st.yaw.sin_cos();
+        let mut px = [st.position.x; N];
+        let mut py = [st.position.y; N];
+        let mut heading = [st.yaw; N];
+        let mut sin = [s0; N];
+        let mut cos = [c0; N];
+        let mut walked = [0.0; N];
+        for k in 0..t {
+            for lane in 0..N {
+                let i = (r0 + lane) * t + k;
+                let step = if holonomic {
+                    let (dx, dy) = (self.v[0][i] * dt, self.v[1][i] * dt);
+                    px[lane] += dx;
+                    py[lane] += dy;
+                    (dx * dx + dy * dy).sqrt()
+                } else {
+                    let turn = self.v[2][i] * dt;
+                    heading[lane] += turn;
+                    let vx = self.v[0][i] * dt;
+                    px[lane] += vx * cos[lane];
+                    py[lane] += vx * sin[lane];
+                    (sin[lane], cos[lane]) = turned(sin[lane], cos[lane], turn, heading[lane]);
+                    vx.abs()
+                };
+                if k > 0 {
+                    walked[lane] += step;
+                }
+                self.x[i] = px[lane];
+                self.y[i] = py[lane];
+                self.yaw[i] = heading[lane];
+            }
+        }
+        self.length[r0..r0 + N].copy_from_slice(&walked);
+    }
+}
+
 /// One axis of the batch: the sequence and its noise in, the noised controls and the model's
 /// velocities out.
 struct Rows<'a> {
@@ -392,12 +418,12 @@ fn predict_axis(rows: Rows<'_>, window: impl Fn(Real) -> (Real, Real)) {
 
 /// `(sin, cos)` of `heading`, which is the heading of `(s, c)` turned by `turn`: for a small
 /// turn the rotation by its Taylor series (to `turn⁹` and `turn⁸`: an error below 10⁻¹³ a
-/// step for a turn under 0.2 rad, so that a rollout's 56 steps stay on the unit circle without
-/// renormalising), else `sin_cos` itself. A rollout's point costs a few multiplications
+/// step for a turn under 0.2 rad and below 10⁻⁹ under 0.6, so that a rollout's 56 steps stay
+/// on the unit circle without renormalising), else `sin_cos` itself. A rollout's point costs a few multiplications
 /// instead of a sine and a cosine.
 #[inline]
 fn turned(s: Real, c: Real, turn: Real, heading: Real) -> (Real, Real) {
-    if turn.abs() >= 0.2 {
+    if turn.abs() >= 0.6 {
         return heading.sin_cos();
     }
     // Multiplications by the reciprocals: a division each would cost more than the rest.
@@ -460,7 +486,7 @@ mod tests {
             (s, c) = turned(s, c, turn, h);
             assert!((s - h.sin()).abs() < 1e-10 && (c - h.cos()).abs() < 1e-10, "step {k}");
         }
-        assert_eq!(turned(0.0, 1.0, 0.5, 0.5), 0.5f64.sin_cos());
+        assert_eq!(turned(0.0, 1.0, 0.7, 0.7), 0.7f64.sin_cos());
     }
 
     #[test]

@@ -78,7 +78,13 @@ impl LocalPath {
         self.length = walked.min(prune);
         let n = self.points.len();
         for i in 0..n {
-            let d = if i + 1 < n { self.points[i + 1] - self.points[i] } else if i > 0 { self.points[i] - self.points[i - 1] } else { Vec2::zeros() };
+            let d = if i + 1 < n {
+                self.points[i + 1] - self.points[i]
+            } else if i > 0 {
+                self.points[i] - self.points[i - 1]
+            } else {
+                Vec2::zeros()
+            };
             let yaw = if d == Vec2::zeros() { self.yaws.last().copied().unwrap_or(0.0) } else { d.y.atan2(d.x) };
             self.yaws.push(yaw);
         }

@@ -5,7 +5,7 @@
 use mppi::{Batch, Clearance, CostTable, Critics, LocalPath, Mppi, MppiConfig, Optimizer, Scene, Scratch, State};
 use proptest::prelude::*;
 use world::{
-    DiffDrive, Drive, ObstacleSpec, ObstacleState, Observation, Outcome, Real, RobotParams, RobotState, Scenario,
+    DiffDrive, Drive, Observation, ObstacleSpec, ObstacleState, Outcome, Real, RobotParams, RobotState, Scenario,
     SimConfig, Simulator, TargetState, Trace, Twist, Vec2, VelocityControl, VelocityPlanner,
 };
 
@@ -61,7 +61,8 @@ fn the_unicycle_rollout_follows_the_simulators_drive() {
         // same rate limits as the world's drive; the world then moves on an exact arc.
         if k > 0 {
             let wanted = Twist { v: opt.sequence[0][k - 1], omega: opt.sequence[2][k - 1] };
-            current = world::drive::limit(current, wanted, &DiffDrive { alpha_max: l.az_max, ..d }, l.vx_max, l.ax_max, dt);
+            current =
+                world::drive::limit(current, wanted, &DiffDrive { alpha_max: l.az_max, ..d }, l.vx_max, l.ax_max, dt);
         }
         assert!((b.v[0][k] - current.v).abs() < 1e-12, "v at {k}: {} against {}", b.v[0][k], current.v);
         assert!((b.v[2][k] - current.omega).abs() < 1e-12, "ω at {k}");
@@ -133,7 +134,15 @@ fn scene<'a>(clearance: &'a Clearance, costs: &'a CostTable, path: &'a LocalPath
     Scene {
         state: State::default(),
         holonomic: false,
-        limits: mppi::Limits { vx_min: 0.0, vx_max: 0.5, vy_max: 0.0, wz_max: 1.9, ax_max: 2.0, ax_min: -2.0, az_max: 3.5 },
+        limits: mppi::Limits {
+            vx_min: 0.0,
+            vx_max: 0.5,
+            vy_max: 0.0,
+            wz_max: 1.9,
+            ax_max: 2.0,
+            ax_min: -2.0,
+            az_max: 3.5,
+        },
         model_dt: 0.05,
         robot_radius: 0.27,
         clearance,
@@ -173,12 +182,24 @@ fn nearer_the_goal_scores_better_and_nearer_an_obstacle_worse() {
     let mut table = CostTable::default();
     table.build(0.27, 0.7, 3.0);
     let mut costs = vec![0.0; 2];
-    mppi::score(&only("goal"), &scene(&clearance, &table, &path, Vec2::new(1.0, 0.0)), &batch, &mut scratch, &mut costs);
+    mppi::score(
+        &only("goal"),
+        &scene(&clearance, &table, &path, Vec2::new(1.0, 0.0)),
+        &batch,
+        &mut scratch,
+        &mut costs,
+    );
     assert!(costs[1] < costs[0], "the faster sample ends nearer the goal: {costs:?}");
     // An obstacle just off the faster sample's far end.
     let obstacle = [ObstacleState { position: Vec2::new(0.55, 0.45), velocity: Vec2::zeros(), radius: 0.1 }];
     clearance.stamp(Vec2::zeros(), &obstacle, 0.7, |_| true);
-    mppi::score(&only("cost"), &scene(&clearance, &table, &path, Vec2::new(1.0, 0.0)), &batch, &mut scratch, &mut costs);
+    mppi::score(
+        &only("cost"),
+        &scene(&clearance, &table, &path, Vec2::new(1.0, 0.0)),
+        &batch,
+        &mut scratch,
+        &mut costs,
+    );
     assert!(costs[1] > costs[0] && costs[0] >= 0.0, "the sample nearer the obstacle pays more: {costs:?}");
 }
 
@@ -186,7 +207,11 @@ fn nearer_the_goal_scores_better_and_nearer_an_obstacle_worse() {
 fn the_report_robot_arrives_among_obstacles_and_repeats_itself() {
     let scenario = Scenario::report(
         "three",
-        vec![ObstacleSpec::fixed(1.3, 1.2, 0.35), ObstacleSpec::fixed(2.6, 2.9, 0.4), ObstacleSpec::fixed(3.2, 1.6, 0.3)],
+        vec![
+            ObstacleSpec::fixed(1.3, 1.2, 0.35),
+            ObstacleSpec::fixed(2.6, 2.9, 0.4),
+            ObstacleSpec::fixed(3.2, 1.6, 0.3),
+        ],
     );
     let run = || {
         let mut planner = VelocityControl::new(Mppi::new(MppiConfig { batch_size: 500, ..MppiConfig::default() }));
