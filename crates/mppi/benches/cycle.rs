@@ -23,7 +23,12 @@ fn cycle(c: &mut Criterion) {
     limits.v_max = 0.5;
     limits.a_max = 2.0;
     limits.drive = Drive::Differential(DiffDrive { reverse: false, ..DiffDrive::default() });
-    let robot = RobotState { position: Vec2::zeros(), velocity: Vec2::new(0.0, 0.3), heading: 1.5708, yaw_rate: 0.0 };
+    let robot = RobotState {
+        position: Vec2::zeros(),
+        velocity: Vec2::new(0.0, 0.3),
+        heading: std::f64::consts::FRAC_PI_2,
+        yaw_rate: 0.0,
+    };
     let target = TargetState { position: Vec2::new(0.0, 10.0), velocity: Vec2::zeros() };
     let mut group = c.benchmark_group("mppi/cycle");
     group.sample_size(20);

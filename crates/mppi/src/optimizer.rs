@@ -404,12 +404,12 @@ fn predict_axis(rows: Rows<'_>, window: impl Fn(Real) -> (Real, Real)) {
             v[(r0 + lane) * t] = start;
         }
         for k in 1..t {
-            for lane in 0..n {
+            for (lane, last) in last.iter_mut().enumerate().take(n) {
                 let i = (r0 + lane) * t + k;
-                let (lo, hi) = window(last[lane]);
+                let (lo, hi) = window(*last);
                 let next = cv[i - 1].clamp(lo, hi);
                 v[i] = next;
-                last[lane] = next;
+                *last = next;
             }
         }
         r0 += n;
