@@ -22,7 +22,7 @@ fn the_registry_is_listed_and_configurations_print_with_settings() {
     let list = ok(&compare(&["planners"]));
     assert_eq!(
         list,
-        "mouton\nwilschut (profiles: corrected, as-printed)\nstraight-line\ndwa\norca\nkhatib\nspacetime\n"
+        "mouton\nwilschut (profiles: corrected, as-printed)\nstraight-line\ndwa\norca\nkhatib\nspacetime\nmppi\n"
     );
     let config = ok(&compare(&["planners", "wilschut/as-printed", "--set", "adaptive.rate=0.2"]));
     let v: serde_json::Value = serde_json::from_str(&config).unwrap();
