@@ -104,7 +104,7 @@ def test_every_registered_planner_runs_from_python_by_name():
                 c = p.command(obs)
                 assert np.isfinite(c.tau_x) and np.isfinite(c.tau_y)
                 seen.append(ep.planner)
-    assert len(set(seen)) == len(seen) == 24
+    assert len(set(seen)) == len(seen) == 27
     # The typed configuration: the keyword reaches the planner, and the config shows it.
     assert pf.planner_config("dwa", samples=7)["samples"] == 7
     assert pf.Planner("wilschut", escape={"gain": 0.25}).config.count('"gain": 0.25') == 1
