@@ -17,6 +17,16 @@ fn cylinders(n: usize) -> Vec<ObstacleState> {
         .collect()
 }
 
+/// The observation of one cycle at 16 Hz.
+fn at<'a>(
+    robot: RobotState,
+    limits: &'a world::RobotParams,
+    target: TargetState,
+    obstacles: &'a [ObstacleState],
+) -> Observation<'a> {
+    Observation { step: 0, time: 0.0, dt: 0.0625, robot, limits, target, obstacles, field: None, path: &[] }
+}
+
 fn cycle(c: &mut Criterion) {
     let mut limits = world::RobotParams::report();
     limits.radius = 0.27;
@@ -34,34 +44,14 @@ fn cycle(c: &mut Criterion) {
     group.sample_size(20);
     for n in [0usize, 100, 300] {
         let obstacles = cylinders(n);
-        let obs = Observation {
-            step: 0,
-            time: 0.0,
-            dt: 0.0625,
-            robot,
-            limits: &limits,
-            target,
-            obstacles: &obstacles,
-            field: None,
-            path: &[],
-        };
+        let obs = at(robot, &limits, target, &obstacles);
         let mut planner = Mppi::new(MppiConfig::default());
         planner.reset(&obs);
         group.bench_with_input(BenchmarkId::new("obstacles", n), &n, |b, _| b.iter(|| planner.velocity(&obs)));
     }
     let obstacles = cylinders(300);
     for (steps, batch) in [(28, 1000), (56, 1000), (56, 2000), (112, 2000)] {
-        let obs = Observation {
-            step: 0,
-            time: 0.0,
-            dt: 0.0625,
-            robot,
-            limits: &limits,
-            target,
-            obstacles: &obstacles,
-            field: None,
-            path: &[],
-        };
+        let obs = at(robot, &limits, target, &obstacles);
         let mut planner = Mppi::new(MppiConfig { time_steps: steps, batch_size: batch, ..MppiConfig::default() });
         planner.reset(&obs);
         let id = BenchmarkId::new("steps_x_batch", format!("{steps}x{batch}"));
