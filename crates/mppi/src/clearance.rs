@@ -69,6 +69,9 @@ impl CostTable {
 /// The grid, sized once for the episode.
 #[derive(Debug, Clone, Default)]
 pub struct Clearance {
+    /// Each cell's cost, its distance through the cost critic's [`CostTable`]: what a point
+    /// reads when nothing moves.
+    costs: Vec<f32>,
     origin: Vec2,
     resolution: Real,
     /// `1/resolution`: a lookup multiplies.
@@ -86,15 +89,19 @@ impl Clearance {
         self.side = (2.0 * half / resolution).ceil() as usize + 1;
         self.cells.clear();
         self.cells.resize(self.side * self.side, f32::INFINITY);
+        self.costs.clear();
+        self.costs.resize(self.side * self.side, 0.0);
     }
 
     /// Stamps the obstacles round `centre` that `keep` keeps, each out to `reach` beyond its
-    /// surface. O(obstacles × cells within reach of one).
+    /// surface, and each cell's cost through `table`. O(obstacles × cells within reach of
+    /// one, and cells).
     pub fn stamp(
         &mut self,
         centre: Vec2,
         obstacles: &[ObstacleState],
         reach: Real,
+        table: &CostTable,
         keep: impl Fn(&ObstacleState) -> bool,
     ) {
         let half = (self.side - 1) as Real * self.resolution / 2.0;
@@ -122,20 +129,34 @@ impl Clearance {
                 }
             }
         }
+        // Exact in `f32`: the costs are whole numbers to 254.
+        for (cost, d) in self.costs.iter_mut().zip(&self.cells) {
+            *cost = table.cost(Real::from(*d)) as f32;
+        }
+    }
+
+    /// The cell of `(x, y)`, if it is on the grid.
+    #[inline]
+    fn cell(&self, x: Real, y: Real) -> Option<usize> {
+        let i = (x - self.origin.x) * self.inverse + 0.5;
+        let j = (y - self.origin.y) * self.inverse + 0.5;
+        let side = self.side as Real;
+        // In range, truncation is the floor (and `floor` is a call here).
+        (i >= 0.0 && j >= 0.0 && i < side && j < side).then(|| j as usize * self.side + i as usize)
+    }
+
+    /// The cost at the cell of `(x, y)` (the table's of [`Clearance::at`]); free off the grid.
+    #[inline]
+    #[must_use]
+    pub fn cost_at(&self, x: Real, y: Real) -> Real {
+        self.cell(x, y).map_or(0.0, |c| Real::from(self.costs[c]))
     }
 
     /// The distance at the cell of `(x, y)`; `INFINITY` off the grid.
     #[inline]
     #[must_use]
     pub fn at(&self, x: Real, y: Real) -> Real {
-        let i = (x - self.origin.x) * self.inverse + 0.5;
-        let j = (y - self.origin.y) * self.inverse + 0.5;
-        let side = self.side as Real;
-        // In range, truncation is the floor (and `floor` is a call here).
-        if !(i >= 0.0 && j >= 0.0 && i < side && j < side) {
-            return Real::INFINITY;
-        }
-        Real::from(self.cells[j as usize * self.side + i as usize])
+        self.cell(x, y).map_or(Real::INFINITY, |c| Real::from(self.cells[c]))
     }
 }
 
@@ -151,11 +172,14 @@ mod tests {
             ObstacleState { position: Vec2::new(0.5, 0.0), velocity: Vec2::zeros(), radius: 0.2 },
             ObstacleState { position: Vec2::new(-0.6, 0.3), velocity: Vec2::zeros(), radius: 0.1 },
         ];
-        c.stamp(Vec2::zeros(), &discs, 0.8, |_| true);
+        let mut table = CostTable::default();
+        table.build(0.27, 0.8, 3.0);
+        c.stamp(Vec2::zeros(), &discs, 0.8, &table, |_| true);
         for (x, y) in [(0.0, 0.0), (0.1, 0.05), (-0.3, 0.2), (0.45, -0.5), (1.0, 1.0)] {
             let exact =
                 discs.iter().map(|o| (o.position - Vec2::new(x, y)).norm() - o.radius).fold(Real::INFINITY, Real::min);
             let got = c.at(x, y);
+            assert_eq!(c.cost_at(x, y), table.cost(got), "({x}, {y}): the cell's cost is its distance's");
             if exact < 0.8 {
                 // Within half a cell's diagonal of the point's own distance.
                 assert!((got - exact).abs() <= 0.05 * 0.75, "({x}, {y}): {got} against {exact}");
@@ -164,7 +188,8 @@ mod tests {
             }
         }
         assert!(c.at(5.0, 0.0).is_infinite(), "off the grid");
-        c.stamp(Vec2::zeros(), &discs, 0.8, |o| o.radius > 0.15);
+        assert_eq!(c.cost_at(5.0, 0.0), 0.0, "free off the grid");
+        c.stamp(Vec2::zeros(), &discs, 0.8, &table, |o| o.radius > 0.15);
         assert!(c.at(-0.6, 0.3) > 0.5, "a disc left out is not stamped");
     }
 

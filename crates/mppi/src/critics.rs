@@ -80,7 +80,7 @@ fn angle_between(from: Real, to: Real) -> Real {
 pub fn score(critics: &Critics, scene: &Scene<'_>, batch: &Batch, scratch: &mut Scratch, costs: &mut [Real]) -> bool {
     costs.fill(0.0);
     let mut furthest = None;
-    constraint(critics, scene, batch, costs);
+    constraint(critics, scene, batch, scratch, costs);
     let mut all_collide = false;
     if critics.cost.enabled {
         all_collide |= cost(critics, scene, batch, costs);
@@ -93,26 +93,35 @@ pub fn score(critics: &Critics, scene: &Scene<'_>, batch: &Batch, scratch: &mut 
     path_align(critics, scene, batch, &mut furthest, costs);
     path_follow(critics, scene, batch, &mut furthest, costs);
     path_angle(critics, scene, batch, &mut furthest, costs);
-    prefer_forward(critics, scene, batch, costs);
+    prefer_forward(critics, scene, batch, scratch, costs);
     all_collide
 }
 
-/// `ConstraintCritic`: speeds past the limits, integrated.
-fn constraint(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) {
+/// `ConstraintCritic`: speeds past the limits, integrated. Each sample's sum in the order of
+/// its steps, the samples side by side.
+fn constraint(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs: &mut [Real]) {
     let k = &c.constraint;
     if !k.enabled {
         return;
     }
-    let t = b.cols;
-    for (r, cost) in costs.iter_mut().enumerate() {
-        let mut sum = 0.0;
-        for i in r * t..(r + 1) * t {
-            let vx = b.v[0][i];
-            sum += (vx - s.limits.vx_max).max(0.0) + (s.limits.vx_min - vx).max(0.0);
-            if s.holonomic {
-                sum += (b.v[1][i].abs() - s.limits.vy_max).max(0.0);
+    let (n, l) = (b.rows, s.limits);
+    let sums = &mut scratch.raw;
+    sums.fill(0.0);
+    for step in 0..b.cols {
+        let vx = &b.v[0][step * n..(step + 1) * n];
+        if s.holonomic {
+            let vy = &b.v[1][step * n..(step + 1) * n];
+            for ((sum, vx), vy) in sums.iter_mut().zip(vx).zip(vy) {
+                *sum += (vx - l.vx_max).max(0.0) + (l.vx_min - vx).max(0.0);
+                *sum += (vy.abs() - l.vy_max).max(0.0);
+            }
+        } else {
+            for (sum, vx) in sums.iter_mut().zip(vx) {
+                *sum += (vx - l.vx_max).max(0.0) + (l.vx_min - vx).max(0.0);
             }
         }
+    }
+    for (cost, sum) in costs.iter_mut().zip(sums.iter()) {
         *cost += powered(sum * s.model_dt * k.cost_weight, k.cost_power);
     }
 }
@@ -121,40 +130,80 @@ fn constraint(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) {
 /// costs `collision_cost`. Returns whether every sample collides.
 fn cost(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) -> bool {
     let k = &c.cost;
-    let inflation_radius = k.inflation.inflation_radius;
     let near_goal = s.path.length < k.near_goal_distance;
-    let t = b.cols;
-    let strided = (t - 1) / k.trajectory_point_step + 1;
+    let strided = (b.cols - 1) / k.trajectory_point_step + 1;
     let weight = k.cost_weight / 254.0 / strided as Real;
     let mut all_collide = true;
     for (r, total) in costs.iter_mut().enumerate() {
-        let mut traj = 0.0;
-        let mut collided = false;
-        for j in (0..t).step_by(k.trajectory_point_step) {
-            let i = r * t + j;
-            let d = s.distance(b.x[i], b.y[i], j);
-            if d > inflation_radius {
-                continue;
-            }
-            let pose_cost = s.costs.cost(d);
-            if pose_cost < 1.0 {
-                continue;
-            }
-            if pose_cost >= INSCRIBED {
-                traj = k.collision_cost;
-                collided = true;
-                break;
-            }
-            if pose_cost >= k.near_collision_cost {
-                traj += k.critical_cost;
-            } else if !near_goal {
-                traj += pose_cost;
-            }
-        }
+        let (traj, collided) = if s.movers.is_empty() {
+            static_trajectory_cost(k, s, b, r, near_goal)
+        } else {
+            trajectory_cost(k, s, b, r, near_goal)
+        };
         all_collide &= collided;
         *total += powered(traj * weight, k.cost_power);
     }
     all_collide
+}
+
+/// One sample's cost and whether it collides, each point's distance to the nearest surface,
+/// the moving obstacles' included, through the cost table.
+fn trajectory_cost(k: &crate::config::Cost, s: &Scene<'_>, b: &Batch, r: usize, near_goal: bool) -> (Real, bool) {
+    let mut traj = 0.0;
+    for j in (0..b.cols).step_by(k.trajectory_point_step) {
+        let i = b.at(r, j);
+        let d = s.distance(b.x[i], b.y[i], j);
+        if d > k.inflation.inflation_radius {
+            continue;
+        }
+        let pose_cost = s.costs.cost(d);
+        if pose_cost < 1.0 {
+            continue;
+        }
+        if pose_cost >= INSCRIBED {
+            return (k.collision_cost, true);
+        }
+        traj += point_cost(k, pose_cost, near_goal);
+    }
+    (traj, false)
+}
+
+/// [`trajectory_cost`] when nothing moves: each point reads its cell's cost, and no branch
+/// but the grid's edge (a collision anywhere decides the sample at the end, as an early
+/// return would: the points after it add nothing that counts).
+fn static_trajectory_cost(
+    k: &crate::config::Cost,
+    s: &Scene<'_>,
+    b: &Batch,
+    r: usize,
+    near_goal: bool,
+) -> (Real, bool) {
+    let (mut traj, mut collided) = (0.0, false);
+    for j in (0..b.cols).step_by(k.trajectory_point_step) {
+        let i = b.at(r, j);
+        let pose_cost = s.clearance.cost_at(b.x[i], b.y[i]);
+        collided |= pose_cost >= INSCRIBED;
+        // Adding zero leaves a sum that starts at +0 as it is: the same sum as skipping.
+        traj += if pose_cost < 1.0 { 0.0 } else { point_cost(k, pose_cost, near_goal) };
+    }
+    if collided {
+        (k.collision_cost, true)
+    } else {
+        (traj, false)
+    }
+}
+
+/// What one point below the inscribed cost adds: `critical_cost` near a collision, else its
+/// cost, except near the goal.
+#[inline]
+fn point_cost(k: &crate::config::Cost, pose_cost: Real, near_goal: bool) -> Real {
+    if pose_cost >= k.near_collision_cost {
+        k.critical_cost
+    } else if near_goal {
+        0.0
+    } else {
+        pose_cost
+    }
 }
 
 /// `ObstaclesCritic`: near collisions inside `collision_margin_distance` and a repulsion
@@ -170,7 +219,7 @@ fn obstacles(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs
     for (r, (raw_out, rep_out)) in scratch.raw.iter_mut().zip(scratch.repulsion.iter_mut()).enumerate() {
         let (mut raw, mut repulsion, mut collided) = (0.0, 0.0, false);
         for j in 0..t {
-            let i = r * t + j;
+            let i = b.at(r, j);
             let d = s.distance(b.x[i], b.y[i], j);
             if d > radius {
                 continue;
@@ -224,7 +273,8 @@ fn goal(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) {
     let t = b.cols;
     for (r, cost) in costs.iter_mut().enumerate() {
         let mut sum = 0.0;
-        for i in r * t..(r + 1) * t {
+        for k in 0..t {
+            let i = b.at(r, k);
             sum += norm(b.x[i] - s.goal.x, b.y[i] - s.goal.y);
         }
         *cost += powered(sum / t as Real * k.cost_weight, k.cost_power);
@@ -240,7 +290,7 @@ fn goal_angle(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) {
     let goal_yaw = *s.path.yaws.last().expect("a path has a point");
     let t = b.cols;
     for (r, cost) in costs.iter_mut().enumerate() {
-        let sum: Real = (r * t..(r + 1) * t).map(|i| angle_between(goal_yaw, b.yaw[i]).abs()).sum();
+        let sum: Real = (0..t).map(|k| angle_between(goal_yaw, b.yaw[b.at(r, k)]).abs()).sum();
         *cost += powered(sum / t as Real * k.cost_weight, k.cost_power);
     }
 }
@@ -253,10 +303,10 @@ fn furthest_reached(s: &Scene<'_>, b: &Batch) -> usize {
     let t = b.cols;
     let mut best = 0;
     for r in 0..b.rows {
-        let row = r * t;
         let length = b.length[r];
         let reach = path.lengths.partition_point(|l| *l < length).min(n - 1);
-        let end = Vec2::new(b.x[row + t - 1], b.y[row + t - 1]);
+        let last = b.at(r, t - 1);
+        let end = Vec2::new(b.x[last], b.y[last]);
         let mut nearest = (Real::INFINITY, 0);
         for (j, p) in path.points[..=reach].iter().enumerate() {
             let d = (p - end).norm_squared();
@@ -290,11 +340,11 @@ fn path_align(c: &Critics, s: &Scene<'_>, b: &Batch, furthest: &mut Option<usize
     let lengths = &s.path.lengths[..reached];
     let t = b.cols;
     for (r, cost) in costs.iter_mut().enumerate() {
-        let row = r * t;
         let (mut sum, mut samples, mut walked, mut at) = (0.0, 0u32, 0.0, 0usize);
-        let (mut px, mut py) = (b.x[row], b.y[row]);
+        let (mut px, mut py) = (b.x[r], b.y[r]);
         for j in (k.trajectory_point_step..t).step_by(k.trajectory_point_step) {
-            let (x, y) = (b.x[row + j], b.y[row + j]);
+            let i = b.at(r, j);
+            let (x, y) = (b.x[i], b.y[i]);
             walked += norm(x - px, y - py);
             (px, py) = (x, y);
             at = closest_by_length(lengths, walked, at);
@@ -339,7 +389,7 @@ fn path_follow(c: &Critics, s: &Scene<'_>, b: &Batch, furthest: &mut Option<usiz
     let p = s.path.points[idx];
     let t = b.cols;
     for (r, cost) in costs.iter_mut().enumerate() {
-        let i = r * t + t - 1;
+        let i = b.at(r, t - 1);
         *cost += powered(norm(b.x[i] - p.x, b.y[i] - p.y) * k.cost_weight, k.cost_power);
     }
 }
@@ -361,21 +411,28 @@ fn path_angle(c: &Critics, s: &Scene<'_>, b: &Batch, furthest: &mut Option<usize
     }
     let t = b.cols;
     for (r, cost) in costs.iter_mut().enumerate() {
-        let i = r * t + t - 1;
+        let i = b.at(r, t - 1);
         let to = (p.y - b.y[i]).atan2(p.x - b.x[i]);
         *cost += powered(angle_between(b.yaw[i], to).abs() * k.cost_weight, k.cost_power);
     }
 }
 
-/// `PreferForwardCritic`: reversing, integrated, away from the goal.
-fn prefer_forward(c: &Critics, s: &Scene<'_>, b: &Batch, costs: &mut [Real]) {
+/// `PreferForwardCritic`: reversing, integrated, away from the goal. Each sample's sum in
+/// the order of its steps, the samples side by side.
+fn prefer_forward(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs: &mut [Real]) {
     let k = &c.prefer_forward;
     if !k.enabled || s.holonomic || s.path.length < k.threshold_to_consider {
         return;
     }
-    let t = b.cols;
-    for (r, cost) in costs.iter_mut().enumerate() {
-        let back: Real = b.v[0][r * t..(r + 1) * t].iter().map(|v| (-v).max(0.0)).sum();
+    let n = b.rows;
+    let back = &mut scratch.raw;
+    back.fill(0.0);
+    for step in 0..b.cols {
+        for (sum, v) in back.iter_mut().zip(&b.v[0][step * n..(step + 1) * n]) {
+            *sum += (-v).max(0.0);
+        }
+    }
+    for (cost, back) in costs.iter_mut().zip(back.iter()) {
         *cost += powered(back * s.model_dt * k.cost_weight, k.cost_power);
     }
 }

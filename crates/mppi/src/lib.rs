@@ -165,7 +165,7 @@ impl Mppi {
         self.movers.clear();
         self.movers.extend(obs.obstacles.iter().filter(|o| is_mover(o)));
         let reach = c.critics.cost.inflation.inflation_radius.max(c.critics.obstacles.inflation.inflation_radius);
-        self.clearance.stamp(obs.robot.position, obs.obstacles, reach, |o| !is_mover(o));
+        self.clearance.stamp(obs.robot.position, obs.obstacles, reach, &self.cost_table, |o| !is_mover(o));
         let radius = obs.limits.radius;
         let (clearance, movers) = (&self.clearance, &self.movers);
         self.path.mark(|p| {

@@ -28,21 +28,34 @@ pub struct State {
     pub speed: [Real; 3],
 }
 
-/// The batch: one row of `time_steps` per sample, row-major.
+/// The batch of `rows` samples of `cols` points each, time-major: point `k` of sample `r` at
+/// [`Batch::at`]`(r, k) = k·rows + r`, so that one step of every sample is contiguous and the
+/// rollout steps the samples side by side in vector registers.
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
     pub rows: usize,
     pub cols: usize,
-    /// The noised controls (Nav2's `cvx`, `cvy`, `cwz`).
-    pub cv: [Vec<Real>; 3],
-    /// The velocities the model reaches from them (Nav2's `state.vx`, ...).
+    /// The velocities the model reaches from the noised controls (Nav2's `state.vx`, ...);
+    /// the noised controls themselves (Nav2's `cvx`, `cvy`, `cwz`) are the sequence plus the
+    /// optimizer's noise, added again where they are needed.
     pub v: [Vec<Real>; 3],
     pub x: Vec<Real>,
     pub y: Vec<Real>,
     pub yaw: Vec<Real>,
     /// Each sample's arc length from its first point to its last, m.
     pub length: Vec<Real>,
+    /// Each sample's `Σ_t (u_noised − u)·u` on each sampled axis, for the control cost.
+    pub control: [Vec<Real>; 3],
     pub costs: Vec<Real>,
+}
+
+impl Batch {
+    /// Where point `k` of sample `r` is in each of the batch's arrays.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, r: usize, k: usize) -> usize {
+        k * self.rows + r
+    }
 }
 
 /// The optimizer's memory: the control sequence, its history, the noise and the batch.
@@ -57,6 +70,8 @@ pub struct Optimizer {
     noise: [Vec<Real>; 3],
     pub batch: Batch,
     weights: Vec<Real>,
+    /// The weighted mean of the noised controls, one axis at a time.
+    mean: Vec<Real>,
     rng: SplitMix64,
     /// The axes sampled: `[vx, wz]` for the unicycle, `[vx, vy]` for the holonomic robot.
     axes: [usize; 2],
@@ -72,6 +87,7 @@ impl Default for Optimizer {
             noise: Default::default(),
             batch: Batch::default(),
             weights: Vec::new(),
+            mean: Vec::new(),
             rng: SplitMix64(0),
             axes: [0, 2],
         }
@@ -93,7 +109,7 @@ impl Optimizer {
         let batch = &mut self.batch;
         batch.rows = b;
         batch.cols = t;
-        for a in batch.cv.iter_mut().chain(batch.v.iter_mut()).chain([&mut batch.x, &mut batch.y, &mut batch.yaw]) {
+        for a in batch.v.iter_mut().chain([&mut batch.x, &mut batch.y, &mut batch.yaw]) {
             a.clear();
             a.resize(b * t, 0.0);
         }
@@ -101,8 +117,14 @@ impl Optimizer {
         batch.costs.resize(b, 0.0);
         batch.length.clear();
         batch.length.resize(b, 0.0);
+        for c in &mut batch.control {
+            c.clear();
+            c.resize(b, 0.0);
+        }
         self.weights.clear();
         self.weights.resize(b, 0.0);
+        self.mean.clear();
+        self.mean.resize(t, 0.0);
         for n in &mut self.noise {
             n.clear();
             n.resize(b * t, 0.0);
@@ -122,51 +144,63 @@ impl Optimizer {
     /// Gaussian noise on the sampled axes (`NoiseGenerator::generateNoisedControls`).
     pub fn draw_noise(&mut self, config: &MppiConfig) {
         let std = [config.vx_std, config.vy_std, config.wz_std];
+        let (b, t) = (self.batch.rows, self.batch.cols);
         for axis in self.axes {
             let s = std[axis];
-            for n in &mut self.noise[axis] {
-                *n = s * self.rng.normal();
+            let noise = &mut self.noise[axis];
+            // Drawn sample by sample, each sample's steps in turn: the draws of a row-major
+            // batch, whatever the layout.
+            for r in 0..b {
+                for k in 0..t {
+                    noise[k * b + r] = s * self.rng.normal();
+                }
             }
         }
     }
 
     /// The noised controls, their velocities through the motion model, and the trajectories
     /// from `state` (`generateNoisedTrajectories`). `first_dt`: the controller's period.
+    /// Samples go in blocks of [`LANES`], each step of a block's samples side by side: their
+    /// chains are independent and their points contiguous, so they go in vector registers,
+    /// and a block's controls, velocities and points pass through them once.
     pub fn roll_out(&mut self, config: &MppiConfig, state: &State, first_dt: Real, shift: bool) {
         self.pin_first(state, first_dt, shift);
-        let (b, t) = (self.batch.rows, self.batch.cols);
         let dt = config.model_dt;
         let l = self.limits;
-        let (dvx_up, dvx_down, dwz) = (dt * l.ax_max, dt * l.ax_min, dt * l.az_max);
-        for axis in self.axes {
-            let (seq, noise) = (&self.sequence[axis], &self.noise[axis]);
-            let (cv, v) = (&mut self.batch.cv[axis], &mut self.batch.v[axis]);
-            let rows = Rows { seq, noise, cv, v, b, t, start: state.speed[axis] };
-            if axis == 2 {
-                predict_axis(rows, |last| (last - dwz, last + dwz));
-            } else {
-                predict_axis(rows, |last| accel_window(last, dvx_down, dvx_up));
-            }
-        }
-        self.integrate(state, dt);
-    }
-
-    /// The trajectories of the batch's velocities (`integrateStateVelocities`): the heading
-    /// turns first, each step moves along the heading the step started with. Rows go in
-    /// blocks of [`LANES`], each step of a block's rows side by side: their chains are
-    /// independent, so the processor overlaps them.
-    fn integrate(&mut self, state: &State, dt: Real) {
-        let (b, t) = (self.batch.rows, self.batch.cols);
-        let Batch { v, x, y, yaw, length, .. } = &mut self.batch;
-        let mut out = Trajectories { v, x, y, yaw, length, t, state, dt };
+        let b = self.batch.rows;
+        let Batch { v, x, y, yaw, length, control, cols, .. } = &mut self.batch;
+        let mut out = Rollout {
+            seq: &self.sequence,
+            noise: &self.noise,
+            v,
+            control,
+            x,
+            y,
+            yaw,
+            length,
+            b,
+            t: *cols,
+            state,
+            dt,
+            vx_window: (dt * l.ax_min, dt * l.ax_max),
+            wz_step: dt * l.az_max,
+        };
         let mut r0 = 0;
         // Whole blocks with the lanes known at compile time, then the rest one by one.
         while r0 + LANES <= b {
-            out.block::<LANES>(r0, self.holonomic);
+            if self.holonomic {
+                out.holonomic::<LANES>(r0);
+            } else {
+                out.unicycle::<LANES>(r0);
+            }
             r0 += LANES;
         }
         while r0 < b {
-            out.block::<1>(r0, self.holonomic);
+            if self.holonomic {
+                out.holonomic::<1>(r0);
+            } else {
+                out.unicycle::<1>(r0);
+            }
             r0 += 1;
         }
     }
@@ -199,29 +233,32 @@ impl Optimizer {
                 continue;
             }
             let gamma = config.gamma / (std[axis] * std[axis]);
-            let (seq, cv) = (&self.sequence[axis], &self.batch.cv[axis]);
-            for (r, cost) in self.batch.costs.iter_mut().enumerate() {
-                let row = r * t;
-                let mut sum = 0.0;
-                for k in 0..t {
-                    sum += (cv[row + k] - seq[k]) * seq[k];
-                }
+            for (cost, sum) in self.batch.costs.iter_mut().zip(&self.batch.control[axis]) {
                 *cost += gamma * sum;
             }
         }
         softmax(&self.batch.costs, config.temperature, &mut self.weights);
         for axis in self.axes {
-            let (seq, cv) = (&mut self.sequence[axis], &self.batch.cv[axis]);
-            seq.fill(0.0);
-            for (r, w) in self.weights.iter().enumerate().take(b) {
-                if *w == 0.0 {
+            let (seq, noise, mean) = (&mut self.sequence[axis], &self.noise[axis], &mut self.mean);
+            mean.fill(0.0);
+            // Each step's sum over the samples in their order, a cache line's block of samples
+            // at a time so that a block's noise at a step is contiguous. A sample of weight
+            // zero adds ±0 to a sum that started at +0: it changes nothing, so only blocks
+            // that weigh nothing are skipped.
+            const BLOCK: usize = 8;
+            for (r0, w) in self.weights.chunks(BLOCK).enumerate() {
+                if w.iter().all(|w| *w == 0.0) {
                     continue;
                 }
-                let row = &cv[r * t..(r + 1) * t];
-                for (s, c) in seq.iter_mut().zip(row) {
-                    *s += w * c;
+                let r0 = r0 * BLOCK;
+                for (k, (m, s)) in mean.iter_mut().zip(seq.iter()).enumerate().take(t) {
+                    let noise = &noise[k * b + r0..k * b + r0 + w.len()];
+                    for (w, n) in w.iter().zip(noise) {
+                        *m += w * (s + n);
+                    }
                 }
             }
+            seq.copy_from_slice(mean);
         }
         self.smooth(config.sgf_order, shift);
         self.constrain(state, first_dt, config.model_dt, shift);
@@ -316,28 +353,69 @@ impl Optimizer {
 }
 
 /// Rows stepped side by side in the rollout.
-const LANES: usize = 8;
+const LANES: usize = 2;
 
-/// Where [`Optimizer::integrate`] writes: the batch's velocities in, its points out.
-struct Trajectories<'a> {
-    v: &'a [Vec<Real>; 3],
+/// What [`Optimizer::roll_out`] reads (the sequence and its noise) and writes (the batch's
+/// velocities and points), and the motion model's limits a model step.
+struct Rollout<'a> {
+    seq: &'a [Vec<Real>; 3],
+    noise: &'a [Vec<Real>; 3],
+    v: &'a mut [Vec<Real>; 3],
+    control: &'a mut [Vec<Real>; 3],
     x: &'a mut [Real],
     y: &'a mut [Real],
     yaw: &'a mut [Real],
     length: &'a mut [Real],
+    b: usize,
     t: usize,
     state: &'a State,
     dt: Real,
+    /// How far `vx` (and the holonomic robot's `vy`) slows towards zero and speeds away from
+    /// it in a step.
+    vx_window: (Real, Real),
+    /// How far `wz` changes in a step.
+    wz_step: Real,
 }
 
-impl Trajectories<'_> {
-    /// Rows `r0..r0 + N`, each step of the `N` side by side: their chains are independent,
-    /// so the processor overlaps them. A step's length is `|v|·dt` along the heading (the
-    /// unicycle) or the planar speed's (the holonomic robot); the first point's is not walked.
+impl Rollout<'_> {
+    /// Axis `axis`'s velocities at step `k` for samples `r0..r0 + N` (Nav2's
+    /// `MotionModel::predict`): the first the current speed, each next the noised control
+    /// before it within `window` of the velocity before it. `noised` holds the step's noised
+    /// controls on return, for the next; `control` sums `(u_noised − u)·u` over the steps.
     #[inline]
-    fn block<const N: usize>(&mut self, r0: usize, holonomic: bool) {
-        let (t, dt, st) = (self.t, self.dt, self.state);
+    fn speeds<const N: usize>(
+        &self,
+        axis: usize,
+        k: usize,
+        r0: usize,
+        lanes: &mut Lanes<N>,
+        window: impl Fn(Real) -> (Real, Real),
+    ) {
+        let at = k * self.b + r0;
+        let noise: &[Real; N] = self.noise[axis][at..at + N].try_into().expect("N lanes");
+        let s = self.seq[axis][k];
+        let Lanes { speed, noised, control } = lanes;
+        for lane in 0..N {
+            if k > 0 {
+                let (lo, hi) = window(speed[lane]);
+                speed[lane] = clamped(noised[lane], lo, hi);
+            }
+            noised[lane] = s + noise[lane];
+            control[lane] += (noised[lane] - s) * s;
+        }
+    }
+
+    /// Samples `r0..r0 + N` of the unicycle. The heading turns first, each step moves along
+    /// the heading the step started with (`integrateStateVelocities`); a step's length is
+    /// `|v|·dt`, the first point's not walked.
+    #[inline]
+    fn unicycle<const N: usize>(&mut self, r0: usize) {
+        let (b, t, dt, st) = (self.b, self.t, self.dt, self.state);
+        let (down, up) = self.vx_window;
+        let dwz = self.wz_step;
         let (s0, c0) = st.yaw.sin_cos();
+        let mut vx = Lanes::<N>::at(st.speed[0]);
+        let mut wz = Lanes::<N>::at(st.speed[2]);
         let mut px = [st.position.x; N];
         let mut py = [st.position.y; N];
         let mut heading = [st.yaw; N];
@@ -345,87 +423,112 @@ impl Trajectories<'_> {
         let mut cos = [c0; N];
         let mut walked = [0.0; N];
         for k in 0..t {
+            self.speeds(0, k, r0, &mut vx, |last| accel_window(last, down, up));
+            self.speeds(2, k, r0, &mut wz, |last| (last - dwz, last + dwz));
+            let (vx, wz) = (&vx.speed, &wz.speed);
+            let mut large = false;
             for lane in 0..N {
-                let i = (r0 + lane) * t + k;
-                let step = if holonomic {
-                    let (dx, dy) = (self.v[0][i] * dt, self.v[1][i] * dt);
-                    px[lane] += dx;
-                    py[lane] += dy;
-                    (dx * dx + dy * dy).sqrt()
-                } else {
-                    let turn = self.v[2][i] * dt;
-                    heading[lane] += turn;
-                    let vx = self.v[0][i] * dt;
-                    px[lane] += vx * cos[lane];
-                    py[lane] += vx * sin[lane];
-                    (sin[lane], cos[lane]) = turned(sin[lane], cos[lane], turn, heading[lane]);
-                    vx.abs()
-                };
+                let turn = wz[lane] * dt;
+                heading[lane] += turn;
+                let step = vx[lane] * dt;
+                px[lane] += step * cos[lane];
+                py[lane] += step * sin[lane];
+                (sin[lane], cos[lane]) = turned_small(sin[lane], cos[lane], turn);
+                large |= turn.abs() >= LARGE_TURN;
                 if k > 0 {
-                    walked[lane] += step;
+                    walked[lane] += step.abs();
                 }
-                self.x[i] = px[lane];
-                self.y[i] = py[lane];
-                self.yaw[i] = heading[lane];
             }
+            if large {
+                // Rare: a turn the series does not cover, its sine and cosine anew.
+                for lane in 0..N {
+                    if (wz[lane] * dt).abs() >= LARGE_TURN {
+                        (sin[lane], cos[lane]) = heading[lane].sin_cos();
+                    }
+                }
+            }
+            let at = k * b + r0;
+            self.v[0][at..at + N].copy_from_slice(vx);
+            self.v[2][at..at + N].copy_from_slice(wz);
+            self.x[at..at + N].copy_from_slice(&px);
+            self.y[at..at + N].copy_from_slice(&py);
+            self.yaw[at..at + N].copy_from_slice(&heading);
         }
         self.length[r0..r0 + N].copy_from_slice(&walked);
+        self.control[0][r0..r0 + N].copy_from_slice(&vx.control);
+        self.control[2][r0..r0 + N].copy_from_slice(&wz.control);
     }
-}
 
-/// One axis of the batch: the sequence and its noise in, the noised controls and the model's
-/// velocities out.
-struct Rows<'a> {
-    seq: &'a [Real],
-    noise: &'a [Real],
-    cv: &'a mut [Real],
-    v: &'a mut [Real],
-    b: usize,
-    t: usize,
-    start: Real,
-}
-
-/// One axis's noised controls (the sequence plus the noise) and velocities through the motion
-/// model: the first the current speed, each next the noised control before it within `window`
-/// of the velocity before it. Rows in blocks of [`LANES`], as in `Optimizer::integrate`.
-fn predict_axis(rows: Rows<'_>, window: impl Fn(Real) -> (Real, Real)) {
-    let Rows { seq, noise, cv, v, b, t, start } = rows;
-    for r in 0..b {
-        let row = r * t;
+    /// Samples `r0..r0 + N` of the holonomic robot: each step moves by `v·dt` in the world's
+    /// axes; its length is the planar speed's.
+    #[inline]
+    fn holonomic<const N: usize>(&mut self, r0: usize) {
+        let (b, t, dt, st) = (self.b, self.t, self.dt, self.state);
+        let (down, up) = self.vx_window;
+        let mut vx = Lanes::<N>::at(st.speed[0]);
+        let mut vy = Lanes::<N>::at(st.speed[1]);
+        let mut px = [st.position.x; N];
+        let mut py = [st.position.y; N];
+        let mut walked = [0.0; N];
         for k in 0..t {
-            cv[row + k] = seq[k] + noise[row + k];
-        }
-    }
-    let mut r0 = 0;
-    while r0 < b {
-        let n = (b - r0).min(LANES);
-        let mut last = [start; LANES];
-        for lane in 0..n {
-            v[(r0 + lane) * t] = start;
-        }
-        for k in 1..t {
-            for (lane, last) in last.iter_mut().enumerate().take(n) {
-                let i = (r0 + lane) * t + k;
-                let (lo, hi) = window(*last);
-                let next = cv[i - 1].clamp(lo, hi);
-                v[i] = next;
-                *last = next;
+            self.speeds(0, k, r0, &mut vx, |last| accel_window(last, down, up));
+            self.speeds(1, k, r0, &mut vy, |last| accel_window(last, down, up));
+            for lane in 0..N {
+                let (dx, dy) = (vx.speed[lane] * dt, vy.speed[lane] * dt);
+                px[lane] += dx;
+                py[lane] += dy;
+                if k > 0 {
+                    walked[lane] += (dx * dx + dy * dy).sqrt();
+                }
             }
+            let at = k * b + r0;
+            self.v[0][at..at + N].copy_from_slice(&vx.speed);
+            self.v[1][at..at + N].copy_from_slice(&vy.speed);
+            self.x[at..at + N].copy_from_slice(&px);
+            self.y[at..at + N].copy_from_slice(&py);
+            self.yaw[at..at + N].fill(st.yaw);
         }
-        r0 += n;
+        self.length[r0..r0 + N].copy_from_slice(&walked);
+        self.control[0][r0..r0 + N].copy_from_slice(&vx.control);
+        self.control[1][r0..r0 + N].copy_from_slice(&vy.control);
     }
 }
 
-/// `(sin, cos)` of `heading`, which is the heading of `(s, c)` turned by `turn`: for a small
-/// turn the rotation by its Taylor series (to `turn⁹` and `turn⁸`: an error below 10⁻¹³ a
-/// step for a turn under 0.2 rad and below 10⁻⁹ under 0.6, so that a rollout's 56 steps stay
-/// on the unit circle without renormalising), else `sin_cos` itself. A rollout's point costs a few multiplications
-/// instead of a sine and a cosine.
-#[inline]
-fn turned(s: Real, c: Real, turn: Real, heading: Real) -> (Real, Real) {
-    if turn.abs() >= 0.6 {
-        return heading.sin_cos();
+/// One axis of a block of samples in the rollout: the velocities the model reached, the
+/// noised controls of the step before, the control cost's sums.
+struct Lanes<const N: usize> {
+    speed: [Real; N],
+    noised: [Real; N],
+    control: [Real; N],
+}
+
+impl<const N: usize> Lanes<N> {
+    fn at(speed: Real) -> Self {
+        Lanes { speed: [speed; N], noised: [0.0; N], control: [0.0; N] }
     }
+}
+
+/// `x.clamp(lo, hi)` as selects the compiler can vectorise (`clamp` asserts `lo <= hi`).
+#[inline]
+fn clamped(x: Real, lo: Real, hi: Real) -> Real {
+    let x = if x < lo { lo } else { x };
+    if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
+/// The turn in one model step past which [`turned_small`]'s series is not used.
+const LARGE_TURN: Real = 0.6;
+
+/// `(sin, cos)` of the heading of `(s, c)` turned by `turn`, for a turn under
+/// [`LARGE_TURN`]: the rotation by its Taylor series (to `turn⁹` and `turn⁸`: an error below
+/// 10⁻¹³ a step for a turn under 0.2 rad and below 10⁻⁹ under 0.6, so that a rollout's 56
+/// steps stay on the unit circle without renormalising). A rollout's point costs a few
+/// multiplications instead of a sine and a cosine, and no branch, so the samples vectorise.
+#[inline]
+fn turned_small(s: Real, c: Real, turn: Real) -> (Real, Real) {
     // Multiplications by the reciprocals: a division each would cost more than the rest.
     const S: [Real; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
     const C: [Real; 4] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0];
@@ -433,6 +536,16 @@ fn turned(s: Real, c: Real, turn: Real, heading: Real) -> (Real, Real) {
     let sin_t = turn * (1.0 - t2 * S[0] * (1.0 - t2 * S[1] * (1.0 - t2 * S[2] * (1.0 - t2 * S[3]))));
     let cos_t = 1.0 - t2 * C[0] * (1.0 - t2 * C[1] * (1.0 - t2 * C[2] * (1.0 - t2 * C[3])));
     (s * cos_t + c * sin_t, c * cos_t - s * sin_t)
+}
+
+/// [`turned_small`], or for a larger turn the sine and cosine of `heading` itself.
+#[cfg(test)]
+fn turned(s: Real, c: Real, turn: Real, heading: Real) -> (Real, Real) {
+    if turn.abs() >= LARGE_TURN {
+        heading.sin_cos()
+    } else {
+        turned_small(s, c, turn)
+    }
 }
 
 /// The speeds reachable from `v` over one step: slowing by `down` (negative) towards zero

@@ -75,6 +75,46 @@ fn the_unicycle_rollout_follows_the_simulators_drive() {
     }
 }
 
+#[test]
+fn every_sample_of_a_noised_batch_integrates_its_own_velocities() {
+    // 13 samples: whole blocks of the rollout's lanes and a remainder; each sample's points
+    // must follow its own velocities, within the model's limits, whatever block it is in.
+    let config = MppiConfig { batch_size: 13, ..MppiConfig::default() };
+    let limits = jackal();
+    let planner = Mppi::new(config);
+    let robot = RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::zeros(), heading: 0.3, yaw_rate: 0.0 };
+    let obs = observation(&limits, &[], robot);
+    let mut opt = Optimizer::default();
+    let l = planner.limits(&obs);
+    opt.reset(&config, false, l);
+    opt.sequence[0].fill(0.3);
+    opt.sequence[2].fill(0.4);
+    let state = State { position: robot.position, yaw: robot.heading, speed: [0.2, 0.0, 0.1] };
+    opt.roll_out(&config, &state, config.model_dt, false);
+    let (b, dt) = (&opt.batch, config.model_dt);
+    let mut distinct = std::collections::BTreeSet::new();
+    for r in 0..b.rows {
+        let (mut p, mut h) = (state.position, state.yaw);
+        for k in 0..b.cols {
+            let i = b.at(r, k);
+            let (v, w) = (b.v[0][i], b.v[2][i]);
+            if k == 0 {
+                assert_eq!((v, w), (state.speed[0], state.speed[2]), "sample {r} starts at the current speed");
+            } else {
+                let before = b.at(r, k - 1);
+                assert!((v - b.v[0][before]).abs() <= l.ax_max * dt + 1e-12, "sample {r}, step {k}: Δv");
+                assert!((w - b.v[2][before]).abs() <= l.az_max * dt + 1e-12, "sample {r}, step {k}: Δω");
+            }
+            p += Vec2::new(h.cos(), h.sin()) * v * dt;
+            h += w * dt;
+            assert!((Vec2::new(b.x[i], b.y[i]) - p).norm() < 1e-9, "sample {r}, point {k}");
+            assert!((b.yaw[i] - h).abs() < 1e-9, "sample {r}, heading {k}");
+        }
+        distinct.insert(b.x[b.at(r, b.cols - 1)].to_bits());
+    }
+    assert_eq!(distinct.len(), b.rows, "the noise differs from sample to sample");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
@@ -116,15 +156,16 @@ proptest! {
 /// A batch of two straight samples from the origin, heading along x, at `speeds`.
 fn two_samples(speeds: [Real; 2], steps: usize) -> Batch {
     let mut b = Batch { rows: 2, cols: steps, ..Batch::default() };
-    for a in b.cv.iter_mut().chain(b.v.iter_mut()).chain([&mut b.x, &mut b.y, &mut b.yaw]) {
+    for a in b.v.iter_mut().chain([&mut b.x, &mut b.y, &mut b.yaw]) {
         a.resize(2 * steps, 0.0);
     }
     b.costs.resize(2, 0.0);
     b.length.resize(2, 0.0);
     for (r, s) in speeds.iter().enumerate() {
         for k in 0..steps {
-            b.v[0][r * steps + k] = *s;
-            b.x[r * steps + k] = s * 0.05 * (k + 1) as Real;
+            let i = b.at(r, k);
+            b.v[0][i] = *s;
+            b.x[i] = s * 0.05 * (k + 1) as Real;
         }
     }
     b
@@ -161,9 +202,11 @@ fn nearer_the_goal_scores_better_and_nearer_an_obstacle_worse() {
     path.reserve(2.0, 0.05);
     // The goal 1 m ahead: within the goal critic's 1.4 m.
     path.build(Vec2::zeros(), &[Vec2::zeros(), Vec2::new(1.0, 0.0)], 0.05, 2.0);
+    let mut table = CostTable::default();
+    table.build(0.27, 0.7, 3.0);
     let mut clearance = Clearance::default();
     clearance.reserve(3.0, 0.05);
-    clearance.stamp(Vec2::zeros(), &[], 0.7, |_| true);
+    clearance.stamp(Vec2::zeros(), &[], 0.7, &table, |_| true);
     path.mark(|_| true);
     let only = |name: &str| {
         let mut c = Critics::default();
@@ -179,8 +222,6 @@ fn nearer_the_goal_scores_better_and_nearer_an_obstacle_worse() {
     };
     let mut scratch = Scratch::default();
     scratch.reserve(2);
-    let mut table = CostTable::default();
-    table.build(0.27, 0.7, 3.0);
     let mut costs = vec![0.0; 2];
     mppi::score(
         &only("goal"),
@@ -192,7 +233,7 @@ fn nearer_the_goal_scores_better_and_nearer_an_obstacle_worse() {
     assert!(costs[1] < costs[0], "the faster sample ends nearer the goal: {costs:?}");
     // An obstacle just off the faster sample's far end.
     let obstacle = [ObstacleState { position: Vec2::new(0.55, 0.45), velocity: Vec2::zeros(), radius: 0.1 }];
-    clearance.stamp(Vec2::zeros(), &obstacle, 0.7, |_| true);
+    clearance.stamp(Vec2::zeros(), &obstacle, 0.7, &table, |_| true);
     mppi::score(
         &only("cost"),
         &scene(&clearance, &table, &path, Vec2::new(1.0, 0.0)),
