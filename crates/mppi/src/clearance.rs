@@ -5,24 +5,18 @@
 
 use world::{ObstacleState, Real, Vec2};
 
-/// Nav2's costs (`nav2_costmap_2d/cost_values.hpp`).
-pub const LETHAL: Real = 254.0;
-pub const INSCRIBED: Real = 253.0;
+/// Nav2's costs (`nav2_costmap_2d/cost_values.hpp`, `perception::cost`), as the critics add
+/// them.
+pub const LETHAL: Real = perception::cost::LETHAL_OBSTACLE as Real;
+pub const INSCRIBED: Real = perception::cost::INSCRIBED_INFLATED_OBSTACLE as Real;
 
 /// Nav2's inflation cost (`InflationLayer::computeCost`) of a point `distance` from an
 /// obstacle's surface for a robot of radius `inscribed`: lethal on the obstacle, inscribed
-/// within the robot's radius, `⌊252·exp(−k·(d − r))⌋` out to `radius`, then free.
+/// within the robot's radius, `⌊252·exp(−k·(d − r))⌋` out to `radius`, then free; the
+/// costmap's own function (`perception::costmap::inflation_cost`).
 #[must_use]
 pub fn inflation_cost(distance: Real, inscribed: Real, radius: Real, scaling: Real) -> Real {
-    if distance <= 0.0 {
-        LETHAL
-    } else if distance <= inscribed {
-        INSCRIBED
-    } else if distance > radius {
-        0.0
-    } else {
-        ((INSCRIBED - 1.0) * (-scaling * (distance - inscribed)).exp()).floor()
-    }
+    Real::from(perception::costmap::inflation_cost(distance, inscribed, radius, scaling))
 }
 
 /// [`inflation_cost`] tabulated every half millimetre out to the inflation radius, built once
@@ -46,7 +40,7 @@ impl CostTable {
         let n = ((radius - inscribed).clamp(0.0, 10.0) / Self::STEP).ceil() as usize + 1;
         self.values.clear();
         // Past the inscribed radius: the exponential's branch of `inflation_cost`.
-        self.values.extend((0..n).map(|k| ((INSCRIBED - 1.0) * (-scaling * k as Real * Self::STEP).exp()).floor()));
+        self.values.extend((0..n).map(|k| Real::from(perception::costmap::inflation_decay(k as Real * Self::STEP, scaling))));
     }
 
     /// The cost at `distance` from the nearest surface.

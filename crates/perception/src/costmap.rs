@@ -275,17 +275,36 @@ impl Costmap {
 /// Nav2's `computeCost` for a cell `distance_cells` from the nearest lethal cell.
 #[must_use]
 pub fn inflated_cost(c: &CostmapConfig, distance_cells: Real) -> u8 {
-    let d = distance_cells * c.resolution;
     if distance_cells == 0.0 {
+        return cost::LETHAL_OBSTACLE;
+    }
+    inflation_cost(distance_cells * c.resolution, c.inscribed_radius, c.inflation_radius, c.cost_scaling_factor)
+}
+
+/// Nav2's inflation cost (`InflationLayer::computeCost`) `distance` metres from the nearest
+/// obstacle for a robot of radius `inscribed`: lethal on it (`distance <= 0`), inscribed
+/// within the robot's radius, [`inflation_decay`] out to `inflation_radius`, free beyond. The
+/// costmap's cells and MPPI's critics (`crates/mppi`) both cost with it.
+#[must_use]
+pub fn inflation_cost(distance: Real, inscribed: Real, inflation_radius: Real, scaling: Real) -> u8 {
+    if distance <= 0.0 {
         cost::LETHAL_OBSTACLE
-    } else if d <= c.inscribed_radius {
+    } else if distance <= inscribed {
         cost::INSCRIBED_INFLATED_OBSTACLE
-    } else if d <= c.inflation_radius {
-        let factor = (-c.cost_scaling_factor * (d - c.inscribed_radius)).exp();
-        (Real::from(cost::INSCRIBED_INFLATED_OBSTACLE - 1) * factor) as u8
+    } else if distance <= inflation_radius {
+        inflation_decay(distance - inscribed, scaling)
     } else {
         cost::FREE_SPACE
     }
+}
+
+/// The inflation's decay `excess` metres past the inscribed radius:
+/// `⌊252·exp(−cost_scaling_factor·excess)⌋`.
+#[inline]
+#[must_use]
+pub fn inflation_decay(excess: Real, scaling: Real) -> u8 {
+    let factor = (-scaling * excess).exp();
+    (Real::from(cost::INSCRIBED_INFLATED_OBSTACLE - 1) * factor) as u8
 }
 
 /// Clear along each beam, then mark its return (step 2 of the module docs).
