@@ -40,7 +40,8 @@ impl CostTable {
         let n = ((radius - inscribed).clamp(0.0, 10.0) / Self::STEP).ceil() as usize + 1;
         self.values.clear();
         // Past the inscribed radius: the exponential's branch of `inflation_cost`.
-        self.values.extend((0..n).map(|k| Real::from(perception::costmap::inflation_decay(k as Real * Self::STEP, scaling))));
+        self.values
+            .extend((0..n).map(|k| Real::from(perception::costmap::inflation_decay(k as Real * Self::STEP, scaling))));
     }
 
     /// The cost at `distance` from the nearest surface.
