@@ -160,7 +160,7 @@ impl Optimizer {
 
     /// The noised controls, their velocities through the motion model, and the trajectories
     /// from `state` (`generateNoisedTrajectories`). `first_dt`: the controller's period.
-    /// Samples go in blocks of [`LANES`], each step of a block's samples side by side: their
+    /// Samples go in blocks of two (`LANES`), each step of a block's samples side by side: their
     /// chains are independent and their points contiguous, so they go in vector registers,
     /// and a block's controls, velocities and points pass through them once.
     pub fn roll_out(&mut self, config: &MppiConfig, state: &State, first_dt: Real, shift: bool) {
