@@ -33,18 +33,23 @@ fn observation<'a>(limits: &'a RobotParams, obstacles: &'a [ObstacleState], robo
     }
 }
 
+/// The Jackal at (1, 2) heading 0.3 rad, at rest, and an optimizer sized for `config` with
+/// the motion model's limits for it.
+fn jackal_optimizer(config: &MppiConfig) -> (RobotState, Optimizer, mppi::Limits) {
+    let limits = jackal();
+    let robot = RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::zeros(), heading: 0.3, yaw_rate: 0.0 };
+    let l = Mppi::new(*config).limits(&observation(&limits, &[], robot));
+    let mut opt = Optimizer::default();
+    opt.reset(config, false, l);
+    (robot, opt, l)
+}
+
 #[test]
 fn the_unicycle_rollout_follows_the_simulators_drive() {
     // One sample, no noise: the rollout of a sequence is the model's own.
     let config = MppiConfig { batch_size: 1, vx_std: 0.0, wz_std: 0.0, sgf_order: 0, ..MppiConfig::default() };
-    let limits = jackal();
-    let Drive::Differential(d) = limits.drive else { unreachable!() };
-    let planner = Mppi::new(config);
-    let robot = RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::zeros(), heading: 0.3, yaw_rate: 0.0 };
-    let obs = observation(&limits, &[], robot);
-    let mut opt = Optimizer::default();
-    let l = planner.limits(&obs);
-    opt.reset(&config, false, l);
+    let Drive::Differential(d) = jackal().drive else { unreachable!() };
+    let (robot, mut opt, l) = jackal_optimizer(&config);
     // A sequence that asks more than the accelerations allow, then turns.
     for k in 0..config.time_steps {
         opt.sequence[0][k] = if k < 20 { 0.5 } else { 0.2 };
@@ -80,13 +85,7 @@ fn every_sample_of_a_noised_batch_integrates_its_own_velocities() {
     // 13 samples: whole blocks of the rollout's lanes and a remainder; each sample's points
     // must follow its own velocities, within the model's limits, whatever block it is in.
     let config = MppiConfig { batch_size: 13, ..MppiConfig::default() };
-    let limits = jackal();
-    let planner = Mppi::new(config);
-    let robot = RobotState { position: Vec2::new(1.0, 2.0), velocity: Vec2::zeros(), heading: 0.3, yaw_rate: 0.0 };
-    let obs = observation(&limits, &[], robot);
-    let mut opt = Optimizer::default();
-    let l = planner.limits(&obs);
-    opt.reset(&config, false, l);
+    let (robot, mut opt, l) = jackal_optimizer(&config);
     opt.sequence[0].fill(0.3);
     opt.sequence[2].fill(0.4);
     let state = State { position: robot.position, yaw: robot.heading, speed: [0.2, 0.0, 0.1] };
