@@ -40,6 +40,12 @@ pub struct MppiConfig {
     /// Draw new noise every cycle (`regenerate_noises`); off, the noise drawn at reset is used
     /// each cycle, as Nav2's default does.
     pub regenerate_noises: bool,
+    /// Ours, not Nav2's: the share of the batch whose noise is held over the horizon (each
+    /// such sample's first draw at every step). Nav2's per-step noise averages out along a
+    /// sample: at `vx_std` 0.2 its end point spreads about 0.08 m over 2.8 s, so a batch
+    /// cannot reach a detour the last solution does not already lean towards; a held draw
+    /// spreads it 0.56 m. 0 (the default) is Nav2's batch.
+    pub held_noise_share: Real,
     /// The noise's seed (the world's SplitMix64).
     pub seed: u64,
     /// The local path: points this far apart, m, this far ahead of the robot, m (Nav2's
@@ -69,6 +75,7 @@ impl Default for MppiConfig {
             az_max: 3.5,
             sgf_order: 2,
             regenerate_noises: false,
+            held_noise_share: 0.0,
             seed: 0,
             path_resolution: 0.05,
             prune_distance: 2.0,
@@ -322,11 +329,37 @@ pub struct Moving {
     pub enabled: bool,
     /// Slower than this, m/s, an obstacle counts as standing.
     pub min_speed: Real,
+    /// How far ahead, s, a mover's extrapolation is believed: the points after it do not see
+    /// the movers at all (`null`: the whole horizon). A straight extrapolation of a cylinder
+    /// that turns is wrong long before 2.8 s, and a mover met late in the horizon costs a
+    /// sample as much as one met now.
+    pub horizon: Option<Real>,
+    /// How fast, m/s, a mover's disc grows with the look-ahead: a point `t` ahead sees it
+    /// `growth·t` wider, the doubt of a constant-velocity extrapolation (DynaBARN's
+    /// cylinders turn).
+    pub growth: Real,
+    /// A sample that collides costs `collision_cost·(2 − t/T)`, `t` the time of its first
+    /// collision and `T` the horizon, rather than `collision_cost` however late: when every
+    /// sample meets a mover (one faster than the robot, from behind), the one that meets it
+    /// latest leads, where Nav2's equal costs leave an average of them all (the robot stops).
+    pub later_collisions_cheaper: bool,
 }
 
 impl Default for Moving {
     fn default() -> Self {
-        Moving { enabled: true, min_speed: 0.05 }
+        Moving { enabled: true, min_speed: 0.05, horizon: None, growth: 0.0, later_collisions_cheaper: false }
+    }
+}
+
+impl Moving {
+    /// How many of a sample's `time_steps` points, `(k + 1)·model_dt` ahead, see the movers.
+    pub fn steps_seen(&self, time_steps: usize, model_dt: Real) -> usize {
+        match self.horizon {
+            // Truncation is the intent: point k sees a mover when (k + 1)·dt ≤ horizon.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "validated non-negative, capped")]
+            Some(h) => ((h / model_dt + 1e-9).floor() as usize).min(time_steps),
+            None => time_steps,
+        }
     }
 }
 
@@ -399,7 +432,12 @@ impl Critics {
             .map_err(|e| e.within("path_align"))?;
         config::within("max_angle_to_furthest", c.path_angle.max_angle_to_furthest, 0.0, std::f64::consts::PI)
             .map_err(|e| e.within("path_angle"))?;
-        config::non_negative("min_speed", c.moving.min_speed).map_err(|e| e.within("moving"))
+        config::non_negative("min_speed", c.moving.min_speed).map_err(|e| e.within("moving"))?;
+        config::non_negative("growth", c.moving.growth).map_err(|e| e.within("moving"))?;
+        if let Some(h) = c.moving.horizon {
+            config::non_negative("horizon", h).map_err(|e| e.within("moving"))?;
+        }
+        Ok(())
     }
 }
 
@@ -421,6 +459,7 @@ impl MppiConfig {
         config::non_negative("vx_std", self.vx_std)?;
         config::non_negative("vy_std", self.vy_std)?;
         config::non_negative("wz_std", self.wz_std)?;
+        config::within("held_noise_share", self.held_noise_share, 0.0, 1.0)?;
         if let Some(v) = self.vx_min {
             config::finite("vx_min", v)?;
         }

@@ -22,6 +22,12 @@ pub struct Scene<'a> {
     pub costs: &'a CostTable,
     /// The moving obstacles, where they are now; each point sees them where they will be.
     pub movers: &'a [ObstacleState],
+    /// How many of a sample's first points see the movers (`Moving::steps_seen`).
+    pub mover_steps: usize,
+    /// How fast, m/s, a mover's disc grows with the look-ahead (`Moving::growth`).
+    pub mover_growth: Real,
+    /// Whether a later collision costs less (`Moving::later_collisions_cheaper`).
+    pub later_collisions_cheaper: bool,
     pub path: &'a LocalPath,
     pub goal: Vec2,
 }
@@ -32,20 +38,35 @@ impl Scene<'_> {
     #[inline]
     fn distance(&self, x: Real, y: Real, k: usize) -> Real {
         let mut d = self.clearance.at(x, y);
-        if !self.movers.is_empty() {
+        if k < self.mover_steps {
             let t = (k + 1) as Real * self.model_dt;
+            let grown = self.mover_growth * t;
             for m in self.movers {
                 let c = m.position + m.velocity * t;
                 let dx = x - c.x;
                 let dy = y - c.y;
-                let reach = d + m.radius;
+                let radius = m.radius + grown;
+                let reach = d + radius;
                 let sq = dx * dx + dy * dy;
                 if sq < reach * reach {
-                    d = d.min(sq.sqrt() - m.radius);
+                    d = d.min(sq.sqrt() - radius);
                 }
             }
         }
         d
+    }
+}
+
+impl Scene<'_> {
+    /// What a sample whose first collision is at point `j` of `cols` costs, `base` the
+    /// critic's `collision_cost`.
+    #[inline]
+    fn collision_cost(&self, base: Real, j: usize, cols: usize) -> Real {
+        if self.later_collisions_cheaper {
+            base * (2.0 - (j + 1) as Real / cols as Real)
+        } else {
+            base
+        }
     }
 }
 
@@ -161,7 +182,7 @@ fn trajectory_cost(k: &crate::config::Cost, s: &Scene<'_>, b: &Batch, r: usize, 
             continue;
         }
         if pose_cost >= INSCRIBED {
-            return (k.collision_cost, true);
+            return (s.collision_cost(k.collision_cost, j, b.cols), true);
         }
         traj += point_cost(k, pose_cost, near_goal);
     }
@@ -217,7 +238,7 @@ fn obstacles(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs
     let t = b.cols;
     let mut all_collide = true;
     for (r, (raw_out, rep_out)) in scratch.raw.iter_mut().zip(scratch.repulsion.iter_mut()).enumerate() {
-        let (mut raw, mut repulsion, mut collided) = (0.0, 0.0, false);
+        let (mut raw, mut repulsion, mut collided) = (0.0, 0.0, None);
         for j in 0..t {
             let i = b.at(r, j);
             let d = s.distance(b.x[i], b.y[i], j);
@@ -225,7 +246,7 @@ fn obstacles(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs
                 continue;
             }
             if d <= s.robot_radius {
-                collided = true;
+                collided = Some(j);
                 break;
             }
             let to_object = d - s.robot_radius;
@@ -236,8 +257,8 @@ fn obstacles(c: &Critics, s: &Scene<'_>, b: &Batch, scratch: &mut Scratch, costs
                 repulsion += radius - to_object;
             }
         }
-        all_collide &= collided;
-        *raw_out = if collided { k.collision_cost } else { raw };
+        all_collide &= collided.is_some();
+        *raw_out = collided.map_or(raw, |j| s.collision_cost(k.collision_cost, j, t));
         *rep_out = repulsion;
     }
     let least = scratch.repulsion.iter().copied().fold(Real::INFINITY, Real::min);

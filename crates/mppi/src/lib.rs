@@ -180,6 +180,9 @@ impl Mppi {
             clearance: &self.clearance,
             costs: &self.cost_table,
             movers: &self.movers,
+            mover_steps: c.critics.moving.steps_seen(c.time_steps, c.model_dt),
+            mover_growth: c.critics.moving.growth,
+            later_collisions_cheaper: c.critics.moving.later_collisions_cheaper,
             path: &self.path,
             goal: obs.target.position,
         };

@@ -155,6 +155,13 @@ impl Optimizer {
                     noise[k * b + r] = s * self.rng.normal();
                 }
             }
+            // The held samples are the batch's last rows; drawn as the others, so a share of
+            // zero leaves Nav2's batch as it was, bit for bit.
+            for r in b - held_rows(config.held_noise_share, b)..b {
+                for k in 1..t {
+                    noise[k * b + r] = noise[r];
+                }
+            }
         }
     }
 
@@ -611,4 +618,12 @@ mod tests {
         softmax(&[Real::NAN, 1.0, 2.0], 0.3, &mut w);
         assert!((w.iter().sum::<Real>() - 1.0).abs() < 1e-12);
     }
+}
+
+/// How many of a batch of `rows` samples hold their noise (`MppiConfig::held_noise_share`).
+fn held_rows(share: Real, rows: usize) -> usize {
+    // A share in [0, 1] of a batch of at most 100 000 rows.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss, reason = "validated in [0, 1], rows bounded")]
+    let held = (share * rows as Real).round() as usize;
+    held.min(rows)
 }

@@ -188,6 +188,9 @@ fn scene<'a>(clearance: &'a Clearance, costs: &'a CostTable, path: &'a LocalPath
         clearance,
         costs,
         movers: &[],
+        mover_steps: 0,
+        mover_growth: 0.0,
+        later_collisions_cheaper: false,
         path,
         goal,
     }
@@ -288,4 +291,96 @@ fn the_jackal_passes_a_crossing_cylinder_that_dwa_runs_into() {
     let d = Simulator::run(&s, &mut dwa, SimConfig::default(), &mut Trace::new());
     assert_eq!(m.outcome, Outcome::Reached, "MPPI: {m:?}");
     assert_eq!(d.outcome, Outcome::Collided, "DWA: {d:?}");
+}
+
+#[test]
+fn a_mover_is_seen_within_its_horizon_grown_and_a_later_collision_costs_less() {
+    let steps = 56;
+    // Two samples straight along x at 0.2 and 0.45 m/s; a cylinder coming head-on at 0.5 m/s
+    // meets the slower at 0.9 s, the faster at 0.66 s.
+    let batch = two_samples([0.2, 0.45], steps);
+    let mut path = LocalPath::default();
+    path.reserve(2.0, 0.05);
+    path.build(Vec2::zeros(), &[Vec2::zeros(), Vec2::new(3.0, 0.0)], 0.05, 2.0);
+    path.mark(|_| true);
+    let mut table = CostTable::default();
+    table.build(0.27, 0.7, 3.0);
+    let mut clearance = Clearance::default();
+    clearance.reserve(3.0, 0.05);
+    clearance.stamp(Vec2::zeros(), &[], 0.7, &table, |_| true);
+    let mut critics = Critics::default();
+    for enabled in [
+        &mut critics.constraint.enabled,
+        &mut critics.goal.enabled,
+        &mut critics.goal_angle.enabled,
+        &mut critics.path_align.enabled,
+        &mut critics.path_follow.enabled,
+        &mut critics.path_angle.enabled,
+        &mut critics.prefer_forward.enabled,
+    ] {
+        *enabled = false;
+    }
+    let mut scratch = Scratch::default();
+    scratch.reserve(2);
+    let head_on = [ObstacleState { position: Vec2::new(1.0, 0.0), velocity: Vec2::new(-0.5, 0.0), radius: 0.1 }];
+    let score = |movers: &[ObstacleState], steps_seen: usize, growth: Real, later: bool, scratch: &mut Scratch| {
+        let mut s = scene(&clearance, &table, &path, Vec2::new(3.0, 0.0));
+        s.movers = movers;
+        s.mover_steps = steps_seen;
+        s.mover_growth = growth;
+        s.later_collisions_cheaper = later;
+        let mut costs = vec![0.0; 2];
+        let all_collide = mppi::score(&critics, &s, &batch, scratch, &mut costs);
+        (costs, all_collide)
+    };
+    let (flat, all) = score(&head_on, steps, 0.0, false, &mut scratch);
+    assert!(all && flat[0] == flat[1], "Nav2's collision costs the same however late: {flat:?}");
+    let (later, all) = score(&head_on, steps, 0.0, true, &mut scratch);
+    assert!(all && later[0] < later[1], "the sample that collides later costs less: {later:?}");
+    assert!(later[1] > flat[1] && later[0] > flat[0], "and still more than Nav2's collision: {later:?}");
+    // Seen for the first 0.5 s alone, the cylinder is still 0.38 m off the faster sample.
+    let (short, all) = score(&head_on, 10, 0.0, false, &mut scratch);
+    assert!(!all && short.iter().all(|c| *c < flat[0] / 1e3), "beyond the horizon no collision: {short:?}");
+    // A cylinder passing 0.45 m to the side clears the discs by 8 cm, unless it grows.
+    let beside = [ObstacleState { position: Vec2::new(1.5, 0.45), velocity: Vec2::new(-0.5, 0.0), radius: 0.1 }];
+    assert!(!score(&beside, steps, 0.0, false, &mut scratch).1, "it passes beside");
+    assert!(score(&beside, steps, 0.2, false, &mut scratch).1, "grown 0.2 m/s it meets both");
+}
+
+#[test]
+fn the_horizon_of_the_moving_critic_counts_whole_steps() {
+    let mut m = mppi::Moving::default();
+    assert_eq!(m.steps_seen(56, 0.05), 56, "no horizon: every point");
+    m.horizon = Some(1.5);
+    assert_eq!(m.steps_seen(56, 0.05), 30);
+    m.horizon = Some(1.0 / 32.0);
+    assert_eq!(m.steps_seen(56, 0.05), 0);
+    m.horizon = Some(10.0);
+    assert_eq!(m.steps_seen(56, 0.05), 56);
+}
+
+#[test]
+fn held_samples_keep_one_draw_over_the_horizon_and_leave_the_rest_as_nav2_draws_them() {
+    // The holonomic robot with accelerations too large to bind: each velocity is the
+    // sequence's (zero) plus the noise, exactly.
+    let limits = mppi::Limits { vx_min: -5.0, vx_max: 5.0, vy_max: 5.0, wz_max: 1.9, ax_max: 1e6, ax_min: -1e6, az_max: 3.5 };
+    let rollout = |share: Real| {
+        let config = MppiConfig { batch_size: 10, held_noise_share: share, sgf_order: 0, ..MppiConfig::default() };
+        let mut opt = Optimizer::default();
+        opt.reset(&config, true, limits);
+        opt.roll_out(&config, &State::default(), config.model_dt, false);
+        opt.batch
+    };
+    let (nav2, held) = (rollout(0.0), rollout(0.3));
+    for r in 0..10 {
+        let steps: Vec<Real> = (1..nav2.cols).map(|k| held.v[0][held.at(r, k)]).collect();
+        let constant = steps.iter().all(|v| *v == steps[0]);
+        assert_eq!(constant, r >= 7, "sample {r}: held exactly when among the last three");
+        if r < 7 {
+            for k in 0..nav2.cols {
+                let i = nav2.at(r, k);
+                assert_eq!((held.v[0][i], held.v[1][i]), (nav2.v[0][i], nav2.v[1][i]), "sample {r}, step {k}");
+            }
+        }
+    }
 }
