@@ -55,9 +55,7 @@ impl Scene<'_> {
         }
         d
     }
-}
 
-impl Scene<'_> {
     /// What a sample whose first collision is at point `j` of `cols` costs, `base` the
     /// critic's `collision_cost`.
     #[inline]
