@@ -356,7 +356,11 @@ impl Moving {
     pub fn steps_seen(&self, time_steps: usize, model_dt: Real) -> usize {
         match self.horizon {
             // Truncation is the intent: point k sees a mover when (k + 1)·dt ≤ horizon.
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "validated non-negative, capped")]
+            #[allow(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "validated non-negative, capped"
+            )]
             Some(h) => ((h / model_dt + 1e-9).floor() as usize).min(time_steps),
             None => time_steps,
         }

@@ -585,6 +585,19 @@ pub fn softmax(costs: &[Real], temperature: Real, out: &mut [Real]) {
     }
 }
 
+/// How many of a batch of `rows` samples hold their noise (`MppiConfig::held_noise_share`).
+fn held_rows(share: Real, rows: usize) -> usize {
+    // A share in [0, 1] of a batch of at most 100 000 rows.
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss,
+        reason = "validated in [0, 1], rows bounded"
+    )]
+    let held = (share * rows as Real).round() as usize;
+    held.min(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -618,12 +631,4 @@ mod tests {
         softmax(&[Real::NAN, 1.0, 2.0], 0.3, &mut w);
         assert!((w.iter().sum::<Real>() - 1.0).abs() < 1e-12);
     }
-}
-
-/// How many of a batch of `rows` samples hold their noise (`MppiConfig::held_noise_share`).
-fn held_rows(share: Real, rows: usize) -> usize {
-    // A share in [0, 1] of a batch of at most 100 000 rows.
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss, reason = "validated in [0, 1], rows bounded")]
-    let held = (share * rows as Real).round() as usize;
-    held.min(rows)
 }

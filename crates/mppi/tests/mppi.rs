@@ -363,7 +363,8 @@ fn the_horizon_of_the_moving_critic_counts_whole_steps() {
 fn held_samples_keep_one_draw_over_the_horizon_and_leave_the_rest_as_nav2_draws_them() {
     // The holonomic robot with accelerations too large to bind: each velocity is the
     // sequence's (zero) plus the noise, exactly.
-    let limits = mppi::Limits { vx_min: -5.0, vx_max: 5.0, vy_max: 5.0, wz_max: 1.9, ax_max: 1e6, ax_min: -1e6, az_max: 3.5 };
+    let limits =
+        mppi::Limits { vx_min: -5.0, vx_max: 5.0, vy_max: 5.0, wz_max: 1.9, ax_max: 1e6, ax_min: -1e6, az_max: 3.5 };
     let rollout = |share: Real| {
         let config = MppiConfig { batch_size: 10, held_noise_share: share, sgf_order: 0, ..MppiConfig::default() };
         let mut opt = Optimizer::default();
